@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.18)
+project(focusline VERSION 0.1.0 LANGUAGES C
+        DESCRIPTION "Focus Line map distortion for tactile route maps")
+
+include(GNUInstallDirs)
+
+option(FOCUSLINE_BUILD_TESTS "Build the tests" ON)
+option(FOCUSLINE_BUILD_BENCH "Build the benchmarks (never run as tests)" ON)
+option(FOCUSLINE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# The project's own code is held to these; dependencies' headers are
+# included as SYSTEM so they are not.
+set(FOCUSLINE_WARNINGS -Wall -Wextra -Werror -Wpedantic -Wshadow
+    -Wstrict-prototypes -Wmissing-prototypes)
+
+if(FOCUSLINE_SANITIZE)
+  set(FOCUSLINE_SANITIZER_FLAGS -fsanitize=address,undefined
+      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${FOCUSLINE_SANITIZER_FLAGS})
+  add_link_options(${FOCUSLINE_SANITIZER_FLAGS})
+endif()
+
+find_library(MATH_LIBRARY m)
+
+add_subdirectory(src)
+add_subdirectory(examples)
+
+if(FOCUSLINE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FOCUSLINE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# --- packaging: CMake package config and pkg-config --------------------
+include(CMakePackageConfigHelpers)
+set(FOCUSLINE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/focusline)
+install(EXPORT focuslineTargets NAMESPACE focusline::
+        DESTINATION ${FOCUSLINE_CMAKE_DIR})
+configure_package_config_file(cmake/focuslineConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/focuslineConfig.cmake
+  INSTALL_DESTINATION ${FOCUSLINE_CMAKE_DIR})
+write_basic_package_version_file(
+  ${CMAKE_CURRENT_BINARY_DIR}/focuslineConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/focuslineConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/focuslineConfigVersion.cmake
+        DESTINATION ${FOCUSLINE_CMAKE_DIR})
+# A relocatable .pc file: the prefix is found from the file's own place.
+file(RELATIVE_PATH FOCUSLINE_PC_TO_PREFIX
+     /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+string(REGEX REPLACE "/$" "" FOCUSLINE_PC_TO_PREFIX "${FOCUSLINE_PC_TO_PREFIX}")
+configure_file(cmake/focusline.pc.in ${CMAKE_CURRENT_BINARY_DIR}/focusline.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/focusline.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

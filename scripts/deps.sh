@@ -1,0 +1,18 @@
+#!/bin/sh
+# Installs the Debian 12 packages focusline needs that are missing.
+# Usage: scripts/deps.sh [build|test]   (test also installs what tests need)
+set -eu
+want="build-essential cmake pkg-config libgdal-dev gdal-bin libproj-dev proj-bin libgeos-dev"
+if [ "${1:-build}" = test ]; then
+    want="$want libcmocka-dev python3 python3-gdal python3-pytest"
+fi
+missing=""
+for p in $want; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||
+        missing="$missing $p"
+done
+[ -z "$missing" ] && exit 0
+echo "focusline: installing Debian packages:$missing"
+if [ "$(id -u)" = 0 ]; then sudo=""; else sudo="sudo"; fi
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends $missing

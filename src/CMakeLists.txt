@@ -1,0 +1,28 @@
+add_library(focusline SHARED
+  version.c
+  error.c
+  distortion.c
+  frame.c
+  focus_line.c
+  focus_point.c
+  model.c
+  blend.c
+  densify.c)
+add_library(focusline::focusline ALIAS focusline)
+set_target_properties(focusline PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  C_VISIBILITY_PRESET hidden
+  PUBLIC_HEADER focusline.h)
+target_compile_options(focusline PRIVATE ${FOCUSLINE_WARNINGS})
+target_include_directories(focusline PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+if(MATH_LIBRARY)
+  target_link_libraries(focusline PRIVATE ${MATH_LIBRARY})
+endif()
+
+install(TARGETS focusline EXPORT focuslineTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,77 @@
+/*
+ * fl_internal.h: what the library's source files share and the public
+ * header does not show. Not installed.
+ */
+#ifndef FL_INTERNAL_H
+#define FL_INTERNAL_H
+
+#include "focusline.h"
+
+#include <stdarg.h>
+#include <stddef.h>
+
+/* The frame: an axis-aligned rectangle in the working CRS. */
+typedef struct fl_frame {
+    double xmin, ymin, xmax, ymax;
+} fl_frame;
+
+/* One focus with everything the warp loop needs precomputed. */
+typedef struct fl_focus {
+    fl_focus_kind kind;
+    double ax, ay;   /* segment start A, or centre C of a focus point */
+    double bx, by;   /* segment end B (= A for a point) */
+    double ux, uy;   /* unit direction A->B (0 for a point) */
+    double length;   /* L = |B - A| (0 for a point) */
+    double w0, w1;   /* half-widths w0, w1, or radii R0, R1 of a point */
+    double damping;  /* damping length a */
+} fl_focus;
+
+struct fl_model {
+    fl_frame frame;
+    fl_focus *foci;
+    size_t n_foci;
+    size_t capacity;
+};
+
+/* A displacement vector. */
+typedef struct fl_vec {
+    double x, y;
+} fl_vec;
+
+/* error.c: fills err (when not NULL) and returns status. */
+fl_status fl_set_error(fl_error *err, fl_status status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* frame.c */
+/* Non-zero when (x, y) is strictly inside the frame. */
+int fl_frame_contains_strictly(const fl_frame *frame, double x, double y);
+/* Distance from (qx, qy), which must lie in the closed frame, along the unit
+ * direction (mx, my) to the frame border; 0 when (qx, qy) is outside the
+ * closed frame or already on the border facing outwards. */
+double fl_frame_ray_length(const fl_frame *frame, double qx, double qy,
+                           double mx, double my);
+
+/* focus_line.c: the displacement of one focus line at P (eqs. 1-4); stores
+ * in *dist2 the squared distance from P to its core segment A-B, the r_i^2
+ * of the blend's weight (eq. 8). */
+fl_vec fl_focus_line_eval(const fl_focus *focus, const fl_frame *frame,
+                          double px, double py, double *dist2);
+
+/* focus_point.c: the displacement of one focus point at P (eq. 1); stores in
+ * *dist2 the squared distance from P to its centre. */
+fl_vec fl_focus_point_eval(const fl_focus *focus, const fl_frame *frame,
+                           double px, double py, double *dist2);
+
+/* distortion.c: the displacement along the unit direction m of a point at
+ * distance r from a focus whose ray to the border has length r_max, for
+ * half-widths (or radii) w0, w1: D(r/r_max) r_max - r, or 0 where the focus
+ * moves nothing (r = 0, r_max <= r, s1 >= 1). */
+double fl_radial_shift(double r, double r_max, double w0, double w1);
+
+/* blend.c: the polyfocal blend at one point, which must be finite. */
+void fl_blend_point(const fl_model *model, double *x, double *y);
+
+#endif /* FL_INTERNAL_H */

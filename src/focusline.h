@@ -1,0 +1,248 @@
+/*
+ * focusline.h: the public C API of libfocusline.
+ *
+ * libfocusline implements the Focus Line distortion for maps: every focus
+ * (a route segment, a free focus line drawn by a map designer, or a focus
+ * point) pushes the surrounding map away from itself, smoothly, fading out
+ * towards the border of the map sheet (the frame). The numbers are those of
+ * the project's model reading (docs/model.md).
+ *
+ * All coordinates are in a projected working CRS whose unit is the metre.
+ *
+ * Conventions of this header
+ * - Functions are prefixed fl_, types fl_ and constants FL_.
+ * - Every function that can fail returns an fl_status and, when the caller
+ *   passes a non-NULL fl_error, fills it with the status and a message. An
+ *   fl_error belongs to the caller; the library never keeps a pointer to it.
+ * - Ownership is stated on every function. Functions named _free accept NULL.
+ * - Thread safety: building a model (fl_model_new, fl_model_add_*) is not
+ *   thread-safe for one model. Once built, a model is read-only: any number
+ *   of threads may call fl_warp_xy, fl_warp_densify and the fl_model_ getters
+ *   on the same model at the same time. The library has no global mutable
+ *   state.
+ */
+#ifndef FOCUSLINE_H
+#define FOCUSLINE_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(_WIN32)
+#define FL_API
+#else
+#define FL_API __attribute__((visibility("default")))
+#endif
+
+#define FL_VERSION_MAJOR 0
+#define FL_VERSION_MINOR 1
+#define FL_VERSION_PATCH 0
+
+/** The library's version as "MAJOR.MINOR.PATCH". Static storage; do not free. */
+FL_API const char *fl_version(void);
+
+/* ------------------------------------------------------------------ */
+/* Errors                                                              */
+/* ------------------------------------------------------------------ */
+
+typedef enum fl_status {
+    FL_OK = 0,
+    FL_ERR_INVALID_ARGUMENT = 1, /* a parameter is out of range or NULL */
+    FL_ERR_NON_FINITE = 2,       /* a NaN or infinite coordinate or parameter */
+    FL_ERR_NO_MEMORY = 3         /* an allocation failed */
+} fl_status;
+
+#define FL_ERROR_MESSAGE_SIZE 512
+
+/** What went wrong: the status and a message naming the input and the problem. */
+typedef struct fl_error {
+    fl_status status;
+    char message[FL_ERROR_MESSAGE_SIZE];
+} fl_error;
+
+/** A short English name of a status ("invalid argument", ...). Static storage. */
+FL_API const char *fl_status_string(fl_status status);
+
+/* ------------------------------------------------------------------ */
+/* The distortion function                                             */
+/* ------------------------------------------------------------------ */
+
+/**
+ * The distortion function D(s; s0, s1) of the paper's eq. (6), for
+ * 0 < s0 <= s1 < 1 and s in [0, 1]: D(0) = 0, D(1) = 1, D(s0) = s1,
+ * D'(s0) = 1. Values of s outside [0, 1] are clamped. Returns NaN when
+ * s0 or s1 is out of range.
+ */
+FL_API double fl_distortion(double s, double s0, double s1);
+
+/**
+ * D(s; s0, s1) - s, computed without cancellation, so that the displacement
+ * stays exact when s0 and s1 are close. Same domain as fl_distortion.
+ */
+FL_API double fl_distortion_shift(double s, double s0, double s1);
+
+/* ------------------------------------------------------------------ */
+/* The model                                                           */
+/* ------------------------------------------------------------------ */
+
+/** An opaque Focus Line model: a frame and its foci. */
+typedef struct fl_model fl_model;
+
+/** What kind of focus an entry of a model is. */
+typedef enum fl_focus_kind {
+    FL_FOCUS_ROUTE = 0, /* a segment of a route (section 4.4 of the paper) */
+    FL_FOCUS_LINE = 1,  /* a free focus line drawn by a designer (section 5) */
+    FL_FOCUS_POINT = 2  /* a focus point (section 5) */
+} fl_focus_kind;
+
+/**
+ * Creates an empty model for the frame (the map sheet) xmin..xmax by
+ * ymin..ymax. The frame border does not move; points outside it do not move.
+ * Fails with FL_ERR_NON_FINITE or FL_ERR_INVALID_ARGUMENT (empty or inverted
+ * frame). Returns NULL on failure. The caller owns the model and releases it
+ * with fl_model_free.
+ */
+FL_API fl_model *fl_model_new(double xmin, double ymin, double xmax,
+                              double ymax, fl_error *err);
+
+/** Releases a model and everything it holds. Accepts NULL. */
+FL_API void fl_model_free(fl_model *model);
+
+/**
+ * Adds a polyline of n vertices as focus lines of the given kind
+ * (FL_FOCUS_ROUTE or FL_FOCUS_LINE): each segment between consecutive
+ * distinct vertices becomes one focus line; zero-length segments are
+ * skipped. w_old and w_new are the full symbol widths W0 and W1 (the
+ * corridor w_old/2 on each side becomes w_new/2), damping is the length a of
+ * the damping section at each end. Vertex i is at
+ * (*(double *)((char *)x + i * x_stride), same for y): strides in bytes, as
+ * in proj_trans_generic. The caller keeps ownership of x and y; the model
+ * copies what it needs.
+ * Fails (adding nothing) on: NULL model or arrays, kind FL_FOCUS_POINT,
+ * n < 2, w_old <= 0, w_new < w_old, damping < 0, any non-finite value.
+ * If n_added is not NULL it receives the number of focus lines added.
+ */
+FL_API fl_status fl_model_add_polyline(fl_model *model, fl_focus_kind kind,
+                                       const double *x, size_t x_stride,
+                                       const double *y, size_t y_stride,
+                                       size_t n, double w_old, double w_new,
+                                       double damping, size_t *n_added,
+                                       fl_error *err);
+
+/**
+ * Adds one free focus line from (x1, y1) to (x2, y2), kind FL_FOCUS_LINE.
+ * Same parameters and errors as fl_model_add_polyline; a zero-length line is
+ * an error here (FL_ERR_INVALID_ARGUMENT), since nothing would be added.
+ */
+FL_API fl_status fl_model_add_focus_line(fl_model *model, double x1,
+                                         double y1, double x2, double y2,
+                                         double w_old, double w_new,
+                                         double damping, fl_error *err);
+
+/**
+ * Adds a focus point with centre (cx, cy), inner radius r_old (the part of
+ * the map to enlarge) and outer radius r_new (its new size). Fails on
+ * r_old <= 0, r_new < r_old or non-finite values.
+ */
+FL_API fl_status fl_model_add_focus_point(fl_model *model, double cx,
+                                          double cy, double r_old,
+                                          double r_new, fl_error *err);
+
+/** The number of foci in the model (0 for NULL). */
+FL_API size_t fl_model_focus_count(const fl_model *model);
+
+/** The frame of a model. Any output pointer may be NULL. */
+FL_API void fl_model_frame(const fl_model *model, double *xmin, double *ymin,
+                           double *xmax, double *ymax);
+
+/** A description of one focus, as added (for reports and display layers). */
+typedef struct fl_focus_info {
+    fl_focus_kind kind;
+    double x1, y1; /* start of a focus line, or the centre of a focus point */
+    double x2, y2; /* end of a focus line; equal to x1, y1 for a point */
+    double w_old;  /* W0, or R0 for a focus point */
+    double w_new;  /* W1, or R1 for a focus point */
+    double damping; /* damping length a; 0 for a focus point */
+} fl_focus_info;
+
+/**
+ * Describes focus number index (0-based, in the order added) into *info.
+ * Fails with FL_ERR_INVALID_ARGUMENT when index is out of range.
+ */
+FL_API fl_status fl_model_focus(const fl_model *model, size_t index,
+                                fl_focus_info *info, fl_error *err);
+
+/* ------------------------------------------------------------------ */
+/* Warping                                                             */
+/* ------------------------------------------------------------------ */
+
+/**
+ * Warps n points in place through the polyfocal blend of all foci
+ * (eqs. 7-8). Strides are in bytes, as in proj_trans_generic, so x and y
+ * may live in one interleaved array (x_stride = y_stride = 2 * sizeof
+ * (double) for xy pairs, 3 * sizeof(double) for xyz, ...); Z and M values
+ * are never touched. Points with a NaN or infinite coordinate are left as
+ * they are and counted in *n_non_finite (when not NULL); they are not an
+ * error. Does not allocate. Fails only on a NULL model or arrays. The
+ * caller keeps ownership of the arrays.
+ */
+FL_API fl_status fl_warp_xy(const fl_model *model, double *x, size_t x_stride,
+                            double *y, size_t y_stride, size_t n,
+                            size_t *n_non_finite, fl_error *err);
+
+/**
+ * The output of fl_warp_densify: a warped, densified vertex sequence. The
+ * library allocates and grows the arrays; reuse one fl_path for many calls
+ * to avoid allocations. Release with fl_path_free.
+ */
+typedef struct fl_path {
+    size_t n;         /* number of vertices */
+    size_t capacity;  /* allocated length of x, y and source */
+    double *x;        /* warped x of each vertex */
+    double *y;        /* warped y of each vertex */
+    double *source;   /* where each vertex came from on the input: integer
+                         part i = index of the input edge start, fraction t
+                         = position along edge i..i+1; an input vertex i has
+                         source exactly i. Callers interpolate Z and M with
+                         it. */
+} fl_path;
+
+/** Initialises an empty path (no allocation). */
+FL_API void fl_path_init(fl_path *path);
+
+/** Releases the arrays of a path and empties it. Accepts NULL. */
+FL_API void fl_path_free(fl_path *path);
+
+/** The default bound on the number of halvings of one input edge. */
+#define FL_DENSIFY_MAX_DEPTH 12
+
+/**
+ * Warps a vertex sequence of n points (a line string, or a ring whose last
+ * vertex repeats the first) and densifies it adaptively, so that a straight
+ * edge crossing the distortion comes out as the curve the mapping makes of
+ * it, within tolerance (working-CRS units). A piece of an edge is halved
+ * (at most max_depth times; 0 means FL_DENSIFY_MAX_DEPTH) while the warped
+ * points at any eighth of it lie farther than 0.9 tolerance from the chord
+ * between its warped ends; where the map does not move, nothing is added. Every input vertex is kept, in order; since the warp is
+ * deterministic, a closed ring stays closed. tolerance <= 0 or infinite
+ * means no densification (one output vertex per input vertex). Edges with a
+ * non-finite end are copied, not densified; their non-finite vertices are
+ * counted in *n_non_finite (when not NULL).
+ * The result replaces the content of *out (previous content discarded, its
+ * arrays reused). Fails on NULL arguments, NaN tolerance or
+ * FL_ERR_NO_MEMORY (out is then left empty). The caller keeps ownership of
+ * x, y and out.
+ */
+FL_API fl_status fl_warp_densify(const fl_model *model, const double *x,
+                                 size_t x_stride, const double *y,
+                                 size_t y_stride, size_t n, double tolerance,
+                                 int max_depth, fl_path *out,
+                                 size_t *n_non_finite, fl_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FOCUSLINE_H */

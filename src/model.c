@@ -1,0 +1,267 @@
+/*
+ * model.c: building a Focus Line model (frame and foci) with validation.
+ */
+#include "fl_internal.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+static const char *kind_name(fl_focus_kind kind)
+{
+    switch (kind) {
+    case FL_FOCUS_ROUTE:
+        return "route focus line";
+    case FL_FOCUS_LINE:
+        return "focus line";
+    case FL_FOCUS_POINT:
+        return "focus point";
+    }
+    return "focus";
+}
+
+fl_model *fl_model_new(double xmin, double ymin, double xmax, double ymax,
+                       fl_error *err)
+{
+    if (!isfinite(xmin) || !isfinite(ymin) || !isfinite(xmax) ||
+        !isfinite(ymax)) {
+        fl_set_error(err, FL_ERR_NON_FINITE,
+                     "frame: coordinates must be finite, got %g %g %g %g",
+                     xmin, ymin, xmax, ymax);
+        return NULL;
+    }
+    if (!(xmin < xmax) || !(ymin < ymax)) {
+        fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                     "frame: empty or inverted (xmin %g, ymin %g, xmax %g, "
+                     "ymax %g): need xmin < xmax and ymin < ymax",
+                     xmin, ymin, xmax, ymax);
+        return NULL;
+    }
+    fl_model *model = calloc(1, sizeof *model);
+    if (!model) {
+        fl_set_error(err, FL_ERR_NO_MEMORY, "frame: out of memory");
+        return NULL;
+    }
+    model->frame.xmin = xmin;
+    model->frame.ymin = ymin;
+    model->frame.xmax = xmax;
+    model->frame.ymax = ymax;
+    return model;
+}
+
+void fl_model_free(fl_model *model)
+{
+    if (!model)
+        return;
+    free(model->foci);
+    free(model);
+}
+
+/* Makes room for `extra` more foci. */
+static fl_status reserve(fl_model *model, size_t extra, fl_error *err)
+{
+    if (model->capacity - model->n_foci >= extra)
+        return FL_OK;
+    size_t want = model->capacity ? model->capacity : 16;
+    while (want - model->n_foci < extra) {
+        if (want > SIZE_MAX / 2 / sizeof(fl_focus))
+            return fl_set_error(err, FL_ERR_NO_MEMORY, "too many foci");
+        want *= 2;
+    }
+    fl_focus *grown = realloc(model->foci, want * sizeof *grown);
+    if (!grown)
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for %zu foci", want);
+    model->foci = grown;
+    model->capacity = want;
+    return FL_OK;
+}
+
+/* W0 > 0, W1 >= W0, a >= 0, all finite (R0, R1 for a focus point). */
+static fl_status check_widths(fl_focus_kind kind, double w_old, double w_new,
+                              double damping, fl_error *err)
+{
+    const char *name = kind_name(kind);
+    const int point = kind == FL_FOCUS_POINT;
+    const char *old_name = point ? "old radius R0" : "old width W0";
+    const char *new_name = point ? "new radius R1" : "new width W1";
+    if (!isfinite(w_old) || !isfinite(w_new) || !isfinite(damping))
+        return fl_set_error(err, FL_ERR_NON_FINITE,
+                            "%s: %s, %s and damping must be finite", name,
+                            old_name, new_name);
+    if (!(w_old > 0.0))
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "%s: %s must be > 0, got %g", name, old_name,
+                            w_old);
+    if (!(w_new >= w_old))
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "%s: %s (%g) must not be smaller than %s (%g)",
+                            name, new_name, w_new, old_name, w_old);
+    if (!(damping >= 0.0))
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "%s: damping length must be >= 0, got %g", name,
+                            damping);
+    return FL_OK;
+}
+
+static double coord(const double *base, size_t stride, size_t i)
+{
+    return *(const double *)(const void *)((const char *)base + i * stride);
+}
+
+static void push_segment(fl_model *model, fl_focus_kind kind, double ax,
+                         double ay, double bx, double by, double w_old,
+                         double w_new, double damping)
+{
+    fl_focus *f = &model->foci[model->n_foci++];
+    const double length = hypot(bx - ax, by - ay);
+    f->kind = kind;
+    f->ax = ax;
+    f->ay = ay;
+    f->bx = bx;
+    f->by = by;
+    f->length = length;
+    f->ux = (bx - ax) / length;
+    f->uy = (by - ay) / length;
+    f->w0 = w_old / 2.0;
+    f->w1 = w_new / 2.0;
+    f->damping = damping;
+}
+
+fl_status fl_model_add_polyline(fl_model *model, fl_focus_kind kind,
+                                const double *x, size_t x_stride,
+                                const double *y, size_t y_stride, size_t n,
+                                double w_old, double w_new, double damping,
+                                size_t *n_added, fl_error *err)
+{
+    if (n_added)
+        *n_added = 0;
+    if (!model || !x || !y)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "fl_model_add_polyline: NULL model or array");
+    if (kind != FL_FOCUS_ROUTE && kind != FL_FOCUS_LINE)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "fl_model_add_polyline: kind must be a route or "
+                            "a focus line, got %d",
+                            (int)kind);
+    const char *name = kind_name(kind);
+    if (n < 2)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "%s: a line needs at least 2 vertices, got %zu",
+                            name, n);
+    fl_status st = check_widths(kind, w_old, w_new, damping, err);
+    if (st != FL_OK)
+        return st;
+
+    size_t segments = 0;
+    for (size_t i = 0; i < n; i++) {
+        const double xi = coord(x, x_stride, i), yi = coord(y, y_stride, i);
+        if (!isfinite(xi) || !isfinite(yi))
+            return fl_set_error(err, FL_ERR_NON_FINITE,
+                                "%s: vertex %zu is not finite (%g %g)", name,
+                                i, xi, yi);
+        if (i == 0)
+            continue;
+        const double dx = xi - coord(x, x_stride, i - 1);
+        const double dy = yi - coord(y, y_stride, i - 1);
+        if (!isfinite(hypot(dx, dy)))
+            return fl_set_error(err, FL_ERR_NON_FINITE,
+                                "%s: segment %zu has a length too large to "
+                                "represent", name, i - 1);
+        if (dx != 0.0 || dy != 0.0)
+            segments++;
+    }
+    st = reserve(model, segments, err);
+    if (st != FL_OK)
+        return st;
+
+    for (size_t i = 1; i < n; i++) {
+        const double ax = coord(x, x_stride, i - 1), ay = coord(y, y_stride, i - 1);
+        const double bx = coord(x, x_stride, i), by = coord(y, y_stride, i);
+        if (ax != bx || ay != by) /* zero-length segments are skipped */
+            push_segment(model, kind, ax, ay, bx, by, w_old, w_new, damping);
+    }
+    if (n_added)
+        *n_added = segments;
+    return FL_OK;
+}
+
+fl_status fl_model_add_focus_line(fl_model *model, double x1, double y1,
+                                  double x2, double y2, double w_old,
+                                  double w_new, double damping, fl_error *err)
+{
+    if (isfinite(x1) && isfinite(y1) && x1 == x2 && y1 == y2)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "focus line: zero length (both ends at %g %g)",
+                            x1, y1);
+    const double x[2] = {x1, x2}, y[2] = {y1, y2};
+    return fl_model_add_polyline(model, FL_FOCUS_LINE, x, sizeof x[0], y,
+                                 sizeof y[0], 2, w_old, w_new, damping, NULL,
+                                 err);
+}
+
+fl_status fl_model_add_focus_point(fl_model *model, double cx, double cy,
+                                   double r_old, double r_new, fl_error *err)
+{
+    if (!model)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "fl_model_add_focus_point: NULL model");
+    if (!isfinite(cx) || !isfinite(cy))
+        return fl_set_error(err, FL_ERR_NON_FINITE,
+                            "focus point: centre is not finite (%g %g)", cx,
+                            cy);
+    fl_status st = check_widths(FL_FOCUS_POINT, r_old, r_new, 0.0, err);
+    if (st == FL_OK)
+        st = reserve(model, 1, err);
+    if (st != FL_OK)
+        return st;
+    fl_focus *f = &model->foci[model->n_foci++];
+    *f = (fl_focus){.kind = FL_FOCUS_POINT,
+                    .ax = cx, .ay = cy, .bx = cx, .by = cy,
+                    .w0 = r_old, .w1 = r_new};
+    return FL_OK;
+}
+
+size_t fl_model_focus_count(const fl_model *model)
+{
+    return model ? model->n_foci : 0;
+}
+
+void fl_model_frame(const fl_model *model, double *xmin, double *ymin,
+                    double *xmax, double *ymax)
+{
+    const fl_frame none = {0.0, 0.0, 0.0, 0.0};
+    const fl_frame *f = model ? &model->frame : &none;
+    if (xmin)
+        *xmin = f->xmin;
+    if (ymin)
+        *ymin = f->ymin;
+    if (xmax)
+        *xmax = f->xmax;
+    if (ymax)
+        *ymax = f->ymax;
+}
+
+fl_status fl_model_focus(const fl_model *model, size_t index,
+                         fl_focus_info *info, fl_error *err)
+{
+    if (!model || !info)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "fl_model_focus: NULL model or info");
+    if (index >= model->n_foci)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "fl_model_focus: index %zu out of range (model "
+                            "has %zu foci)",
+                            index, model->n_foci);
+    const fl_focus *f = &model->foci[index];
+    const double scale = f->kind == FL_FOCUS_POINT ? 1.0 : 2.0;
+    info->kind = f->kind;
+    info->x1 = f->ax;
+    info->y1 = f->ay;
+    info->x2 = f->bx;
+    info->y2 = f->by;
+    info->w_old = f->w0 * scale;
+    info->w_new = f->w1 * scale;
+    info->damping = f->damping;
+    return FL_OK;
+}

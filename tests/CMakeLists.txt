@@ -1,0 +1,45 @@
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+find_package(Threads REQUIRED)
+find_package(Python3 COMPONENTS Interpreter)
+
+# One cmocka executable per file, named after the file.
+function(focusline_c_test name)
+  add_executable(${name} ${name}.c)
+  target_compile_options(${name} PRIVATE ${FOCUSLINE_WARNINGS})
+  target_link_libraries(${name} PRIVATE focusline PkgConfig::CMOCKA
+                        Threads::Threads ${MATH_LIBRARY})
+  add_test(NAME ${name} COMMAND ${name} ${ARGN})
+endfunction()
+
+focusline_c_test(test_distortion)
+focusline_c_test(test_focus_line)
+focusline_c_test(test_focus_point)
+focusline_c_test(test_blend)
+focusline_c_test(test_model)
+focusline_c_test(test_densify)
+focusline_c_test(test_threads)
+focusline_c_test(test_reference_cases ${CMAKE_CURRENT_SOURCE_DIR}/data/reference_cases.txt)
+
+# The reference file is what the independent script computes today.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME reference_cases_are_current
+           COMMAND ${Python3_EXECUTABLE}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/reference/model_reference.py
+                   --check ${CMAKE_CURRENT_SOURCE_DIR}/data/reference_cases.txt)
+endif()
+
+# The public header compiles as plain C on its own, with nothing before it.
+add_test(NAME public_header_compiles_alone
+         COMMAND ${CMAKE_C_COMPILER} -std=c11 -pedantic-errors -Wall -Wextra
+                 -Werror -fsyntax-only -x c
+                 ${PROJECT_SOURCE_DIR}/src/focusline.h)
+
+# An installed libfocusline can be found with find_package and pkg-config.
+# Not under the sanitizers: the consumer is built without them.
+if(NOT FOCUSLINE_SANITIZE)
+  add_test(NAME installed_library_is_found_by_cmake_and_pkg_config
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh
+                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/install_consumer)
+endif()
