@@ -28,8 +28,10 @@ if(FOCUSLINE_SANITIZE)
 endif()
 
 find_library(MATH_LIBRARY m)
+find_package(GDAL 3.6 REQUIRED)
 
 add_subdirectory(src)
+add_subdirectory(apps)
 add_subdirectory(examples)
 
 if(FOCUSLINE_BUILD_TESTS)

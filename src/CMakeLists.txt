@@ -7,17 +7,25 @@ add_library(focusline SHARED
   focus_point.c
   model.c
   blend.c
-  densify.c)
+  densify.c
+  options.c
+  srs.c
+  foci.c
+  geometry.c
+  output.c
+  display.c
+  warp_dataset.c)
 add_library(focusline::focusline ALIAS focusline)
 set_target_properties(focusline PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
   C_VISIBILITY_PRESET hidden
-  PUBLIC_HEADER focusline.h)
+  PUBLIC_HEADER "focusline.h;focusline_ogr.h")
 target_compile_options(focusline PRIVATE ${FOCUSLINE_WARNINGS})
 target_include_directories(focusline PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(focusline PUBLIC GDAL::GDAL)
 if(MATH_LIBRARY)
   target_link_libraries(focusline PRIVATE ${MATH_LIBRARY})
 endif()

@@ -1,0 +1,142 @@
+/*
+ * ogrfocusline: the command line over fl_warp_dataset, in the manner of
+ * ogr2ogr: general options, open the sources, call, close.
+ */
+#include "focusline_ogr.h"
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <cpl_string.h>
+#include <gdal.h>
+
+#include <stdio.h>
+#include <string.h>
+
+static void usage(FILE *fp)
+{
+    fputs(
+        "Usage: ogrfocusline [--help] [--help-general] [--version]\n"
+        "    [-f <format>] [-dsco <NAME=VALUE>]... [-lco <NAME=VALUE>]... [-overwrite]\n"
+        "    [-oo <NAME=VALUE>]... [-progress] [-q]\n"
+        "    [-route <datasource>] [-route_layer <name>] [-route_where <expression>]\n"
+        "    [-width <old> <new>] [-scale <denominator>] [-damping <length>]\n"
+        "    [-focus_point <x> <y> <r_old> <r_new>]...\n"
+        "    [-focus_line <x1> <y1> <x2> <y2> <w_old> <w_new>]...\n"
+        "    [-foci <datasource>]\n"
+        "    [-work_srs <srs_def>|AUTO] [-s_srs <srs_def>] [-t_srs <srs_def>]\n"
+        "    [-frame <xmin> <ymin> <xmax> <ymax>] [-coord_srs <srs_def>]\n"
+        "    [-densify <tolerance>|NONE] [-blend paper] [-grid <spacing>]\n"
+        "    <dst_datasource> <src_datasource> [<src_datasource>]...\n"
+        "\n"
+        "Warps every layer of the sources along a route with the Focus Line\n"
+        "distortion (widening the route from the old to the new width) and writes\n"
+        "them to a new dataset. Lengths: plain numbers are working CRS units, 'm'\n"
+        "ground metres, 'cm' and 'mm' paper units (with -scale).\n"
+        "See the manual page ogrfocusline(1).\n",
+        fp);
+}
+
+/* --config and --debug act before the drivers are registered. */
+static void early_config(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++) {
+        if (EQUAL(argv[i], "--config") && i + 2 < argc) {
+            CPLSetConfigOption(argv[i + 1], argv[i + 2]);
+            i += 2;
+        } else if (EQUAL(argv[i], "--debug") && i + 1 < argc) {
+            CPLSetConfigOption("CPL_DEBUG", argv[i + 1]);
+            i++;
+        }
+    }
+}
+
+static void print_summary(const fl_warp_stats *s, const char *dest)
+{
+    fprintf(stderr,
+            "ogrfocusline: wrote %s: %d layers, %lld features, %lld vertices in, %lld "
+            "out\n"
+            "  working CRS %s, frame %.3f %.3f %.3f %.3f\n"
+            "  foci: %zu route segments (W0 %g, W1 %g, damping %g), %zu free focus "
+            "lines, %zu focus points; densify %s\n",
+            dest, s->n_layers, s->n_features, s->n_vertices_in, s->n_vertices_out,
+            s->work_srs, s->frame[0], s->frame[1], s->frame[2], s->frame[3],
+            s->n_route_segments, s->w_old, s->w_new, s->damping, s->n_free_lines,
+            s->n_focus_points, s->densify > 0.0 ? CPLSPrintf("%g", s->densify) : "NONE");
+    if (s->n_invalid || s->n_non_finite)
+        fprintf(stderr, "  %lld invalid source polygons, %lld non-finite vertices\n",
+                s->n_invalid, s->n_non_finite);
+}
+
+int main(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++) {
+        if (EQUAL(argv[i], "--version")) {
+            printf("ogrfocusline %s, %s\n", fl_version(), GDALVersionInfo("--version"));
+            return 0;
+        }
+        if (EQUAL(argv[i], "--help") || EQUAL(argv[i], "-h")) {
+            usage(stdout);
+            return 0;
+        }
+    }
+    early_config(argc, argv);
+    GDALAllRegister();
+    argc = GDALGeneralCmdLineProcessor(argc, &argv, GDAL_OF_VECTOR);
+    if (argc < 1) {
+        GDALDestroyDriverManager();
+        return argc == 0 ? 0 : 1;
+    }
+
+    fl_warp_options_for_binary bin;
+    memset(&bin, 0, sizeof bin);
+    fl_warp_options *opts = fl_warp_options_new(argv + 1, &bin);
+    if (!opts) {
+        fprintf(stderr, "Use ogrfocusline --help for the usage.\n");
+        fl_warp_options_for_binary_clear(&bin);
+        CSLDestroy(argv);
+        GDALDestroyDriverManager();
+        return 1;
+    }
+    fl_warp_stats stats;
+    memset(&stats, 0, sizeof stats);
+    fl_warp_options_set_stats(opts, &stats);
+    if (bin.progress && !bin.quiet)
+        fl_warp_options_set_progress(opts, GDALTermProgress, NULL);
+
+    const int n_src = CSLCount(bin.sources);
+    GDALDatasetH *src = CPLCalloc((size_t)n_src, sizeof *src);
+    int status = 0;
+    for (int i = 0; i < n_src && status == 0; i++) {
+        src[i] = GDALOpenEx(bin.sources[i], GDAL_OF_VECTOR | GDAL_OF_VERBOSE_ERROR, NULL,
+                            (const char *const *)bin.open_options, NULL);
+        if (!src[i]) {
+            fprintf(stderr, "ogrfocusline: cannot open source '%s'\n", bin.sources[i]);
+            status = 1;
+        }
+    }
+    if (status == 0) {
+        int usage_error = 0;
+        GDALDatasetH out = fl_warp_dataset(bin.dest, NULL, n_src, src, opts, &usage_error);
+        if (!out) {
+            status = 1;
+            if (usage_error)
+                fprintf(stderr, "Use ogrfocusline --help for the usage.\n");
+        } else {
+            CPLErrorReset();
+            GDALClose(out);
+            if (CPLGetLastErrorType() == CE_Failure)
+                status = 1;
+            else if (!bin.quiet)
+                print_summary(&stats, bin.dest);
+        }
+    }
+    for (int i = 0; i < n_src; i++)
+        if (src[i])
+            GDALClose(src[i]);
+    CPLFree(src);
+    fl_warp_options_free(opts);
+    fl_warp_options_for_binary_clear(&bin);
+    CSLDestroy(argv);
+    GDALDestroyDriverManager();
+    return status;
+}

@@ -1,0 +1,30 @@
+/*
+ * fl_display.h: the extra layers a run writes for display: the foci used
+ * and the distortion grid (display.c). Not installed.
+ */
+#ifndef FL_DISPLAY_H
+#define FL_DISPLAY_H
+
+#include "fl_output.h"
+#include "focusline.h"
+
+#include <ogr_api.h>
+#include <ogr_srs_api.h>
+
+/* Writes the layers focus_lines (kind, w_old, w_new, damping) and
+ * focus_points (r_old, r_new) of the model, reprojected from the working
+ * CRS by ct (NULL: none) into srs. Widths in working units. Returns the
+ * number of layers written, or -1 after a CPLError. */
+int fl_display_write_foci(fl_output *out, const fl_model *model,
+                          OGRSpatialReferenceH srs,
+                          OGRCoordinateTransformationH ct, char **lco);
+
+/* Writes the layer grid: lines every spacing across the frame (fields axis
+ * "x" or "y" and value, the line's working coordinate), warped and
+ * densified at tolerance. Returns 1, or -1 after a CPLError. */
+int fl_display_write_grid(fl_output *out, const fl_model *model,
+                          double spacing, double tolerance,
+                          OGRSpatialReferenceH srs,
+                          OGRCoordinateTransformationH ct, char **lco);
+
+#endif /* FL_DISPLAY_H */

@@ -1,0 +1,40 @@
+/*
+ * fl_output.h: the output dataset of a run: driver, a temporary name next
+ * to the destination, and the final rename (output.c). Not installed.
+ */
+#ifndef FL_OUTPUT_H
+#define FL_OUTPUT_H
+
+#include <gdal.h>
+
+typedef struct fl_output {
+    char *dest;          /* the destination the user named */
+    char *path;          /* where it is written: a temporary name, or dest */
+    GDALDriverH driver;
+    GDALDatasetH ds;
+    int in_place;        /* written straight to dest (/vsistdout/) */
+    int multi_layer;     /* the format holds more than one layer */
+    char **names;        /* layer names used so far (CSL) */
+} fl_output;
+
+/* A layer name not used yet in the output (want, want_2, want_3, ...;
+ * compared without case), recorded as used. Rotating static storage. */
+const char *fl_output_layer_name(fl_output *out, const char *want);
+
+/* Picks the driver (format, or guessed from dest's extension like ogr2ogr),
+ * refuses an existing dest unless overwrite, and creates the dataset under
+ * a temporary name with the creation options dsco. Returns 0 after a
+ * CPLError; *usage is set for usage errors (unknown format, dest exists). */
+int fl_output_open(fl_output *out, const char *dest, const char *format,
+                   char **dsco, int overwrite, int *usage);
+
+/* Closes the dataset, replaces dest with it and reopens it read-only.
+ * Returns the reopened dataset (the caller's), or NULL after a CPLError,
+ * with nothing left behind. */
+GDALDatasetH fl_output_commit(fl_output *out);
+
+/* Closes and deletes what was written so far and frees out's strings.
+ * Safe to call twice, and after fl_output_commit. */
+void fl_output_abandon(fl_output *out);
+
+#endif /* FL_OUTPUT_H */

@@ -1,0 +1,142 @@
+/*
+ * foci.c: the foci of a run (route lines, free focus lines, focus points)
+ * in the working CRS, and the model built from them.
+ */
+#include "fl_foci.h"
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+
+#include <string.h>
+
+void fl_foci_clear(fl_foci *foci)
+{
+    for (size_t i = 0; i < foci->n_lines; i++) {
+        CPLFree(foci->lines[i].x);
+        CPLFree(foci->lines[i].y);
+    }
+    CPLFree(foci->lines);
+    CPLFree(foci->points);
+    memset(foci, 0, sizeof *foci);
+}
+
+static fl_foci_line *new_line(fl_foci *foci, size_t n)
+{
+    foci->lines = CPLRealloc(foci->lines, (foci->n_lines + 1) * sizeof *foci->lines);
+    fl_foci_line *l = &foci->lines[foci->n_lines++];
+    memset(l, 0, sizeof *l);
+    l->n = n;
+    l->x = CPLMalloc(n * sizeof *l->x);
+    l->y = CPLMalloc(n * sizeof *l->y);
+    return l;
+}
+
+size_t fl_foci_add_lines(fl_foci *foci, OGRGeometryH g, fl_focus_kind kind,
+                         double w_old, double w_new, double damping)
+{
+    if (!g || OGR_G_IsEmpty(g))
+        return 0;
+    const OGRwkbGeometryType t = wkbFlatten(OGR_G_GetGeometryType(g));
+    if (t == wkbLineString) {
+        const int n = OGR_G_GetPointCount(g);
+        if (n < 2)
+            return 0;
+        fl_foci_line *l = new_line(foci, (size_t)n);
+        OGR_G_GetPoints(g, l->x, sizeof(double), l->y, sizeof(double), NULL, 0);
+        l->kind = kind;
+        l->w_old = w_old;
+        l->w_new = w_new;
+        l->damping = damping;
+        return 1;
+    }
+    if (t == wkbMultiLineString || t == wkbGeometryCollection) {
+        size_t added = 0;
+        for (int i = 0; i < OGR_G_GetGeometryCount(g); i++)
+            added += fl_foci_add_lines(foci, OGR_G_GetGeometryRef(g, i), kind,
+                                       w_old, w_new, damping);
+        return added;
+    }
+    return 0;
+}
+
+void fl_foci_add_segment(fl_foci *foci, double x1, double y1, double x2,
+                         double y2, double w_old, double w_new, double damping)
+{
+    fl_foci_line *l = new_line(foci, 2);
+    l->kind = FL_FOCUS_LINE;
+    l->x[0] = x1;
+    l->y[0] = y1;
+    l->x[1] = x2;
+    l->y[1] = y2;
+    l->w_old = w_old;
+    l->w_new = w_new;
+    l->damping = damping;
+}
+
+void fl_foci_add_point(fl_foci *foci, double x, double y, double r_old,
+                       double r_new)
+{
+    foci->points = CPLRealloc(foci->points, (foci->n_points + 1) * sizeof *foci->points);
+    const fl_foci_point p = {x, y, r_old, r_new};
+    foci->points[foci->n_points++] = p;
+}
+
+static void grow(OGREnvelope *env, int *any, double x, double y)
+{
+    if (!*any) {
+        env->MinX = env->MaxX = x;
+        env->MinY = env->MaxY = y;
+        *any = 1;
+        return;
+    }
+    env->MinX = x < env->MinX ? x : env->MinX;
+    env->MaxX = x > env->MaxX ? x : env->MaxX;
+    env->MinY = y < env->MinY ? y : env->MinY;
+    env->MaxY = y > env->MaxY ? y : env->MaxY;
+}
+
+int fl_foci_extent(const fl_foci *foci, int route_only, OGREnvelope *env)
+{
+    int any = 0;
+    for (size_t i = 0; i < foci->n_lines; i++) {
+        const fl_foci_line *l = &foci->lines[i];
+        if (route_only && l->kind != FL_FOCUS_ROUTE)
+            continue;
+        for (size_t k = 0; k < l->n; k++)
+            grow(env, &any, l->x[k], l->y[k]);
+    }
+    if (!route_only)
+        for (size_t i = 0; i < foci->n_points; i++)
+            grow(env, &any, foci->points[i].x, foci->points[i].y);
+    return any;
+}
+
+fl_model *fl_foci_build_model(const fl_foci *foci, const double frame[4])
+{
+    fl_error err;
+    fl_model *m = fl_model_new(frame[0], frame[1], frame[2], frame[3], &err);
+    if (!m) {
+        CPLError(CE_Failure, CPLE_IllegalArg, "-frame: %s", err.message);
+        return NULL;
+    }
+    for (size_t i = 0; i < foci->n_lines; i++) {
+        const fl_foci_line *l = &foci->lines[i];
+        if (fl_model_add_polyline(m, l->kind, l->x, sizeof(double), l->y,
+                                  sizeof(double), l->n, l->w_old, l->w_new,
+                                  l->damping, NULL, &err) != FL_OK) {
+            CPLError(CE_Failure, CPLE_IllegalArg, "%s",
+                     err.message);
+            fl_model_free(m);
+            return NULL;
+        }
+    }
+    for (size_t i = 0; i < foci->n_points; i++) {
+        const fl_foci_point *p = &foci->points[i];
+        if (fl_model_add_focus_point(m, p->x, p->y, p->r_old, p->r_new, &err) != FL_OK) {
+            CPLError(CE_Failure, CPLE_IllegalArg, "%s", err.message);
+            fl_model_free(m);
+            return NULL;
+        }
+    }
+    return m;
+}

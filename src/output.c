@@ -1,0 +1,196 @@
+/*
+ * output.c: the output dataset of a run. It is written under a temporary
+ * name next to the destination and renamed only when complete, so a failed
+ * or cancelled run leaves nothing behind and an existing output is replaced
+ * only at the very end, and only with -overwrite.
+ */
+/* stat64 (VSIStatBufL) and getpid are POSIX and LFS, not C11 */
+#define _GNU_SOURCE
+#include "fl_output.h"
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <cpl_string.h>
+#include <cpl_vsi.h>
+
+#include <string.h>
+#include <unistd.h>
+
+static int is_stream(const char *dest)
+{
+    return STARTS_WITH_CI(dest, "/vsistdout");
+}
+
+static int can_create_vector(GDALDriverH drv)
+{
+    return GDALGetMetadataItem(drv, GDAL_DCAP_VECTOR, NULL) &&
+           GDALGetMetadataItem(drv, GDAL_DCAP_CREATE, NULL);
+}
+
+/* The first vector driver that creates datasets with this extension. */
+static GDALDriverH guess_driver(const char *dest)
+{
+    const char *ext = CPLGetExtension(dest);
+    if (!ext[0])
+        return NULL;
+    for (int i = 0; i < GDALGetDriverCount(); i++) {
+        GDALDriverH drv = GDALGetDriver(i);
+        if (!can_create_vector(drv))
+            continue;
+        const char *exts = GDALGetMetadataItem(drv, GDAL_DMD_EXTENSIONS, NULL);
+        char **list = CSLTokenizeString(exts ? exts : "");
+        const int found = CSLFindString(list, ext) >= 0;
+        CSLDestroy(list);
+        if (found)
+            return drv;
+    }
+    return NULL;
+}
+
+static int exists(const char *path)
+{
+    VSIStatBufL st;
+    return VSIStatExL(path, &st, VSI_STAT_EXISTS_FLAG) == 0;
+}
+
+/* Deletes a dataset the way its driver knows, or as plain files. */
+static void remove_dataset(GDALDriverH drv, const char *path)
+{
+    CPLPushErrorHandler(CPLQuietErrorHandler);
+    if (!drv || GDALDeleteDataset(drv, path) != CE_None || exists(path)) {
+        VSIStatBufL st;
+        if (VSIStatL(path, &st) == 0 && VSI_ISDIR(st.st_mode))
+            VSIRmdirRecursive(path);
+        else
+            VSIUnlink(path);
+    }
+    CPLPopErrorHandler();
+}
+
+int fl_output_open(fl_output *out, const char *dest, const char *format,
+                   char **dsco, int overwrite, int *usage)
+{
+    memset(out, 0, sizeof *out);
+    if (format) {
+        out->driver = GDALGetDriverByName(format);
+        if (!out->driver) {
+            *usage = 1;
+            CPLError(CE_Failure, CPLE_IllegalArg,
+                     "-f %s: unknown output format (ogrinfo --formats lists "
+                     "them)",
+                     format);
+            return 0;
+        }
+        if (!can_create_vector(out->driver)) {
+            *usage = 1;
+            CPLError(CE_Failure, CPLE_IllegalArg,
+                     "-f %s: this driver cannot create vector datasets", format);
+            return 0;
+        }
+    } else {
+        out->driver = guess_driver(dest);
+        if (!out->driver) {
+            *usage = 1;
+            CPLError(CE_Failure, CPLE_IllegalArg,
+                     "cannot guess the output format of '%s' from its "
+                     "extension: use -f <format>",
+                     dest);
+            return 0;
+        }
+    }
+    const char *multi =
+        GDALGetMetadataItem(out->driver, GDAL_DCAP_MULTIPLE_VECTOR_LAYERS, NULL);
+    out->multi_layer = multi && CPLTestBool(multi);
+    out->dest = CPLStrdup(dest);
+    out->in_place = is_stream(dest);
+    if (!out->in_place && exists(dest) && !overwrite) {
+        *usage = 1;
+        CPLError(CE_Failure, CPLE_FileIO,
+                 "output '%s' already exists: use -overwrite to replace it",
+                 dest);
+        return 0;
+    }
+    if (out->in_place) {
+        out->path = CPLStrdup(dest);
+    } else {
+        const char *ext = CPLGetExtension(dest);
+        const char *name = CPLSPrintf("%s.focusline-tmp-%ld", CPLGetBasename(dest),
+                                      (long)getpid());
+        out->path = CPLStrdup(CPLFormFilename(CPLGetPath(dest), name,
+                                              ext[0] ? ext : NULL));
+        remove_dataset(out->driver, out->path); /* a leftover of a crash */
+    }
+    out->ds = GDALCreate(out->driver, out->path, 0, 0, 0, GDT_Unknown, dsco);
+    if (!out->ds) {
+        const char *why = CPLGetLastErrorMsg();
+        CPLError(CE_Failure, CPLE_FileIO, "cannot create output '%s'%s%s", dest,
+                 why[0] ? ": " : "", why);
+        fl_output_abandon(out);
+        return 0;
+    }
+    return 1;
+}
+
+GDALDatasetH fl_output_commit(fl_output *out)
+{
+    if (out->in_place) {
+        GDALDatasetH ds = out->ds;
+        out->ds = NULL;
+        return ds;
+    }
+    CPLErrorReset();
+    GDALClose(out->ds);
+    out->ds = NULL;
+    if (CPLGetLastErrorType() == CE_Failure) {
+        CPLError(CE_Failure, CPLE_FileIO, "writing '%s' failed: %s", out->dest,
+                 CPLGetLastErrorMsg());
+        fl_output_abandon(out);
+        return NULL;
+    }
+    if (exists(out->dest))
+        remove_dataset(GDALIdentifyDriver(out->dest, NULL), out->dest);
+    CPLPushErrorHandler(CPLQuietErrorHandler);
+    const int renamed = GDALRenameDataset(out->driver, out->dest, out->path) == CE_None ||
+                        VSIRename(out->path, out->dest) == 0;
+    CPLPopErrorHandler();
+    if (!renamed) {
+        CPLError(CE_Failure, CPLE_FileIO, "cannot rename '%s' to '%s'", out->path,
+                 out->dest);
+        fl_output_abandon(out);
+        return NULL;
+    }
+    GDALDatasetH ds = GDALOpenEx(out->dest, GDAL_OF_VECTOR | GDAL_OF_VERBOSE_ERROR,
+                                 NULL, NULL, NULL);
+    CPLFree(out->path);
+    out->path = NULL;
+    CPLFree(out->dest);
+    out->dest = NULL;
+    return ds;
+}
+
+void fl_output_abandon(fl_output *out)
+{
+    if (out->ds) {
+        CPLPushErrorHandler(CPLQuietErrorHandler);
+        GDALClose(out->ds);
+        CPLPopErrorHandler();
+        out->ds = NULL;
+    }
+    if (out->path && !out->in_place)
+        remove_dataset(out->driver, out->path);
+    CPLFree(out->path);
+    out->path = NULL;
+    CPLFree(out->dest);
+    out->dest = NULL;
+    CSLDestroy(out->names);
+    out->names = NULL;
+}
+
+const char *fl_output_layer_name(fl_output *out, const char *want)
+{
+    const char *name = want;
+    for (int k = 2; CSLFindString(out->names, name) >= 0; k++)
+        name = CPLSPrintf("%s_%d", want, k);
+    out->names = CSLAddString(out->names, name);
+    return name;
+}

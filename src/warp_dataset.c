@@ -1,0 +1,948 @@
+/*
+ * warp_dataset.c: fl_warp_dataset, the library entry point that warps
+ * whole OGR datasets: find the route and the free foci, choose the working
+ * CRS and the frame, build the model, and copy every layer through it.
+ */
+#include "fl_display.h"
+#include "fl_foci.h"
+#include "fl_geometry.h"
+#include "fl_ogr_internal.h"
+#include "fl_output.h"
+#include "fl_srs.h"
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <cpl_string.h>
+
+#include <math.h>
+#include <string.h>
+
+/* One source layer and where it goes. */
+typedef struct layer_job {
+    OGRLayerH src, dst;
+    int *field_map;  /* source field i -> output field field_map[i] */
+    int n_geom;      /* geometry fields written */
+    OGRCoordinateTransformationH to_work, to_out;
+} layer_job;
+
+/* Everything one run holds. */
+typedef struct run {
+    const fl_warp_options *o;
+    fl_warp_stats stats;
+    GDALDatasetH route_ds;      /* -route, opened here; NULL otherwise */
+    GDALDatasetH route_src_ds;  /* the dataset the route layer is in */
+    OGRLayerH route_layer;      /* NULL: no route */
+    OGRSpatialReferenceH s_srs; /* -s_srs */
+    OGRSpatialReferenceH ref;   /* the reference CRS (route's, or first layer's) */
+    OGRSpatialReferenceH work;  /* the working CRS */
+    double w_old, w_new, damping, tolerance; /* working units */
+    fl_foci foci;
+    fl_model *model;
+    fl_geom_warper warper;
+    fl_output out;
+    layer_job *jobs;
+    size_t n_jobs;
+    double progress_base, progress_span; /* the share of the current source */
+    double fraction;            /* how much of the current dataset is read */
+    const char *dest;           /* the destination name */
+    long long n_unprojected;
+    int usage;
+} run;
+
+/* ------------------------------------------------------------------ */
+/* Errors: GDAL's errors are captured while the run goes on; the last   */
+/* failure becomes the run's message, warnings are passed on after.     */
+/* ------------------------------------------------------------------ */
+
+typedef struct captured {
+    CPLErrorNum failure_no;
+    char *failure;
+    char **warnings;
+} captured;
+
+static void CPL_STDCALL capture_error(CPLErr cls, CPLErrorNum no, const char *msg)
+{
+    captured *c = CPLGetErrorHandlerUserData();
+    if (cls == CE_Failure || cls == CE_Fatal) {
+        CPLFree(c->failure);
+        c->failure = CPLStrdup(msg);
+        c->failure_no = no;
+    } else if (cls == CE_Warning && CSLCount(c->warnings) < 20) {
+        c->warnings = CSLAddString(c->warnings, msg);
+    }
+}
+
+/* ------------------------------------------------------------------ */
+/* Helpers                                                              */
+/* ------------------------------------------------------------------ */
+
+static int is_line_type(OGRwkbGeometryType t)
+{
+    t = wkbFlatten(t);
+    return t == wkbLineString || t == wkbMultiLineString || t == wkbCircularString ||
+           t == wkbCompoundCurve || t == wkbMultiCurve;
+}
+
+/* The geometry itself, or its linear approximation (g is consumed). */
+static OGRGeometryH linear(OGRGeometryH g)
+{
+    if (!g || !OGR_G_HasCurveGeometry(g, TRUE))
+        return g;
+    OGRGeometryH l = OGR_G_GetLinearGeometry(g, 0.0, NULL);
+    OGR_G_DestroyGeometry(g);
+    return l;
+}
+
+/* The CRS of a layer (a copy for the caller): -s_srs overrides the
+ * sources' own CRS and fills in for any input that has none. */
+static OGRSpatialReferenceH layer_srs(run *r, OGRLayerH l, GDALDatasetH ds,
+                                      int is_source)
+{
+    if (is_source && r->s_srs)
+        return fl_srs_clone(r->s_srs);
+    OGRSpatialReferenceH s = OGR_L_GetSpatialRef(l);
+    if (s)
+        return fl_srs_clone(s);
+    if (r->s_srs)
+        return fl_srs_clone(r->s_srs);
+    CPLError(CE_Failure, CPLE_AppDefined,
+             "layer '%s' of '%s' has no CRS: give it one with -s_srs", OGR_L_GetName(l),
+             GDALGetDescription(ds));
+    return NULL;
+}
+
+typedef int (*feature_fn)(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f);
+
+/* Calls fn on every feature of layer (every layer when NULL) of ds, in
+ * dataset order for formats that need it (OSM .pbf), keeping r->fraction
+ * (the share of ds read so far) up to date. fn may return 0 to stop, and
+ * the function then returns 0. */
+static int for_each_feature(run *r, GDALDatasetH ds, OGRLayerH layer, feature_fn fn,
+                            void *ctx)
+{
+    r->fraction = 0.0;
+    if (GDALDatasetTestCapability(ds, ODsCRandomLayerRead)) {
+        GDALDatasetResetReading(ds);
+        OGRLayerH from = NULL;
+        OGRFeatureH f;
+        double pct = 0.0;
+        while ((f = GDALDatasetGetNextFeature(ds, &from, &pct, NULL, NULL))) {
+            r->fraction = pct;
+            const int ok = (!layer || from == layer) ? fn(r, ctx, from, f) : 1;
+            OGR_F_Destroy(f);
+            if (!ok)
+                return 0;
+        }
+        return 1;
+    }
+    const int n = layer ? 1 : GDALDatasetGetLayerCount(ds);
+    GIntBig total = 0, done = 0;
+    for (int i = 0; i < n && total >= 0; i++) {
+        const GIntBig c = OGR_L_GetFeatureCount(layer ? layer : GDALDatasetGetLayer(ds, i), FALSE);
+        total = c < 0 ? -1 : total + c;
+    }
+    for (int i = 0; i < n; i++) {
+        OGRLayerH l = layer ? layer : GDALDatasetGetLayer(ds, i);
+        OGR_L_ResetReading(l);
+        OGRFeatureH f;
+        while ((f = OGR_L_GetNextFeature(l))) {
+            done++;
+            r->fraction = total > 0 ? (double)done / (double)total : (double)i / n;
+            const int ok = fn(r, ctx, l, f);
+            OGR_F_Destroy(f);
+            if (!ok)
+                return 0;
+        }
+    }
+    r->fraction = 1.0;
+    return 1;
+}
+
+static int progress(run *r, double fraction)
+{
+    if (!r->o->progress)
+        return 1;
+    const double done = r->progress_base + r->progress_span * fraction;
+    if (!r->o->progress(done > 1.0 ? 1.0 : done, "", r->o->progress_data)) {
+        CPLError(CE_Failure, CPLE_UserInterrupt,
+                 "interrupted by the progress callback: no output written");
+        return 0;
+    }
+    return 1;
+}
+
+/* ------------------------------------------------------------------ */
+/* The route and the reference CRS                                      */
+/* ------------------------------------------------------------------ */
+
+static OGRLayerH find_route_layer(GDALDatasetH ds, const char *name)
+{
+    if (name)
+        return GDALDatasetGetLayerByName(ds, name);
+    OGRLayerH unknown = NULL;
+    for (int i = 0; i < GDALDatasetGetLayerCount(ds); i++) {
+        OGRLayerH l = GDALDatasetGetLayer(ds, i);
+        const OGRwkbGeometryType t = OGR_L_GetGeomType(l);
+        if (is_line_type(t))
+            return l;
+        if (!unknown && (wkbFlatten(t) == wkbUnknown || wkbFlatten(t) == wkbGeometryCollection))
+            unknown = l;
+    }
+    return unknown;
+}
+
+static int locate_route(run *r, int n_src, GDALDatasetH *src)
+{
+    const fl_warp_options *o = r->o;
+    if (o->route) {
+        r->route_ds = GDALOpenEx(o->route, GDAL_OF_VECTOR | GDAL_OF_VERBOSE_ERROR, NULL,
+                                 NULL, NULL);
+        if (!r->route_ds) {
+            CPLError(CE_Failure, CPLE_OpenFailed, "-route '%s': cannot open it: %s",
+                     o->route, CPLGetLastErrorMsg());
+            return 0;
+        }
+        r->route_src_ds = r->route_ds;
+        r->route_layer = find_route_layer(r->route_ds, o->route_layer);
+        if (!r->route_layer) {
+            if (o->route_layer)
+                CPLError(CE_Failure, CPLE_AppDefined,
+                         "-route '%s' has no layer '%s'", o->route, o->route_layer);
+            else
+                CPLError(CE_Failure, CPLE_AppDefined,
+                         "-route '%s' has no layer with line geometries", o->route);
+            return 0;
+        }
+    } else if (o->route_layer) {
+        for (int i = 0; i < n_src && !r->route_layer; i++) {
+            r->route_layer = GDALDatasetGetLayerByName(src[i], o->route_layer);
+            r->route_src_ds = src[i];
+        }
+        if (!r->route_layer) {
+            CPLError(CE_Failure, CPLE_AppDefined,
+                     "-route_layer '%s': no source has a layer of that name",
+                     o->route_layer);
+            return 0;
+        }
+    }
+    if (r->route_layer && o->route_where &&
+        OGR_L_SetAttributeFilter(r->route_layer, o->route_where) != OGRERR_NONE) {
+        CPLError(CE_Failure, CPLE_AppDefined, "-route_where \"%s\": %s", o->route_where,
+                 CPLGetLastErrorMsg());
+        return 0;
+    }
+    return 1;
+}
+
+typedef struct route_read {
+    OGRGeometryH collection; /* route lines in the route layer's CRS */
+    int n_lines;
+} route_read;
+
+static int collect_route(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
+{
+    (void)r;
+    (void)layer;
+    route_read *rr = ctx;
+    OGRGeometryH g = linear(OGR_F_StealGeometry(f));
+    if (g && is_line_type(OGR_G_GetGeometryType(g)) && !OGR_G_IsEmpty(g)) {
+        OGR_G_AddGeometryDirectly(rr->collection, g);
+        rr->n_lines++;
+    } else if (g) {
+        OGR_G_DestroyGeometry(g);
+    }
+    return 1;
+}
+
+/* The centre of the first source layer that has features, in its CRS. */
+static OGRLayerH first_geometry_layer(run *r, int n_src, GDALDatasetH *src,
+                                      GDALDatasetH *in)
+{
+    (void)r;
+    for (int i = 0; i < n_src; i++)
+        for (int k = 0; k < GDALDatasetGetLayerCount(src[i]); k++) {
+            OGRLayerH l = GDALDatasetGetLayer(src[i], k);
+            if (OGR_L_GetGeomType(l) != wkbNone) {
+                *in = src[i];
+                return l;
+            }
+        }
+    return NULL;
+}
+
+/* Longitude and latitude of (x, y) given in srs. */
+static int to_lonlat(OGRSpatialReferenceH srs, double *x, double *y)
+{
+    OGRSpatialReferenceH geog = OSRCloneGeogCS(srs);
+    OSRSetAxisMappingStrategy(geog, OAMS_TRADITIONAL_GIS_ORDER);
+    OGRCoordinateTransformationH ct = NULL;
+    int ok = fl_srs_transform(srs, geog, &ct);
+    if (ok && ct)
+        ok = OCTTransform(ct, 1, x, y, NULL);
+    OCTDestroyCoordinateTransformation(ct);
+    OSRRelease(geog);
+    return ok;
+}
+
+/* Chooses the working CRS: -work_srs, or the reference CRS when it is
+ * projected in metres, or a local transverse Mercator at the centre of
+ * the route (or of the first source layer). */
+static int choose_work_srs(run *r, const OGREnvelope *route_env, int n_src,
+                           GDALDatasetH *src)
+{
+    const fl_warp_options *o = r->o;
+    if (o->work_srs) {
+        r->work = fl_srs_from_user("-work_srs", o->work_srs);
+        if (!r->work)
+            return 0;
+        if (!OSRIsProjected(r->work)) {
+            CPLError(CE_Failure, CPLE_IllegalArg,
+                     "-work_srs %s: not a projected CRS (the distortion needs a plane "
+                     "in metres, not degrees)",
+                     o->work_srs);
+            return 0;
+        }
+        return 1;
+    }
+    if (!r->ref) {
+        CPLError(CE_Failure, CPLE_AppDefined,
+                 "no input layer has a CRS to work in: use -s_srs or -work_srs");
+        return 0;
+    }
+    if (fl_srs_is_metric_projected(r->ref)) {
+        r->work = fl_srs_clone(r->ref);
+        return 1;
+    }
+    double cx, cy;
+    if (route_env) {
+        cx = 0.5 * (route_env->MinX + route_env->MaxX);
+        cy = 0.5 * (route_env->MinY + route_env->MaxY);
+    } else {
+        GDALDatasetH ds = NULL;
+        OGRLayerH l = first_geometry_layer(r, n_src, src, &ds);
+        OGREnvelope env;
+        if (!l || OGR_L_GetExtent(l, &env, TRUE) != OGRERR_NONE) {
+            CPLError(CE_Failure, CPLE_AppDefined,
+                     "cannot find the centre of the data to choose a working CRS: "
+                     "use -work_srs");
+            return 0;
+        }
+        cx = 0.5 * (env.MinX + env.MaxX);
+        cy = 0.5 * (env.MinY + env.MaxY);
+    }
+    if (!to_lonlat(r->ref, &cx, &cy)) {
+        CPLError(CE_Failure, CPLE_AppDefined,
+                 "cannot find the longitude and latitude of the data's centre in "
+                 "%s: use -work_srs",
+                 fl_srs_label(r->ref));
+        return 0;
+    }
+    r->work = fl_srs_local_tm(r->ref, cx, cy);
+    return 1;
+}
+
+/* ------------------------------------------------------------------ */
+/* Free foci                                                            */
+/* ------------------------------------------------------------------ */
+
+/* A point from -coord_srs into the working CRS. */
+static int cli_to_work(OGRCoordinateTransformationH ct, double *x, double *y,
+                       const char *option)
+{
+    if (!ct || OCTTransform(ct, 1, x, y, NULL))
+        return 1;
+    CPLError(CE_Failure, CPLE_AppDefined, "%s: cannot transform %g %g into the working CRS",
+             option, *x, *y);
+    return 0;
+}
+
+static int add_cli_foci(run *r, OGRCoordinateTransformationH from_coord, double mpu)
+{
+    const fl_warp_options *o = r->o;
+    for (size_t i = 0; i < o->n_points; i++) {
+        const fl_cli_point *p = &o->points[i];
+        double x = p->x, y = p->y;
+        if (!cli_to_work(from_coord, &x, &y, "-focus_point"))
+            return 0;
+        fl_foci_add_point(&r->foci, x, y, fl_length_resolve(&p->r_old, o->scale, mpu),
+                          fl_length_resolve(&p->r_new, o->scale, mpu));
+    }
+    for (size_t i = 0; i < o->n_lines; i++) {
+        const fl_cli_line *l = &o->lines[i];
+        double x1 = l->x1, y1 = l->y1, x2 = l->x2, y2 = l->y2;
+        if (!cli_to_work(from_coord, &x1, &y1, "-focus_line") ||
+            !cli_to_work(from_coord, &x2, &y2, "-focus_line"))
+            return 0;
+        if (x1 == x2 && y1 == y2) {
+            CPLError(CE_Failure, CPLE_IllegalArg,
+                     "-focus_line %g %g %g %g: zero length", l->x1, l->y1, l->x2, l->y2);
+            return 0;
+        }
+        const double w_new = fl_length_resolve(&l->w_new, o->scale, mpu);
+        fl_foci_add_segment(&r->foci, x1, y1, x2, y2,
+                            fl_length_resolve(&l->w_old, o->scale, mpu), w_new,
+                            o->has_damping ? r->damping : w_new);
+    }
+    return 1;
+}
+
+typedef struct foci_read {
+    const char *path;
+    OGRCoordinateTransformationH ct;
+    int i_r_old, i_r_new, i_w_old, i_w_new, i_damping;
+    long long n_ignored;
+} foci_read;
+
+/* A numeric field of a -foci feature; 0 after a CPLError. */
+static int foci_field(const foci_read *fr, OGRFeatureH f, int i, const char *name,
+                      double *out)
+{
+    if (i < 0 || !OGR_F_IsFieldSetAndNotNull(f, i)) {
+        CPLError(CE_Failure, CPLE_AppDefined,
+                 "-foci '%s': feature %lld has no value in field '%s'", fr->path,
+                 (long long)OGR_F_GetFID(f), name);
+        return 0;
+    }
+    *out = OGR_F_GetFieldAsDouble(f, i);
+    return 1;
+}
+
+static int collect_foci(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
+{
+    (void)layer;
+    foci_read *fr = ctx;
+    OGRGeometryH g = linear(OGR_F_StealGeometry(f));
+    if (!g || OGR_G_IsEmpty(g)) {
+        OGR_G_DestroyGeometry(g);
+        return 1;
+    }
+    int ok = !fr->ct || OGR_G_Transform(g, fr->ct) == OGRERR_NONE;
+    const OGRwkbGeometryType t = wkbFlatten(OGR_G_GetGeometryType(g));
+    double a, b, damping;
+    if (!ok) {
+        CPLError(CE_Failure, CPLE_AppDefined,
+                 "-foci '%s': feature %lld cannot be transformed into the working CRS",
+                 fr->path, (long long)OGR_F_GetFID(f));
+    } else if (t == wkbPoint || t == wkbMultiPoint) {
+        ok = foci_field(fr, f, fr->i_r_old, "r_old", &a) &&
+             foci_field(fr, f, fr->i_r_new, "r_new", &b);
+        for (int k = 0; ok && k < (t == wkbPoint ? 1 : OGR_G_GetGeometryCount(g)); k++) {
+            OGRGeometryH p = t == wkbPoint ? g : OGR_G_GetGeometryRef(g, k);
+            fl_foci_add_point(&r->foci, OGR_G_GetX(p, 0), OGR_G_GetY(p, 0), a, b);
+        }
+    } else if (t == wkbLineString || t == wkbMultiLineString) {
+        ok = foci_field(fr, f, fr->i_w_old, "w_old", &a) &&
+             foci_field(fr, f, fr->i_w_new, "w_new", &b);
+        damping = r->o->has_damping ? r->damping : b;
+        if (ok && fr->i_damping >= 0 && OGR_F_IsFieldSetAndNotNull(f, fr->i_damping))
+            damping = OGR_F_GetFieldAsDouble(f, fr->i_damping);
+        if (ok)
+            fl_foci_add_lines(&r->foci, g, FL_FOCUS_LINE, a, b, damping);
+    } else {
+        fr->n_ignored++;
+    }
+    OGR_G_DestroyGeometry(g);
+    return ok;
+}
+
+static int read_foci_datasource(run *r)
+{
+    const char *path = r->o->foci;
+    GDALDatasetH ds = GDALOpenEx(path, GDAL_OF_VECTOR | GDAL_OF_VERBOSE_ERROR, NULL, NULL,
+                                 NULL);
+    if (!ds) {
+        CPLError(CE_Failure, CPLE_OpenFailed, "-foci '%s': cannot open it: %s", path,
+                 CPLGetLastErrorMsg());
+        return 0;
+    }
+    int ok = 1;
+    for (int i = 0; ok && i < GDALDatasetGetLayerCount(ds); i++) {
+        OGRLayerH l = GDALDatasetGetLayer(ds, i);
+        if (OGR_L_GetGeomType(l) == wkbNone)
+            continue;
+        OGRSpatialReferenceH srs = layer_srs(r, l, ds, 0);
+        foci_read fr = {path, NULL, -1, -1, -1, -1, -1, 0};
+        ok = srs && fl_srs_transform(srs, r->work, &fr.ct);
+        OSRRelease(srs);
+        OGRFeatureDefnH defn = OGR_L_GetLayerDefn(l);
+        fr.i_r_old = OGR_FD_GetFieldIndex(defn, "r_old");
+        fr.i_r_new = OGR_FD_GetFieldIndex(defn, "r_new");
+        fr.i_w_old = OGR_FD_GetFieldIndex(defn, "w_old");
+        fr.i_w_new = OGR_FD_GetFieldIndex(defn, "w_new");
+        fr.i_damping = OGR_FD_GetFieldIndex(defn, "damping");
+        if (ok)
+            ok = for_each_feature(r, ds, l, collect_foci, &fr);
+        if (fr.n_ignored)
+            CPLError(CE_Warning, CPLE_AppDefined,
+                     "-foci '%s': %lld features that are neither points nor lines "
+                     "were ignored",
+                     path, fr.n_ignored);
+        OCTDestroyCoordinateTransformation(fr.ct);
+    }
+    GDALClose(ds);
+    return ok;
+}
+
+/* ------------------------------------------------------------------ */
+/* The frame and the model                                              */
+/* ------------------------------------------------------------------ */
+
+static int choose_frame(run *r, OGRCoordinateTransformationH from_coord, double frame[4])
+{
+    const fl_warp_options *o = r->o;
+    OGREnvelope env;
+    const int any = fl_foci_extent(&r->foci, 0, &env);
+    if (o->has_frame) {
+        memcpy(frame, o->frame, 4 * sizeof(double));
+        if (from_coord && !OCTTransformBounds(from_coord, o->frame[0], o->frame[1],
+                                              o->frame[2], o->frame[3], &frame[0],
+                                              &frame[1], &frame[2], &frame[3], 21)) {
+            CPLError(CE_Failure, CPLE_AppDefined,
+                     "-frame: cannot transform it into the working CRS");
+            return 0;
+        }
+    } else {
+        /* The foci's box, grown by half its larger side, and by at least ten
+         * new widths. */
+        const double side = fmax(env.MaxX - env.MinX, env.MaxY - env.MinY);
+        const double margin = fmax(0.5 * side, 10.0 * r->w_new);
+        frame[0] = env.MinX - margin;
+        frame[1] = env.MinY - margin;
+        frame[2] = env.MaxX + margin;
+        frame[3] = env.MaxY + margin;
+    }
+    OGREnvelope route;
+    if (any && fl_foci_extent(&r->foci, 1, &route)) {
+        if (route.MaxX <= frame[0] || route.MinX >= frame[2] || route.MaxY <= frame[1] ||
+            route.MinY >= frame[3]) {
+            CPLError(CE_Failure, CPLE_IllegalArg,
+                     "the route (%.3f %.3f %.3f %.3f) lies outside the frame "
+                     "(%.3f %.3f %.3f %.3f, working CRS)",
+                     route.MinX, route.MinY, route.MaxX, route.MaxY, frame[0], frame[1],
+                     frame[2], frame[3]);
+            return 0;
+        }
+        if (route.MinX < frame[0] || route.MaxX > frame[2] || route.MinY < frame[1] ||
+            route.MaxY > frame[3])
+            CPLError(CE_Warning, CPLE_AppDefined,
+                     "the route runs out of the frame: outside it nothing moves");
+        const double smaller = fmin(frame[2] - frame[0], frame[3] - frame[1]);
+        if (r->w_new >= smaller) {
+            CPLError(CE_Failure, CPLE_IllegalArg,
+                     "-width: the new width %g is too wide for the frame (%g x %g "
+                     "working units)",
+                     r->w_new, frame[2] - frame[0], frame[3] - frame[1]);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* ------------------------------------------------------------------ */
+/* Copying layers                                                       */
+/* ------------------------------------------------------------------ */
+
+static void free_jobs(run *r)
+{
+    for (size_t i = 0; i < r->n_jobs; i++) {
+        CPLFree(r->jobs[i].field_map);
+        OCTDestroyCoordinateTransformation(r->jobs[i].to_work);
+        OCTDestroyCoordinateTransformation(r->jobs[i].to_out);
+    }
+    CPLFree(r->jobs);
+    r->jobs = NULL;
+    r->n_jobs = 0;
+}
+
+/* Creates the output layer for src. */
+static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
+{
+    const fl_warp_options *o = r->o;
+    OGRFeatureDefnH sdefn = OGR_L_GetLayerDefn(src);
+    const OGRwkbGeometryType type = OGR_GT_GetLinear(OGR_L_GetGeomType(src));
+    layer_job job;
+    memset(&job, 0, sizeof job);
+    job.src = src;
+    OGRSpatialReferenceH in_srs = NULL, out_srs = NULL;
+    int ok = 1;
+    if (type != wkbNone) {
+        in_srs = layer_srs(r, src, ds, is_source);
+        ok = in_srs != NULL;
+        out_srs = ok ? (o->t_srs ? fl_srs_from_user("-t_srs", o->t_srs) : fl_srs_clone(in_srs))
+                     : NULL;
+        ok = ok && out_srs && fl_srs_transform(in_srs, r->work, &job.to_work) &&
+             fl_srs_transform(r->work, out_srs, &job.to_out);
+    }
+    const char *name = ok ? fl_output_layer_name(&r->out, OGR_L_GetName(src)) : NULL;
+    if (ok) {
+        job.dst = GDALDatasetCreateLayer(r->out.ds, name, out_srs, type, o->lco);
+        if (!job.dst) {
+            CPLError(CE_Failure, CPLE_AppDefined, "cannot create layer '%s' in '%s': %s",
+                     name, r->out.dest, CPLGetLastErrorMsg());
+            ok = 0;
+        }
+    }
+    const int n_fields = OGR_FD_GetFieldCount(sdefn);
+    job.field_map = CPLMalloc((size_t)(n_fields + 1) * sizeof(int));
+    for (int i = 0; ok && i < n_fields; i++) {
+        OGRFieldDefnH fd = OGR_FD_GetFieldDefn(sdefn, i);
+        if (OGR_L_CreateField(job.dst, fd, TRUE) != OGRERR_NONE) {
+            CPLError(CE_Failure, CPLE_AppDefined, "cannot create field '%s' of layer '%s': %s",
+                     OGR_Fld_GetNameRef(fd), name, CPLGetLastErrorMsg());
+            ok = 0;
+            break;
+        }
+        job.field_map[i] = OGR_FD_GetFieldCount(OGR_L_GetLayerDefn(job.dst)) - 1;
+    }
+    if (ok && type != wkbNone) {
+        const int n_geom = OGR_FD_GetGeomFieldCount(sdefn);
+        for (int i = 1; i < n_geom && OGR_L_TestCapability(job.dst, OLCCreateGeomField); i++)
+            OGR_L_CreateGeomField(job.dst, OGR_FD_GetGeomFieldDefn(sdefn, i), TRUE);
+        job.n_geom = OGR_FD_GetGeomFieldCount(OGR_L_GetLayerDefn(job.dst));
+    }
+    OSRRelease(in_srs);
+    OSRRelease(out_srs);
+    if (!ok) {
+        CPLFree(job.field_map);
+        OCTDestroyCoordinateTransformation(job.to_work);
+        OCTDestroyCoordinateTransformation(job.to_out);
+        return 0;
+    }
+    r->jobs = CPLRealloc(r->jobs, (r->n_jobs + 1) * sizeof *r->jobs);
+    r->jobs[r->n_jobs++] = job;
+    r->stats.n_layers++;
+    return 1;
+}
+
+/* Reprojects, warps and reprojects back one geometry (consumed). */
+static OGRGeometryH warp_geometry(run *r, const layer_job *job, OGRGeometryH g)
+{
+    if (!g || OGR_G_IsEmpty(g))
+        return g;
+    g = linear(g);
+    const OGRwkbGeometryType t = wkbFlatten(OGR_G_GetGeometryType(g));
+    if ((t == wkbPolygon || t == wkbMultiPolygon) && !OGR_G_IsValid(g))
+        r->stats.n_invalid++;
+    if (job->to_work && OGR_G_Transform(g, job->to_work) != OGRERR_NONE) {
+        r->n_unprojected++; /* written as it is */
+        return g;
+    }
+    if (!fl_geom_warp(&r->warper, g)) {
+        OGR_G_DestroyGeometry(g);
+        CPLError(CE_Failure, CPLE_OutOfMemory, "out of memory while warping");
+        return NULL;
+    }
+    if (job->to_out && OGR_G_Transform(g, job->to_out) != OGRERR_NONE)
+        r->n_unprojected++;
+    return g;
+}
+
+#define MAX_GEOM_FIELDS 16
+
+static int write_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
+{
+    (void)ctx;
+    layer_job *job = NULL;
+    for (size_t i = 0; i < r->n_jobs && !job; i++)
+        if (r->jobs[i].src == layer)
+            job = &r->jobs[i];
+    if (!job)
+        return 1;
+    OGRGeometryH geoms[MAX_GEOM_FIELDS];
+    int n_geom = OGR_F_GetGeomFieldCount(f);
+    n_geom = n_geom > MAX_GEOM_FIELDS ? MAX_GEOM_FIELDS : n_geom;
+    for (int i = 0; i < n_geom; i++)
+        geoms[i] = OGR_F_StealGeometryEx(f, i);
+    OGRFeatureH out = OGR_F_Create(OGR_L_GetLayerDefn(job->dst));
+    OGR_F_SetFromWithMap(out, f, TRUE, job->field_map);
+    OGR_F_SetFID(out, OGR_F_GetFID(f));
+    int ok = 1;
+    for (int i = 0; i < n_geom; i++) {
+        if (!ok || i >= job->n_geom) {
+            OGR_G_DestroyGeometry(geoms[i]);
+            continue;
+        }
+        OGRGeometryH g = warp_geometry(r, job, geoms[i]);
+        if (!g && geoms[i])
+            ok = 0;
+        else
+            OGR_F_SetGeomFieldDirectly(out, i, g);
+    }
+    if (ok && OGR_L_CreateFeature(job->dst, out) != OGRERR_NONE) {
+        CPLError(CE_Failure, CPLE_AppDefined, "cannot write feature %lld of layer '%s': %s",
+                 (long long)OGR_F_GetFID(f), OGR_L_GetName(job->dst), CPLGetLastErrorMsg());
+        ok = 0;
+    }
+    OGR_F_Destroy(out);
+    r->stats.n_features++;
+    if (ok && (r->stats.n_features & 255) == 0)
+        ok = progress(r, r->fraction);
+    return ok;
+}
+
+/* Copies every layer of ds (or only `only`) through the model. */
+static int copy_dataset(run *r, GDALDatasetH ds, OGRLayerH only, int is_source)
+{
+    const size_t first = r->n_jobs;
+    const int n = only ? 1 : GDALDatasetGetLayerCount(ds);
+    for (int i = 0; i < n; i++)
+        if (!add_job(r, ds, only ? only : GDALDatasetGetLayer(ds, i), is_source))
+            return 0;
+    const int ok = for_each_feature(r, ds, only, write_feature, NULL);
+    /* these layers are done: forget them, so a later dataset with the same
+     * layer handles cannot be confused with them */
+    for (size_t i = first; i < r->n_jobs; i++)
+        r->jobs[i].src = NULL;
+    return ok;
+}
+
+/* ------------------------------------------------------------------ */
+/* The run                                                              */
+/* ------------------------------------------------------------------ */
+
+static int resolve_lengths(run *r)
+{
+    const fl_warp_options *o = r->o;
+    const double mpu = OSRGetLinearUnits(r->work, NULL);
+    r->w_old = fl_length_resolve(&o->w_old, o->scale, mpu);
+    r->w_new = fl_length_resolve(&o->w_new, o->scale, mpu);
+    r->damping = o->has_damping ? fl_length_resolve(&o->damping, o->scale, mpu) : r->w_new;
+    r->tolerance = o->densify_none ? 0.0 : fl_length_resolve(&o->densify, o->scale, mpu);
+    if (!(r->w_old > 0.0) || !(r->w_new >= r->w_old)) {
+        CPLError(CE_Failure, CPLE_IllegalArg,
+                 "-width %g %g: need 0 < old width <= new width", r->w_old, r->w_new);
+        r->usage = 1;
+        return 0;
+    }
+    if (!(r->damping >= 0.0)) {
+        CPLError(CE_Failure, CPLE_IllegalArg, "-damping: must be >= 0, got %g", r->damping);
+        r->usage = 1;
+        return 0;
+    }
+    return 1;
+}
+
+static int build(run *r, int n_src, GDALDatasetH *src)
+{
+    const fl_warp_options *o = r->o;
+    if (o->s_srs && !(r->s_srs = fl_srs_from_user("-s_srs", o->s_srs)))
+        return 0;
+    if (!locate_route(r, n_src, src))
+        return 0;
+
+    /* The route, in its own CRS for now: its centre may choose the working CRS. */
+    route_read rr = {OGR_G_CreateGeometry(wkbGeometryCollection), 0};
+    OGREnvelope route_env;
+    int ok = 1;
+    if (r->route_layer) {
+        r->ref = layer_srs(r, r->route_layer, r->route_src_ds, r->route_src_ds != r->route_ds);
+        ok = r->ref && for_each_feature(r, r->route_src_ds, r->route_layer, collect_route, &rr);
+        if (ok && rr.n_lines == 0) {
+            CPLError(CE_Failure, CPLE_AppDefined,
+                     "the route layer '%s' of '%s' has no line geometries%s",
+                     OGR_L_GetName(r->route_layer), GDALGetDescription(r->route_src_ds),
+                     o->route_where ? " matching -route_where" : "");
+            ok = 0;
+        }
+        if (ok)
+            OGR_G_GetEnvelope(rr.collection, &route_env);
+    } else {
+        GDALDatasetH ds = NULL;
+        OGRLayerH l = first_geometry_layer(r, n_src, src, &ds);
+        if (l)
+            ok = (r->ref = layer_srs(r, l, ds, 1)) != NULL;
+    }
+    ok = ok && choose_work_srs(r, r->route_layer ? &route_env : NULL, n_src, src) &&
+         resolve_lengths(r);
+    if (ok && !r->ref)
+        r->ref = fl_srs_clone(r->work);
+
+    if (ok && rr.n_lines) {
+        OGRCoordinateTransformationH ct = NULL;
+        ok = fl_srs_transform(r->ref, r->work, &ct) &&
+             (!ct || OGR_G_Transform(rr.collection, ct) == OGRERR_NONE);
+        OCTDestroyCoordinateTransformation(ct);
+        if (ok)
+            fl_foci_add_lines(&r->foci, rr.collection, FL_FOCUS_ROUTE, r->w_old, r->w_new,
+                              r->damping);
+        else
+            CPLError(CE_Failure, CPLE_AppDefined,
+                     "the route cannot be transformed into the working CRS");
+    }
+    OGR_G_DestroyGeometry(rr.collection);
+
+    OGRSpatialReferenceH coord = NULL;
+    OGRCoordinateTransformationH from_coord = NULL;
+    if (ok && o->coord_srs) {
+        coord = fl_srs_from_user("-coord_srs", o->coord_srs);
+        ok = coord && fl_srs_transform(coord, r->work, &from_coord);
+    }
+    ok = ok && add_cli_foci(r, from_coord, OSRGetLinearUnits(r->work, NULL)) &&
+         (!o->foci || read_foci_datasource(r));
+    if (ok && r->foci.n_lines == 0 && r->foci.n_points == 0) {
+        CPLError(CE_Failure, CPLE_AppDefined,
+                 "no foci: the route and the free foci given hold no usable line or "
+                 "point");
+        ok = 0;
+    }
+    double frame[4];
+    ok = ok && choose_frame(r, from_coord, frame);
+    OCTDestroyCoordinateTransformation(from_coord);
+    OSRRelease(coord);
+    if (!ok)
+        return 0;
+    r->model = fl_foci_build_model(&r->foci, frame);
+    if (!r->model)
+        return 0;
+    memcpy(r->stats.frame, frame, sizeof frame);
+    return 1;
+}
+
+static void fill_stats(run *r)
+{
+    fl_warp_stats *s = &r->stats;
+    fl_focus_info info;
+    for (size_t i = 0; i < fl_model_focus_count(r->model); i++) {
+        fl_model_focus(r->model, i, &info, NULL);
+        if (info.kind == FL_FOCUS_ROUTE)
+            s->n_route_segments++;
+        else if (info.kind == FL_FOCUS_LINE)
+            s->n_free_lines++;
+        else
+            s->n_focus_points++;
+    }
+    s->w_old = r->w_old;
+    s->w_new = r->w_new;
+    s->damping = r->damping;
+    s->densify = r->tolerance;
+    s->n_vertices_in = (long long)r->warper.n_vertices_in;
+    s->n_vertices_out = (long long)r->warper.n_vertices_out;
+    s->n_non_finite = (long long)r->warper.n_non_finite;
+    const char *label = fl_srs_label(r->work);
+    if (label[0] == '\'') {
+        char *proj = NULL;
+        OSRExportToProj4(r->work, &proj);
+        label = CPLSPrintf("%s", proj ? proj : label);
+        CPLFree(proj);
+    }
+    snprintf(s->work_srs, sizeof s->work_srs, "%s", label);
+}
+
+static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
+{
+    const fl_warp_options *o = r->o;
+    if (!fl_output_open(&r->out, r->dest, o->format, o->dsco, o->overwrite, usage))
+        return 0;
+    fl_geom_warper_init(&r->warper, r->model, r->tolerance);
+    int ok = 1;
+    for (int i = 0; ok && i < n_src; i++) {
+        r->progress_base = 0.95 * i / n_src;
+        r->progress_span = 0.95 / n_src;
+        ok = progress(r, 0.0) && copy_dataset(r, src[i], NULL, 1);
+    }
+    /* the route layer is written too, when it is not one of the sources */
+    if (ok && r->route_ds && r->out.multi_layer)
+        ok = copy_dataset(r, r->route_ds, r->route_layer, 0);
+    if (ok && r->out.multi_layer) {
+        OGRSpatialReferenceH srs =
+            o->t_srs ? fl_srs_from_user("-t_srs", o->t_srs) : fl_srs_clone(r->ref);
+        OGRCoordinateTransformationH ct = NULL;
+        ok = srs && fl_srs_transform(r->work, srs, &ct);
+        int n = ok ? fl_display_write_foci(&r->out, r->model, srs, ct, o->lco) : -1;
+        ok = n >= 0;
+        r->stats.n_layers += ok ? n : 0;
+        if (ok && o->has_grid) {
+            const double mpu = OSRGetLinearUnits(r->work, NULL);
+            const double spacing = fl_length_resolve(&o->grid, o->scale, mpu);
+            ok = fl_display_write_grid(&r->out, r->model, spacing,
+                                       r->tolerance > 0.0 ? r->tolerance : spacing / 100.0,
+                                       srs, ct, o->lco) > 0;
+            r->stats.n_layers += ok;
+        }
+        OCTDestroyCoordinateTransformation(ct);
+        OSRRelease(srs);
+    } else if (ok && (o->has_grid || r->route_ds)) {
+        CPLError(CE_Warning, CPLE_AppDefined,
+                 "the output format holds one layer: the route, foci and grid "
+                 "layers are not written");
+    }
+    r->progress_base = 0.0;
+    r->progress_span = 1.0;
+    return ok && progress(r, 1.0);
+}
+
+GDALDatasetH fl_warp_dataset(const char *dest, GDALDatasetH dst_ds, int n_src,
+                             GDALDatasetH *src, const fl_warp_options *o, int *usage_error)
+{
+    if (usage_error)
+        *usage_error = 0;
+    if (!o || !dest || dst_ds || n_src < 1 || !src) {
+        if (usage_error)
+            *usage_error = 1;
+        CPLError(CE_Failure, CPLE_IllegalArg, "%s",
+                 dst_ds ? "fl_warp_dataset: writing into an existing dataset is not "
+                          "supported"
+                        : "fl_warp_dataset: need options, a destination and sources");
+        return NULL;
+    }
+    if (!o->route && !o->route_layer && !o->foci && o->n_points == 0 && o->n_lines == 0) {
+        if (usage_error)
+            *usage_error = 1;
+        CPLError(CE_Failure, CPLE_IllegalArg,
+                 "nothing to distort: give a route (-route or -route_layer) or free "
+                 "foci (-focus_point, -focus_line, -foci)");
+        return NULL;
+    }
+
+    run r;
+    memset(&r, 0, sizeof r);
+    r.o = o;
+    r.dest = dest;
+    captured cap = {CPLE_None, NULL, NULL};
+    CPLPushErrorHandlerEx(capture_error, &cap);
+
+    GDALDatasetH result = NULL;
+    int usage = 0;
+    if (build(&r, n_src, src) && write_all(&r, n_src, src, &usage)) {
+        fill_stats(&r);
+        if (r.stats.n_invalid)
+            CPLError(CE_Warning, CPLE_AppDefined,
+                     "%lld source polygons were invalid (written warped all the same)",
+                     r.stats.n_invalid);
+        if (r.stats.n_non_finite)
+            CPLError(CE_Warning, CPLE_AppDefined,
+                     "%lld vertices with NaN or infinite coordinates were left as they are",
+                     r.stats.n_non_finite);
+        if (r.n_unprojected)
+            CPLError(CE_Warning, CPLE_AppDefined,
+                     "%lld geometries could not be reprojected and were written unwarped",
+                     r.n_unprojected);
+        result = fl_output_commit(&r.out);
+    }
+    fl_output_abandon(&r.out); /* after a commit, only frees what is left */
+    usage = usage || r.usage;
+
+    free_jobs(&r);
+    fl_geom_warper_clear(&r.warper);
+    fl_model_free(r.model);
+    fl_foci_clear(&r.foci);
+    OSRRelease(r.s_srs);
+    OSRRelease(r.ref);
+    OSRRelease(r.work);
+    if (r.route_ds)
+        GDALClose(r.route_ds);
+    if (o->stats && result)
+        *o->stats = r.stats;
+
+    CPLPopErrorHandler();
+    for (char **w = cap.warnings; w && *w; w++)
+        CPLError(CE_Warning, CPLE_AppDefined, "%s", *w);
+    if (!result)
+        CPLError(CE_Failure, cap.failure ? cap.failure_no : CPLE_AppDefined, "%s",
+                 cap.failure ? cap.failure : "the run failed");
+    CPLFree(cap.failure);
+    CSLDestroy(cap.warnings);
+    if (usage_error)
+        *usage_error = usage;
+    return result;
+}
