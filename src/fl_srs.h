@@ -30,6 +30,9 @@ OGRSpatialReferenceH fl_srs_local_tm(OGRSpatialReferenceH srs, double lon,
 int fl_srs_transform(OGRSpatialReferenceH from, OGRSpatialReferenceH to,
                      OGRCoordinateTransformationH *ct);
 
+/* OSRRelease that accepts NULL. */
+void fl_srs_release(OGRSpatialReferenceH srs);
+
 /* A short name for messages: "EPSG:25833" or the CRS's name. Static
  * storage rotating through a few buffers (CPLSPrintf). */
 const char *fl_srs_label(OGRSpatialReferenceH srs);

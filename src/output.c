@@ -67,6 +67,41 @@ static void remove_dataset(GDALDriverH drv, const char *path)
     CPLPopErrorHandler();
 }
 
+/* Renames the dataset at from (a directory, or the files GDAL lists for
+ * it, all named like from) to to. GDALRenameDataset cannot be used: its
+ * fallback opens raster datasets only. */
+static int rename_dataset(const char *from, const char *to)
+{
+    VSIStatBufL st;
+    if (VSIStatL(from, &st) == 0 && VSI_ISDIR(st.st_mode))
+        return VSIRename(from, to) == 0;
+    CPLPushErrorHandler(CPLQuietErrorHandler);
+    GDALDatasetH ds = GDALOpenEx(from, GDAL_OF_VECTOR, NULL, NULL, NULL);
+    char **files = ds ? GDALGetFileList(ds) : NULL;
+    if (ds)
+        GDALClose(ds);
+    CPLPopErrorHandler();
+    if (!files)
+        return VSIRename(from, to) == 0;
+    char *base = CPLStrdup(CPLGetBasename(from));
+    char *to_dir = CPLStrdup(CPLGetPath(to));
+    char *to_base = CPLStrdup(CPLGetBasename(to));
+    int ok = 1;
+    for (char **f = files; *f && ok; f++) {
+        if (!EQUAL(CPLGetBasename(*f), base))
+            continue; /* not one of this dataset's own files */
+        const char *ext = CPLGetExtension(*f);
+        char *target = CPLStrdup(CPLFormFilename(to_dir, to_base, ext[0] ? ext : NULL));
+        ok = VSIRename(*f, target) == 0;
+        CPLFree(target);
+    }
+    CPLFree(base);
+    CPLFree(to_dir);
+    CPLFree(to_base);
+    CSLDestroy(files);
+    return ok;
+}
+
 int fl_output_open(fl_output *out, const char *dest, const char *format,
                    char **dsco, int overwrite, int *usage)
 {
@@ -149,11 +184,7 @@ GDALDatasetH fl_output_commit(fl_output *out)
     }
     if (exists(out->dest))
         remove_dataset(GDALIdentifyDriver(out->dest, NULL), out->dest);
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    const int renamed = GDALRenameDataset(out->driver, out->dest, out->path) == CE_None ||
-                        VSIRename(out->path, out->dest) == 0;
-    CPLPopErrorHandler();
-    if (!renamed) {
+    if (!rename_dataset(out->path, out->dest)) {
         CPLError(CE_Failure, CPLE_FileIO, "cannot rename '%s' to '%s'", out->path,
                  out->dest);
         fl_output_abandon(out);

@@ -75,3 +75,9 @@ const char *fl_srs_label(OGRSpatialReferenceH srs)
     const char *name = OSRGetName(srs);
     return CPLSPrintf("'%s'", name ? name : "unnamed CRS");
 }
+
+void fl_srs_release(OGRSpatialReferenceH srs)
+{
+    if (srs)
+        OSRRelease(srs);
+}

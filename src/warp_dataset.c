@@ -3,6 +3,8 @@
  * whole OGR datasets: find the route and the free foci, choose the working
  * CRS and the frame, build the model, and copy every layer through it.
  */
+/* stat64 (VSIStatBufL) is LFS, not C11 */
+#define _GNU_SOURCE
 #include "fl_display.h"
 #include "fl_foci.h"
 #include "fl_geometry.h"
@@ -13,6 +15,7 @@
 #include <cpl_conv.h>
 #include <cpl_error.h>
 #include <cpl_string.h>
+#include <cpl_vsi.h>
 
 #include <math.h>
 #include <string.h>
@@ -280,7 +283,7 @@ static int to_lonlat(OGRSpatialReferenceH srs, double *x, double *y)
     if (ok && ct)
         ok = OCTTransform(ct, 1, x, y, NULL);
     OCTDestroyCoordinateTransformation(ct);
-    OSRRelease(geog);
+    fl_srs_release(geog);
     return ok;
 }
 
@@ -463,7 +466,7 @@ static int read_foci_datasource(run *r)
         OGRSpatialReferenceH srs = layer_srs(r, l, ds, 0);
         foci_read fr = {path, NULL, -1, -1, -1, -1, -1, 0};
         ok = srs && fl_srs_transform(srs, r->work, &fr.ct);
-        OSRRelease(srs);
+        fl_srs_release(srs);
         OGRFeatureDefnH defn = OGR_L_GetLayerDefn(l);
         fr.i_r_old = OGR_FD_GetFieldIndex(defn, "r_old");
         fr.i_r_new = OGR_FD_GetFieldIndex(defn, "r_new");
@@ -600,8 +603,8 @@ static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
             OGR_L_CreateGeomField(job.dst, OGR_FD_GetGeomFieldDefn(sdefn, i), TRUE);
         job.n_geom = OGR_FD_GetGeomFieldCount(OGR_L_GetLayerDefn(job.dst));
     }
-    OSRRelease(in_srs);
-    OSRRelease(out_srs);
+    fl_srs_release(in_srs);
+    fl_srs_release(out_srs);
     if (!ok) {
         CPLFree(job.field_map);
         OCTDestroyCoordinateTransformation(job.to_work);
@@ -621,8 +624,11 @@ static OGRGeometryH warp_geometry(run *r, const layer_job *job, OGRGeometryH g)
         return g;
     g = linear(g);
     const OGRwkbGeometryType t = wkbFlatten(OGR_G_GetGeometryType(g));
-    if ((t == wkbPolygon || t == wkbMultiPolygon) && !OGR_G_IsValid(g))
-        r->stats.n_invalid++;
+    if (t == wkbPolygon || t == wkbMultiPolygon) {
+        CPLPushErrorHandler(CPLQuietErrorHandler); /* GEOS says where; we count */
+        r->stats.n_invalid += !OGR_G_IsValid(g);
+        CPLPopErrorHandler();
+    }
     if (job->to_work && OGR_G_Transform(g, job->to_work) != OGRERR_NONE) {
         r->n_unprojected++; /* written as it is */
         return g;
@@ -788,7 +794,7 @@ static int build(run *r, int n_src, GDALDatasetH *src)
     double frame[4];
     ok = ok && choose_frame(r, from_coord, frame);
     OCTDestroyCoordinateTransformation(from_coord);
-    OSRRelease(coord);
+    fl_srs_release(coord);
     if (!ok)
         return 0;
     r->model = fl_foci_build_model(&r->foci, frame);
@@ -828,6 +834,20 @@ static void fill_stats(run *r)
     snprintf(s->work_srs, sizeof s->work_srs, "%s", label);
 }
 
+/* Non-zero when path names the same file as one of the sources. */
+static int is_a_source(const char *path, int n_src, GDALDatasetH *src)
+{
+    VSIStatBufL a, b;
+    const int known = VSIStatL(path, &a) == 0;
+    for (int i = 0; i < n_src; i++) {
+        const char *name = GDALGetDescription(src[i]);
+        if (EQUAL(name, path) ||
+            (known && VSIStatL(name, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino))
+            return 1;
+    }
+    return 0;
+}
+
 static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
 {
     const fl_warp_options *o = r->o;
@@ -841,7 +861,7 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
         ok = progress(r, 0.0) && copy_dataset(r, src[i], NULL, 1);
     }
     /* the route layer is written too, when it is not one of the sources */
-    if (ok && r->route_ds && r->out.multi_layer)
+    if (ok && r->route_ds && r->out.multi_layer && !is_a_source(r->o->route, n_src, src))
         ok = copy_dataset(r, r->route_ds, r->route_layer, 0);
     if (ok && r->out.multi_layer) {
         OGRSpatialReferenceH srs =
@@ -860,7 +880,7 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
             r->stats.n_layers += ok;
         }
         OCTDestroyCoordinateTransformation(ct);
-        OSRRelease(srs);
+        fl_srs_release(srs);
     } else if (ok && (o->has_grid || r->route_ds)) {
         CPLError(CE_Warning, CPLE_AppDefined,
                  "the output format holds one layer: the route, foci and grid "
@@ -926,9 +946,9 @@ GDALDatasetH fl_warp_dataset(const char *dest, GDALDatasetH dst_ds, int n_src,
     fl_geom_warper_clear(&r.warper);
     fl_model_free(r.model);
     fl_foci_clear(&r.foci);
-    OSRRelease(r.s_srs);
-    OSRRelease(r.ref);
-    OSRRelease(r.work);
+    fl_srs_release(r.s_srs);
+    fl_srs_release(r.ref);
+    fl_srs_release(r.work);
     if (r.route_ds)
         GDALClose(r.route_ds);
     if (o->stats && result)

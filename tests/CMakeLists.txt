@@ -20,6 +20,9 @@ focusline_c_test(test_model)
 focusline_c_test(test_densify)
 focusline_c_test(test_threads)
 focusline_c_test(test_reference_cases ${CMAKE_CURRENT_SOURCE_DIR}/data/reference_cases.txt)
+focusline_c_test(test_warp_options ${PROJECT_SOURCE_DIR}/testdata/town.gpkg
+                 ${CMAKE_CURRENT_BINARY_DIR}/scratch_warp_options)
+target_link_libraries(test_warp_options PRIVATE GDAL::GDAL)
 
 # The reference file is what the independent script computes today.
 if(Python3_Interpreter_FOUND)
@@ -43,3 +46,19 @@ if(NOT FOCUSLINE_SANITIZE)
                    ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/install_consumer)
 endif()
+
+# ogrfocusline as a user runs it: pytest under Debian's python3 (osgeo).
+set(FOCUSLINE_PYTEST_ENV
+    "FOCUSLINE_OGRFOCUSLINE=$<TARGET_FILE:ogrfocusline>"
+    "FOCUSLINE_LIBRARY=$<TARGET_FILE:focusline>"
+    "FOCUSLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "FOCUSLINE_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data"
+    "PROJ_NETWORK=OFF")
+if(FOCUSLINE_SANITIZE)
+  # the Python interpreter is not built with the sanitizers: preload them
+  list(APPEND FOCUSLINE_PYTEST_ENV "FOCUSLINE_SANITIZED=1")
+endif()
+add_test(NAME ogrfocusline_pytest
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                 ${CMAKE_CURRENT_SOURCE_DIR}/utility)
+set_tests_properties(ogrfocusline_pytest PROPERTIES ENVIRONMENT "${FOCUSLINE_PYTEST_ENV}")
