@@ -34,6 +34,21 @@ add_subdirectory(src)
 add_subdirectory(apps)
 add_subdirectory(examples)
 
+# The manual page, built with Sphinx from docs/ogrfocusline.rst.
+find_program(SPHINX_BUILD sphinx-build)
+if(SPHINX_BUILD)
+  set(FOCUSLINE_MAN ${CMAKE_CURRENT_BINARY_DIR}/man/ogrfocusline.1)
+  add_custom_command(OUTPUT ${FOCUSLINE_MAN}
+    COMMAND ${SPHINX_BUILD} -q -b man ${CMAKE_CURRENT_SOURCE_DIR}/docs
+            ${CMAKE_CURRENT_BINARY_DIR}/man
+    DEPENDS docs/ogrfocusline.rst docs/conf.py docs/index.rst
+    COMMENT "Building the manual page ogrfocusline(1)")
+  add_custom_target(man ALL DEPENDS ${FOCUSLINE_MAN})
+  install(FILES ${FOCUSLINE_MAN} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+else()
+  message(STATUS "sphinx-build not found: the manual page is not built")
+endif()
+
 if(FOCUSLINE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

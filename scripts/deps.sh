@@ -1,10 +1,14 @@
 #!/bin/sh
 # Installs the Debian 12 packages focusline needs that are missing.
-# Usage: scripts/deps.sh [build|test]   (test also installs what tests need)
+# Usage: scripts/deps.sh [build|demo|test]
+#   demo also installs what the demo's picture needs, test what tests need
 set -eu
 want="build-essential cmake pkg-config libgdal-dev gdal-bin libproj-dev proj-bin libgeos-dev"
+if [ "${1:-build}" = demo ]; then
+    want="$want python3 python3-gdal python3-matplotlib"
+fi
 if [ "${1:-build}" = test ]; then
-    want="$want libcmocka-dev python3 python3-gdal python3-pytest"
+    want="$want libcmocka-dev python3 python3-gdal python3-pytest python3-sphinx"
 fi
 missing=""
 for p in $want; do

@@ -62,3 +62,11 @@ add_test(NAME ogrfocusline_pytest
          COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
                  ${CMAKE_CURRENT_SOURCE_DIR}/utility)
 set_tests_properties(ogrfocusline_pytest PROPERTIES ENVIRONMENT "${FOCUSLINE_PYTEST_ENV}")
+
+# Every option of ogrfocusline --help is documented, in the page and the man page.
+if(SPHINX_BUILD)
+  add_test(NAME every_option_is_documented
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_options_documented.py
+                   $<TARGET_FILE:ogrfocusline> ${PROJECT_SOURCE_DIR}/docs/ogrfocusline.rst
+                   ${FOCUSLINE_MAN})
+endif()
