@@ -3,6 +3,7 @@
  * parameters, and the warped grid of the paper's Figure 7.
  */
 #include "fl_display.h"
+#include "fl_ogr_internal.h"
 
 #include <cpl_conv.h>
 #include <cpl_error.h>
@@ -17,7 +18,7 @@ static OGRLayerH create_layer(fl_output *out, const char *want,
     OGRLayerH l = GDALDatasetCreateLayer(out->ds, name, srs, type, lco);
     if (!l)
         CPLError(CE_Failure, CPLE_AppDefined, "cannot create layer '%s': %s", name,
-                 CPLGetLastErrorMsg());
+                 fl_last_error());
     return l;
 }
 

@@ -6,8 +6,18 @@
 
 #include "focusline_ogr.h"
 
+#include <cpl_error.h>
+#include <cpl_string.h>
 #include <ogr_api.h>
 #include <ogr_srs_api.h>
+
+/* A copy of CPLGetLastErrorMsg() that can be passed to CPLError, which
+ * overwrites the original while it formats the new message. Rotating
+ * static storage (CPLSPrintf). */
+static inline const char *fl_last_error(void)
+{
+    return CPLSPrintf("%s", CPLGetLastErrorMsg());
+}
 
 /* How a length given by the user is to be read. */
 typedef enum fl_length_unit {

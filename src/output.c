@@ -7,6 +7,7 @@
 /* stat64 (VSIStatBufL) and getpid are POSIX and LFS, not C11 */
 #define _GNU_SOURCE
 #include "fl_output.h"
+#include "fl_ogr_internal.h"
 
 #include <cpl_conv.h>
 #include <cpl_error.h>
@@ -157,7 +158,7 @@ int fl_output_open(fl_output *out, const char *dest, const char *format,
     }
     out->ds = GDALCreate(out->driver, out->path, 0, 0, 0, GDT_Unknown, dsco);
     if (!out->ds) {
-        const char *why = CPLGetLastErrorMsg();
+        const char *why = fl_last_error();
         CPLError(CE_Failure, CPLE_FileIO, "cannot create output '%s'%s%s", dest,
                  why[0] ? ": " : "", why);
         fl_output_abandon(out);
@@ -178,7 +179,7 @@ GDALDatasetH fl_output_commit(fl_output *out)
     out->ds = NULL;
     if (CPLGetLastErrorType() == CE_Failure) {
         CPLError(CE_Failure, CPLE_FileIO, "writing '%s' failed: %s", out->dest,
-                 CPLGetLastErrorMsg());
+                 fl_last_error());
         fl_output_abandon(out);
         return NULL;
     }

@@ -202,7 +202,7 @@ static int locate_route(run *r, int n_src, GDALDatasetH *src)
                                  NULL, NULL);
         if (!r->route_ds) {
             CPLError(CE_Failure, CPLE_OpenFailed, "-route '%s': cannot open it: %s",
-                     o->route, CPLGetLastErrorMsg());
+                     o->route, fl_last_error());
             return 0;
         }
         r->route_src_ds = r->route_ds;
@@ -231,7 +231,7 @@ static int locate_route(run *r, int n_src, GDALDatasetH *src)
     if (r->route_layer && o->route_where &&
         OGR_L_SetAttributeFilter(r->route_layer, o->route_where) != OGRERR_NONE) {
         CPLError(CE_Failure, CPLE_AppDefined, "-route_where \"%s\": %s", o->route_where,
-                 CPLGetLastErrorMsg());
+                 fl_last_error());
         return 0;
     }
     return 1;
@@ -455,7 +455,7 @@ static int read_foci_datasource(run *r)
                                  NULL);
     if (!ds) {
         CPLError(CE_Failure, CPLE_OpenFailed, "-foci '%s': cannot open it: %s", path,
-                 CPLGetLastErrorMsg());
+                 fl_last_error());
         return 0;
     }
     int ok = 1;
@@ -581,7 +581,7 @@ static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
         job.dst = GDALDatasetCreateLayer(r->out.ds, name, out_srs, type, o->lco);
         if (!job.dst) {
             CPLError(CE_Failure, CPLE_AppDefined, "cannot create layer '%s' in '%s': %s",
-                     name, r->out.dest, CPLGetLastErrorMsg());
+                     name, r->out.dest, fl_last_error());
             ok = 0;
         }
     }
@@ -591,7 +591,7 @@ static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
         OGRFieldDefnH fd = OGR_FD_GetFieldDefn(sdefn, i);
         if (OGR_L_CreateField(job.dst, fd, TRUE) != OGRERR_NONE) {
             CPLError(CE_Failure, CPLE_AppDefined, "cannot create field '%s' of layer '%s': %s",
-                     OGR_Fld_GetNameRef(fd), name, CPLGetLastErrorMsg());
+                     OGR_Fld_GetNameRef(fd), name, fl_last_error());
             ok = 0;
             break;
         }
@@ -676,7 +676,7 @@ static int write_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
     }
     if (ok && OGR_L_CreateFeature(job->dst, out) != OGRERR_NONE) {
         CPLError(CE_Failure, CPLE_AppDefined, "cannot write feature %lld of layer '%s': %s",
-                 (long long)OGR_F_GetFID(f), OGR_L_GetName(job->dst), CPLGetLastErrorMsg());
+                 (long long)OGR_F_GetFID(f), OGR_L_GetName(job->dst), fl_last_error());
         ok = 0;
     }
     OGR_F_Destroy(out);
@@ -752,6 +752,9 @@ static int build(run *r, int n_src, GDALDatasetH *src)
         }
         if (ok)
             OGR_G_GetEnvelope(rr.collection, &route_env);
+        /* the route layer may be a source: copy all of it, not just the route */
+        if (o->route_where)
+            OGR_L_SetAttributeFilter(r->route_layer, NULL);
     } else {
         GDALDatasetH ds = NULL;
         OGRLayerH l = first_geometry_layer(r, n_src, src, &ds);
