@@ -120,8 +120,28 @@ typedef int (*feature_fn)(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f);
  * dataset order for formats that need it (OSM .pbf), keeping r->fraction
  * (the share of ds read so far) up to date. fn may return 0 to stop, and
  * the function then returns 0. */
+static int read_features(run *r, GDALDatasetH ds, OGRLayerH layer, feature_fn fn,
+                         void *ctx);
+
+/* A read that GDAL reported as failed fails the run: a source that cannot
+ * be read must not pass for an empty one. */
 static int for_each_feature(run *r, GDALDatasetH ds, OGRLayerH layer, feature_fn fn,
                             void *ctx)
+{
+    CPLErrorReset();
+    if (!read_features(r, ds, layer, fn, ctx))
+        return 0;
+    if (CPLGetLastErrorType() == CE_Failure) {
+        CPLError(CE_Failure, CPLE_AppDefined, "reading '%s'%s%s%s failed: %s",
+                 GDALGetDescription(ds), layer ? " (layer '" : "",
+                 layer ? OGR_L_GetName(layer) : "", layer ? "')" : "", fl_last_error());
+        return 0;
+    }
+    return 1;
+}
+
+static int read_features(run *r, GDALDatasetH ds, OGRLayerH layer, feature_fn fn,
+                         void *ctx)
 {
     r->fraction = 0.0;
     if (GDALDatasetTestCapability(ds, ODsCRandomLayerRead)) {
@@ -561,8 +581,14 @@ static void free_jobs(run *r)
 static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
 {
     const fl_warp_options *o = r->o;
+    CPLErrorReset();
     OGRFeatureDefnH sdefn = OGR_L_GetLayerDefn(src);
     const OGRwkbGeometryType type = OGR_GT_GetLinear(OGR_L_GetGeomType(src));
+    if (CPLGetLastErrorType() == CE_Failure) {
+        CPLError(CE_Failure, CPLE_AppDefined, "cannot read layer '%s' of '%s': %s",
+                 OGR_L_GetName(src), GDALGetDescription(ds), fl_last_error());
+        return 0;
+    }
     layer_job job;
     memset(&job, 0, sizeof job);
     job.src = src;

@@ -1,0 +1,194 @@
+"""What the Focus Line algorithms share: the parameters, turning them into
+ogrfocusline's options (one parser, one meaning), input layers handed to OGR
+through a VRT, and the call into libfocusline."""
+import os
+import tempfile
+from xml.sax.saxutils import escape, quoteattr
+
+from qgis.core import (
+    QgsProcessing,
+    QgsProcessingAlgorithm,
+    QgsProcessingException,
+    QgsProcessingParameterEnum,
+    QgsProcessingParameterExtent,
+    QgsProcessingParameterFeatureSource,
+    QgsProcessingParameterNumber,
+)
+
+from .. import libfocusline
+
+UNITS = [
+    ("Map units of the working CRS", ""),
+    ("Metres on the ground", "m"),
+    ("Millimetres on paper (needs the scale)", "mm"),
+    ("Centimetres on paper (needs the scale)", "cm"),
+]
+
+COMMON_HELP = """
+<p><b>Route</b>: a line layer; every segment becomes a focus line that pushes
+the map away from the route. <b>Old width</b> and <b>new width</b> are the
+full widths of the route symbol now and as it needs to be (W0, W1), in the
+<b>width units</b>; paper units need the <b>map scale</b> (1:scale).
+<b>Damping</b>: how far beyond each segment's end the distortion fades out
+(default: the new width).</p>
+<p><b>Focus points</b>: points with numeric fields <i>r_old</i>, <i>r_new</i>
+(the disc of radius r_old grows to r_new, e.g. a roundabout kept round).
+<b>Focus lines</b>: lines with <i>w_old</i>, <i>w_new</i> and optionally
+<i>damping</i>. Their values are in working CRS units (metres).</p>
+<p><b>Frame</b>: the map sheet; nothing outside it moves (default: the foci's
+bounding box grown by half its size, at least ten new widths).
+<b>Densify tolerance</b> (metres, 0 = none): lines follow the curved image
+of their straight edges within it. <b>Grid spacing</b> (metres, 0 = none):
+adds a warped grid layer.</p>
+<p>The same library and options as the ogrfocusline utility; see its manual
+page for the model.</p>
+"""
+
+
+class FocusLineAlgorithm(QgsProcessingAlgorithm):
+    """Base: the parameters every Focus Line algorithm takes."""
+
+    ROUTE = "ROUTE"
+    WIDTH_OLD = "WIDTH_OLD"
+    WIDTH_NEW = "WIDTH_NEW"
+    UNITS = "UNITS"
+    SCALE = "SCALE"
+    DAMPING = "DAMPING"
+    FOCUS_POINTS = "FOCUS_POINTS"
+    FOCUS_LINES = "FOCUS_LINES"
+    FRAME = "FRAME"
+    DENSIFY = "DENSIFY"
+    GRID = "GRID"
+
+    def group(self):
+        return ""
+
+    def groupId(self):  # noqa: N802
+        return ""
+
+    def createInstance(self):  # noqa: N802
+        return type(self)()
+
+    def add_common_parameters(self, grid_default=0.0, route_optional=True):
+        self.addParameter(QgsProcessingParameterFeatureSource(
+            self.ROUTE, "Route", [QgsProcessing.TypeVectorLine],
+            optional=route_optional))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.WIDTH_OLD, "Old width of the route symbol (W0)",
+            QgsProcessingParameterNumber.Double, 8.0, minValue=0.0))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.WIDTH_NEW, "New width of the route symbol (W1)",
+            QgsProcessingParameterNumber.Double, 40.0, minValue=0.0))
+        self.addParameter(QgsProcessingParameterEnum(
+            self.UNITS, "Width units", [u[0] for u in UNITS], defaultValue=1))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.SCALE, "Map scale 1:", QgsProcessingParameterNumber.Double,
+            optional=True, minValue=0.0))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.DAMPING, "Damping length (width units; default: the new width)",
+            QgsProcessingParameterNumber.Double, optional=True, minValue=0.0))
+        self.addParameter(QgsProcessingParameterFeatureSource(
+            self.FOCUS_POINTS, "Focus points (fields r_old, r_new)",
+            [QgsProcessing.TypeVectorPoint], optional=True))
+        self.addParameter(QgsProcessingParameterFeatureSource(
+            self.FOCUS_LINES, "Focus lines (fields w_old, w_new, damping)",
+            [QgsProcessing.TypeVectorLine], optional=True))
+        self.addParameter(QgsProcessingParameterExtent(
+            self.FRAME, "Frame (map sheet)", optional=True))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.DENSIFY, "Densify tolerance in metres (0: none)",
+            QgsProcessingParameterNumber.Double, 0.1, minValue=0.0))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.GRID, "Grid spacing in metres (0: no grid)",
+            QgsProcessingParameterNumber.Double, grid_default, minValue=0.0))
+
+    # -- inputs ---------------------------------------------------------
+
+    def ogr_layer(self, parameters, name, context, feedback):
+        """(path, layer name) of a source parameter as OGR can open it; a
+        memory layer, a database table or a selection is exported to a
+        temporary GeoPackage by QGIS. None when the parameter is unset."""
+        if parameters.get(name) in (None, ""):
+            return None
+        if self.parameterAsSource(parameters, name, context) is None:
+            return None
+        path, layer = self.parameterAsCompatibleSourceLayerPathAndLayerName(
+            parameters, name, context, ["gpkg", "shp", "geojson", "fgb"], "gpkg",
+            feedback)
+        return path, layer or os.path.splitext(os.path.basename(path))[0]
+
+    @staticmethod
+    def write_vrt(path, layers):
+        """An OGR VRT with one layer per (name, path, source layer)."""
+        with open(path, "w", encoding="utf-8") as fh:
+            fh.write("<OGRVRTDataSource>\n")
+            for name, src, src_layer in layers:
+                fh.write("  <OGRVRTLayer name=%s>\n" % quoteattr(name))
+                fh.write("    <SrcDataSource shared=\"0\">%s</SrcDataSource>\n" % escape(src))
+                fh.write("    <SrcLayer>%s</SrcLayer>\n" % escape(src_layer))
+                fh.write("  </OGRVRTLayer>\n")
+            fh.write("</OGRVRTDataSource>\n")
+        return path
+
+    def build_options(self, parameters, context, feedback, workdir):
+        """The argv options of ogrfocusline for these parameters."""
+        unit = UNITS[self.parameterAsEnum(parameters, self.UNITS, context)][1]
+        w_old = self.parameterAsDouble(parameters, self.WIDTH_OLD, context)
+        w_new = self.parameterAsDouble(parameters, self.WIDTH_NEW, context)
+        args = ["-width", "%r%s" % (w_old, unit), "%r%s" % (w_new, unit)]
+        if parameters.get(self.SCALE) not in (None, ""):
+            args += ["-scale", repr(self.parameterAsDouble(parameters, self.SCALE, context))]
+        if parameters.get(self.DAMPING) not in (None, ""):
+            damping = self.parameterAsDouble(parameters, self.DAMPING, context)
+            args += ["-damping", "%r%s" % (damping, unit)]
+        route = self.ogr_layer(parameters, self.ROUTE, context, feedback)
+        if route:
+            args += ["-route", route[0], "-route_layer", route[1]]
+        foci = []
+        for name, key in (("focus_points", self.FOCUS_POINTS),
+                          ("focus_lines", self.FOCUS_LINES)):
+            layer = self.ogr_layer(parameters, key, context, feedback)
+            if layer:
+                foci.append((name, layer[0], layer[1]))
+        if foci:
+            args += ["-foci", self.write_vrt(os.path.join(workdir, "foci.vrt"), foci)]
+        if not route and not foci:
+            raise QgsProcessingException(
+                "Nothing to distort: give a route, focus points or focus lines")
+        if parameters.get(self.FRAME) not in (None, ""):
+            rect = self.parameterAsExtent(parameters, self.FRAME, context)
+            crs = self.parameterAsExtentCrs(parameters, self.FRAME, context)
+            if not rect.isNull():
+                args += ["-frame"] + [repr(v) for v in (rect.xMinimum(), rect.yMinimum(),
+                                                        rect.xMaximum(), rect.yMaximum())]
+                if crs.isValid():
+                    args += ["-coord_srs", crs.authid() or crs.toWkt()]
+        densify = self.parameterAsDouble(parameters, self.DENSIFY, context)
+        args += ["-densify", "%rm" % densify if densify > 0 else "NONE"]
+        grid = self.parameterAsDouble(parameters, self.GRID, context)
+        if grid > 0:
+            args += ["-grid", "%rm" % grid]
+        return args
+
+    # -- running --------------------------------------------------------
+
+    def run_library(self, dest, sources, args, feedback):
+        """Calls libfocusline; progress and cancelling go through feedback;
+        errors become QgsProcessingException with the library's message."""
+        try:
+            lib = libfocusline.load()
+        except OSError as e:
+            raise QgsProcessingException(str(e))
+        feedback.pushDebugInfo("focusline options: %s" % " ".join(args))
+        try:
+            libfocusline.warp(lib, dest, sources, ["-overwrite"] + args,
+                              progress=lambda done: feedback.setProgress(100.0 * done),
+                              is_canceled=feedback.isCanceled)
+        except libfocusline.FocusLineError as e:
+            if e.cancelled:
+                raise QgsProcessingException("Cancelled: no output was written")
+            raise QgsProcessingException(str(e))
+
+    @staticmethod
+    def workdir():
+        return tempfile.mkdtemp(prefix="focusline-")
