@@ -32,6 +32,7 @@ find_package(GDAL 3.6 REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+add_subdirectory(plugin)
 add_subdirectory(examples)
 
 # The manual page, built with Sphinx from docs/ogrfocusline.rst.

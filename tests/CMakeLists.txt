@@ -70,3 +70,15 @@ if(SPHINX_BUILD)
                    $<TARGET_FILE:ogrfocusline> ${PROJECT_SOURCE_DIR}/docs/ogrfocusline.rst
                    ${FOCUSLINE_MAN})
 endif()
+
+# The QGIS plugin in real QGIS 3.22, headless (skipped under the sanitizers).
+add_test(NAME qgis_plugin_pytest
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                 ${CMAKE_CURRENT_SOURCE_DIR}/plugin)
+set_tests_properties(qgis_plugin_pytest PROPERTIES
+  ENVIRONMENT "${FOCUSLINE_PYTEST_ENV};QT_QPA_PLATFORM=offscreen")
+
+# The plugin zip holds the plugin and the library, as QGIS's "Install from ZIP" needs.
+add_test(NAME plugin_zip_is_installable
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plugin/check_zip.py
+                 ${PROJECT_BINARY_DIR}/focusline-plugin-${PROJECT_VERSION}.zip)

@@ -2,8 +2,9 @@
 
 The plugin passes the same argv options as ogrfocusline to
 fl_warp_options_new, so the two mean the same. Every function gets its
-argtypes and restype; the library is looked up in FOCUSLINE_LIBRARY, next
-to this file (lib/, as packed by the zip target), then on the system.
+argtypes and restype; the library is looked up in FOCUSLINE_LIBRARY, where
+cmake --install put it, next to this file (lib/, as packed by the zip
+target), then on the system.
 """
 import ctypes
 import ctypes.util
@@ -28,6 +29,11 @@ def _candidates():
     env = os.environ.get("FOCUSLINE_LIBRARY")
     if env:
         yield env
+    try:  # written by cmake --install
+        from ._install_paths import LIBRARY
+        yield LIBRARY
+    except ImportError:
+        pass
     here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "lib")
     if os.path.isdir(here):
         for name in sorted(os.listdir(here)):

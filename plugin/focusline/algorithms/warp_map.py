@@ -53,13 +53,16 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
             path, src_layer = QgsProcessingUtils.convertToCompatibleFormatAndLayerName(
                 layer, False, "input", ["gpkg", "shp", "geojson", "fgb"], "gpkg",
                 context, feedback)
-            name = layer.name()
-            k = 2
+            src_layer = src_layer or os.path.splitext(os.path.basename(path))[0]
+            # a file layer keeps its own layer name, as with ogrfocusline;
+            # others (memory, database) are named as in the project
+            base = src_layer if layer.providerType() == "ogr" else layer.name()
+            name, k = base, 2
             while name.lower() in used:
-                name = "%s_%d" % (layer.name(), k)
+                name = "%s_%d" % (base, k)
                 k += 1
             used.add(name.lower())
-            entries.append((name, path, src_layer or os.path.splitext(os.path.basename(path))[0]))
+            entries.append((name, path, src_layer))
         sources = [self.write_vrt(os.path.join(workdir, "inputs.vrt"), entries)]
         args = self.build_options(parameters, context, feedback, workdir)
         dest = self.parameterAsFileOutput(parameters, self.OUTPUT, context)

@@ -1,0 +1,173 @@
+"""The QGIS Processing plugin, run in real QGIS 3.22 (headless): each
+algorithm equals ogrfocusline with the same parameters, cancelling leaves no
+output, bad parameters give the library's message."""
+import os
+import re
+import subprocess
+
+import pytest
+
+from conftest import ROOT, TOWN, assert_same_layer, features, ogrfocusline
+
+PLUGIN = os.path.join(ROOT, "plugin", "focusline")
+
+
+def run(alg, params, feedback=None):
+    import processing
+    from qgis.core import QgsProcessingContext, QgsProject
+    context = QgsProcessingContext()
+    context.setProject(QgsProject.instance())
+    return processing.run(alg, params, context=context, feedback=feedback)
+
+
+def test_provider_lists_three_algorithms_with_help(qgis_app):
+    from qgis.core import QgsApplication
+    provider = QgsApplication.processingRegistry().providerById("focusline")
+    assert provider.name() == "Focus Line"
+    algs = {a.id(): a for a in provider.algorithms()}
+    assert set(algs) == {"focusline:warpmap", "focusline:warplayer",
+                         "focusline:distortiongrid"}
+    for alg in algs.values():
+        assert "Route" in alg.shortHelpString() and len(alg.shortHelpString()) > 300
+
+
+def test_warp_map_equals_ogrfocusline(qgis_app, town_layer, tmp_path):
+    out = str(tmp_path / "plugin.gpkg")
+    names = ["streets", "pois", "buildings", "route_parallel"]
+    result = run("focusline:warpmap", {
+        "INPUTS": [town_layer(n) for n in names], "ROUTE": town_layer("route"),
+        "WIDTH_OLD": 3, "WIDTH_NEW": 15, "UNITS": 2, "SCALE": 2500, "DAMPING": 12,
+        "GRID": 100, "OUTPUT": out})
+    assert result["OUTPUT"] == out
+    assert len(result["OUTPUT_LAYERS"]) == len(names) + 3  # route, focus_lines, grid
+    ref = str(tmp_path / "cli.gpkg")
+    code, err = ogrfocusline("-width", "3.0mm", "15.0mm", "-scale", "2500.0", "-damping",
+                             "12.0mm", "-route", TOWN, "-route_layer", "route",
+                             "-densify", "0.1m", "-grid", "100.0m", ref, TOWN)
+    assert code == 0, err
+    counts = {n: assert_same_layer(out, n, ref, n) for n in names + ["focus_lines", "grid"]}
+    assert counts["streets"] == 77 and counts["pois"] == 40 and counts["buildings"] == 35
+    assert counts["focus_lines"] == 16
+    # the warp really moved the map
+    before = features(TOWN, "pois")
+    after = features(out, "pois")
+    moved = sum(1 for fid in before if before[fid][1] != after[fid][1])
+    assert moved > 20
+
+
+def test_warp_layer_writes_a_memory_sink_like_ogrfocusline(qgis_app, town_layer, tmp_path):
+    result = run("focusline:warplayer", {
+        "INPUT": town_layer("buildings"), "ROUTE": town_layer("route"),
+        "WIDTH_OLD": 8, "WIDTH_NEW": 40, "UNITS": 1, "OUTPUT": "memory:"})
+    layer = result["OUTPUT"]
+    assert layer.featureCount() == 35
+    assert layer.crs().authid() == "EPSG:25833"
+    ref = str(tmp_path / "cli.gpkg")
+    code, err = ogrfocusline("-width", "8.0m", "40.0m", "-route", TOWN, "-route_layer",
+                             "route", "-densify", "0.1m", ref, TOWN)
+    assert code == 0, err
+    expected = features(ref, "buildings")
+    worst = 0.0
+    for f in layer.getFeatures():
+        attrs, pts = expected[f["fid"]]
+        assert f["name"] == attrs["name"] and f["levels"] == attrs["levels"]
+        got = [(v.x(), v.y()) for v in f.geometry().vertices()]
+        assert len(got) == len(pts)
+        worst = max([worst] + [max(abs(a[0] - b[0]), abs(a[1] - b[1])) for a, b in zip(got, pts)])
+    assert worst <= 1e-9
+
+
+def test_warp_layer_honours_a_selection(qgis_app, town_layer):
+    from qgis.core import QgsProcessingFeatureSourceDefinition
+    streets = town_layer("streets")
+    streets.selectByExpression("\"highway\" = 'primary'")
+    n = streets.selectedFeatureCount()
+    assert 0 < n < 77
+    result = run("focusline:warplayer", {
+        "INPUT": QgsProcessingFeatureSourceDefinition(streets.id(), True),
+        "ROUTE": town_layer("route"), "OUTPUT": "memory:"})
+    assert result["OUTPUT"].featureCount() == n
+
+
+def test_distortion_grid_equals_the_grid_of_ogrfocusline(qgis_app, town_layer, tmp_path):
+    result = run("focusline:distortiongrid", {
+        "ROUTE": town_layer("route"), "GRID": 100, "OUTPUT": "memory:"})
+    layer = result["OUTPUT"]
+    ref = str(tmp_path / "cli.gpkg")
+    code, err = ogrfocusline("-width", "8.0m", "40.0m", "-route", TOWN, "-route_layer",
+                             "route", "-densify", "0.1m", "-grid", "100.0m", ref, TOWN)
+    assert code == 0, err
+    expected = features(ref, "grid")
+    # frame 499900..501200 x 5799910..5801090: 14 lines of constant x, 12 of y
+    assert layer.featureCount() == len(expected) == 26
+    got = sorted((f["axis"], f["value"], len(list(f.geometry().vertices())))
+                 for f in layer.getFeatures())
+    want = sorted((a["axis"], a["value"], len(p)) for a, p in expected.values())
+    assert got == want
+
+
+def test_cancelling_stops_the_run_and_leaves_no_output(qgis_app, town_layer, tmp_path):
+    from qgis.core import QgsProcessingException, QgsProcessingFeedback
+
+    class CancelAtOnce(QgsProcessingFeedback):
+        def setProgress(self, progress):  # noqa: N802
+            super().setProgress(progress)
+            self.cancel()
+
+    out = tmp_path / "cancelled.gpkg"
+    with pytest.raises(QgsProcessingException, match="Cancelled: no output was written"):
+        run("focusline:warpmap", {"INPUTS": [town_layer("streets")],
+                                  "ROUTE": town_layer("route"), "OUTPUT": str(out)},
+            feedback=CancelAtOnce())
+    assert not out.exists()
+    assert not [p for p in os.listdir(tmp_path) if "focusline-tmp" in p]
+
+
+@pytest.mark.parametrize("params, message", [
+    ({"WIDTH_OLD": 40, "WIDTH_NEW": 8}, "need 0 < old width <= new width"),
+    ({"UNITS": 2}, "paper units (cm, mm) need -scale"),
+    ({"ROUTE": None}, "Nothing to distort"),
+])
+def test_bad_parameters_give_the_library_message(qgis_app, town_layer, tmp_path, params,
+                                                 message):
+    from qgis.core import QgsProcessingException
+    base = {"INPUTS": [town_layer("streets")], "ROUTE": town_layer("route"),
+            "OUTPUT": str(tmp_path / "bad.gpkg")}
+    base.update(params)
+    with pytest.raises(QgsProcessingException, match=re.escape(message)):
+        run("focusline:warpmap", base)
+    assert not (tmp_path / "bad.gpkg").exists()
+
+
+def test_plugin_changes_nothing_process_wide():
+    """No GDAL error handler, config option or exception mode is set by the
+    plugin's code (QGIS owns them)."""
+    forbidden = re.compile(r"SetConfigOption|PushErrorHandler|SetErrorHandler|UseExceptions|"
+                           r"GDALDestroy|CPLSetErrorHandler")
+    for dirpath, _, files in os.walk(PLUGIN):
+        for name in files:
+            if name.endswith(".py"):
+                with open(os.path.join(dirpath, name), encoding="utf-8") as fh:
+                    text = fh.read()
+                assert not forbidden.search(text), name
+
+
+def test_qgis_process_runs_the_plugin_as_a_script_would(tmp_path):
+    env = dict(os.environ, QGIS_PLUGINPATH=os.path.join(ROOT, "plugin"),
+               QGIS_CUSTOM_CONFIG_PATH=str(tmp_path / "profile"), QT_QPA_PLATFORM="offscreen")
+    qp = "/usr/bin/qgis_process.bin"
+    p = subprocess.run([qp, "plugins", "enable", "focusline"], env=env, capture_output=True,
+                       text=True, timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+    out = str(tmp_path / "qp.gpkg")
+    p = subprocess.run([qp, "run", "focusline:warpmap", "--",
+                        "INPUTS=%s|layername=streets" % TOWN,
+                        "ROUTE=%s|layername=route" % TOWN, "WIDTH_OLD=8", "WIDTH_NEW=40",
+                        "UNITS=1", "OUTPUT=%s" % out], env=env, capture_output=True, text=True,
+                       timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+    ref = str(tmp_path / "cli.gpkg")
+    code, err = ogrfocusline("-width", "8.0m", "40.0m", "-route", TOWN, "-route_layer",
+                             "route", "-densify", "0.1m", ref, TOWN)
+    assert code == 0, err
+    assert assert_same_layer(out, "streets", ref, "streets") == 77
