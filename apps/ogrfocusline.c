@@ -100,7 +100,8 @@ int main(int argc, char **argv)
     fl_warp_stats stats;
     memset(&stats, 0, sizeof stats);
     fl_warp_options_set_stats(opts, &stats);
-    if (bin.progress && !bin.quiet)
+    /* progress goes to stdout: not when the dataset goes there too */
+    if (bin.progress && !bin.quiet && !STARTS_WITH_CI(bin.dest, "/vsistdout"))
         fl_warp_options_set_progress(opts, GDALTermProgress, NULL);
 
     const int n_src = CSLCount(bin.sources);

@@ -22,10 +22,18 @@ fl_vec fl_focus_line_eval(const fl_focus *f, const fl_frame *frame,
     const double lambda = vx * f->ux + vy * f->uy;
     const double d = vy * f->ux - vx * f->uy; /* along n = (-uy, ux) */
 
-    /* eq. (8): r_i is the distance to the core segment A-B */
-    const double lc = lambda < 0.0 ? 0.0 : (lambda > f->length ? f->length : lambda);
-    const double cx = vx - lc * f->ux, cy = vy - lc * f->uy;
-    *dist2 = cx * cx + cy * cy;
+    /* eq. (8): r_i is the distance to the core segment A-B; beyond an end,
+     * measured from that end itself, so that the end is exactly at 0 */
+    if ((vx == 0.0 && vy == 0.0) || (px == f->bx && py == f->by)) {
+        *dist2 = 0.0; /* an end of the line, whatever rounding says */
+        return none;
+    }
+    if (lambda <= 0.0)
+        *dist2 = vx * vx + vy * vy;
+    else if (lambda >= f->length)
+        *dist2 = (px - f->bx) * (px - f->bx) + (py - f->by) * (py - f->by);
+    else
+        *dist2 = d * d;
 
     if (d == 0.0 || lambda < -f->damping || lambda > f->length + f->damping)
         return none; /* on the line, or outside the area of influence */
@@ -42,9 +50,10 @@ fl_vec fl_focus_line_eval(const fl_focus *f, const fl_frame *frame,
     if (lambda < 0.0 || lambda > f->length) {
         /* damping section: DMP_d(t) * |sin tau|, tau seen from the core end */
         const double t = lambda < 0.0 ? -lambda : lambda - f->length;
-        const double ex = lambda < 0.0 ? f->ax : f->bx;
-        const double ey = lambda < 0.0 ? f->ay : f->by;
-        k *= damping_by_distance(t, f->damping) * (r / hypot(px - ex, py - ey));
+        /* |sin tau| = r / |P - E|, with |P - E| = hypot(r, t): the same
+         * number, but never below r, so rounding at the very end of the
+         * core cannot divide by zero */
+        k *= damping_by_distance(t, f->damping) * (r / hypot(r, t));
     }
     const fl_vec delta = {k * mx, k * my};
     return delta;

@@ -103,6 +103,26 @@ static int rename_dataset(const char *from, const char *to)
     return ok;
 }
 
+/* Whether the output holds several layers. Drivers that keep one file a
+ * layer hold several as a directory (out/), but named as a file (out.shp,
+ * out.csv) the dataset is that one layer, and more layers would land as
+ * loose files beside it. */
+static int holds_several_layers(GDALDriverH drv, const char *dest)
+{
+    static const char *const per_file[] = {"ESRI Shapefile", "CSV", "MapInfo File"};
+    for (size_t i = 0; i < sizeof per_file / sizeof per_file[0]; i++) {
+        if (!EQUAL(GDALGetDriverShortName(drv), per_file[i]))
+            continue;
+        const char *exts = GDALGetMetadataItem(drv, GDAL_DMD_EXTENSIONS, NULL);
+        char **list = CSLTokenizeString(exts ? exts : "");
+        const int file = CPLGetExtension(dest)[0] && CSLFindString(list, CPLGetExtension(dest)) >= 0;
+        CSLDestroy(list);
+        return !file;
+    }
+    const char *multi = GDALGetMetadataItem(drv, GDAL_DCAP_MULTIPLE_VECTOR_LAYERS, NULL);
+    return multi && CPLTestBool(multi);
+}
+
 int fl_output_open(fl_output *out, const char *dest, const char *format,
                    char **dsco, int overwrite, int *usage)
 {
@@ -134,9 +154,7 @@ int fl_output_open(fl_output *out, const char *dest, const char *format,
             return 0;
         }
     }
-    const char *multi =
-        GDALGetMetadataItem(out->driver, GDAL_DCAP_MULTIPLE_VECTOR_LAYERS, NULL);
-    out->multi_layer = multi && CPLTestBool(multi);
+    out->multi_layer = holds_several_layers(out->driver, dest);
     out->dest = CPLStrdup(dest);
     out->in_place = is_stream(dest);
     if (!out->in_place && exists(dest) && !overwrite) {

@@ -25,6 +25,7 @@ typedef struct layer_job {
     OGRLayerH src, dst;
     int *field_map;  /* source field i -> output field field_map[i] */
     int n_geom;      /* geometry fields written */
+    int fid_field;   /* source field holding the output FID, or -1 */
     OGRCoordinateTransformationH to_work, to_out;
 } layer_job;
 
@@ -621,8 +622,16 @@ static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
             ok = 0;
             break;
         }
-        job.field_map[i] = OGR_FD_GetFieldCount(OGR_L_GetLayerDefn(job.dst)) - 1;
+        /* by name: a driver may put the field elsewhere (GPX has fixed
+         * fields) or launder its name (Shapefile), then it was appended */
+        OGRFeatureDefnH ddefn = OGR_L_GetLayerDefn(job.dst);
+        const int by_name = OGR_FD_GetFieldIndex(ddefn, OGR_Fld_GetNameRef(fd));
+        job.field_map[i] = by_name >= 0 ? by_name : OGR_FD_GetFieldCount(ddefn) - 1;
     }
+    /* a source field named like the output's FID column gives the FID */
+    job.fid_field = -1;
+    if (ok && OGR_L_GetFIDColumn(job.dst)[0])
+        job.fid_field = OGR_FD_GetFieldIndex(sdefn, OGR_L_GetFIDColumn(job.dst));
     if (ok && type != wkbNone) {
         const int n_geom = OGR_FD_GetGeomFieldCount(sdefn);
         for (int i = 1; i < n_geom && OGR_L_TestCapability(job.dst, OLCCreateGeomField); i++)
@@ -687,7 +696,12 @@ static int write_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
         geoms[i] = OGR_F_StealGeometryEx(f, i);
     OGRFeatureH out = OGR_F_Create(OGR_L_GetLayerDefn(job->dst));
     OGR_F_SetFromWithMap(out, f, TRUE, job->field_map);
-    OGR_F_SetFID(out, OGR_F_GetFID(f));
+    if (job->fid_field < 0)
+        OGR_F_SetFID(out, OGR_F_GetFID(f));
+    else if (OGR_F_IsFieldSetAndNotNull(f, job->fid_field))
+        OGR_F_SetFID(out, OGR_F_GetFieldAsInteger64(f, job->fid_field));
+    else
+        OGR_F_SetFID(out, OGRNullFID);
     int ok = 1;
     for (int i = 0; i < n_geom; i++) {
         if (!ok || i >= job->n_geom) {
@@ -882,16 +896,30 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
     const fl_warp_options *o = r->o;
     if (!fl_output_open(&r->out, r->dest, o->format, o->dsco, o->overwrite, usage))
         return 0;
-    fl_geom_warper_init(&r->warper, r->model, r->tolerance);
-    int ok = 1;
-    for (int i = 0; ok && i < n_src; i++) {
-        r->progress_base = 0.95 * i / n_src;
-        r->progress_span = 0.95 / n_src;
-        ok = progress(r, 0.0) && copy_dataset(r, src[i], NULL, 1);
+    int n_layers = 0;
+    for (int i = 0; i < n_src; i++)
+        n_layers += GDALDatasetGetLayerCount(src[i]);
+    if (!r->out.multi_layer && n_layers > 1) {
+        CPLError(CE_Failure, CPLE_NotSupported,
+                 "output '%s' (%s) holds one layer, but the sources have %d: write "
+                 "to a format that holds several (GPKG), to a directory, or give "
+                 "single-layer sources",
+                 r->dest, GDALGetDriverShortName(r->out.driver), n_layers);
+        *usage = 1;
+        return 0;
     }
+    fl_geom_warper_init(&r->warper, r->model, r->tolerance);
     /* the route layer is written too, when it is not one of the sources */
-    if (ok && r->route_ds && r->out.multi_layer && !is_a_source(r->o->route, n_src, src))
-        ok = copy_dataset(r, r->route_ds, r->route_layer, 0);
+    const int route_too =
+        r->route_ds && r->out.multi_layer && !is_a_source(r->o->route, n_src, src);
+    const int parts = n_src + route_too;
+    int ok = 1;
+    for (int i = 0; ok && i < parts; i++) {
+        r->progress_base = 0.95 * i / parts;
+        r->progress_span = 0.95 / parts;
+        ok = progress(r, 0.0) && (i < n_src ? copy_dataset(r, src[i], NULL, 1)
+                                            : copy_dataset(r, r->route_ds, r->route_layer, 0));
+    }
     if (ok && r->out.multi_layer) {
         OGRSpatialReferenceH srs =
             o->t_srs ? fl_srs_from_user("-t_srs", o->t_srs) : fl_srs_clone(r->ref);

@@ -139,6 +139,35 @@ static void test_r_max_is_measured_on_each_side(void **state)
     fl_model_free(m);
 }
 
+/* The ends of a slanted segment: rounding puts the foot of B a hair past B,
+ * into the damping section, at distance 0 from the end. */
+static void test_segment_ends_stay_where_they_are(void **state)
+{
+    (void)state;
+    fl_error err;
+    unsigned seed = 12345;
+    for (int k = 0; k < 2000; k++) {
+        fl_model *m = fl_model_new(0.0, 0.0, 100.0, 100.0, &err);
+        double v[4];
+        for (int i = 0; i < 4; i++) {
+            seed = seed * 1103515245u + 12345u;
+            v[i] = 5.0 + 90.0 * (double)(seed >> 8) / 16777216.0;
+        }
+        assert_int_equal(fl_model_add_focus_line(m, v[0], v[1], v[2], v[3], 8.0, 40.0,
+                                                 40.0, &err),
+                         FL_OK);
+        FL_ASSERT_WARP(m, v[0], v[1], v[0], v[1], 0.0);
+        FL_ASSERT_WARP(m, v[2], v[3], v[2], v[3], 0.0);
+        fl_model_free(m);
+    }
+    fl_model *m = fl_model_new(0.0, 0.0, 100.0, 100.0, &err);
+    assert_int_equal(fl_model_add_focus_line(m, 10.0, 10.0, 22.0, 17.0, 8.0, 40.0, 40.0,
+                                             &err),
+                     FL_OK);
+    FL_ASSERT_WARP(m, 22.0, 17.0, 22.0, 17.0, 0.0);
+    fl_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -150,6 +179,7 @@ int main(void)
         cmocka_unit_test(test_nothing_moves_outside_the_frame_or_on_its_border),
         cmocka_unit_test(test_nothing_moves_where_s1_reaches_1),
         cmocka_unit_test(test_r_max_is_measured_on_each_side),
+        cmocka_unit_test(test_segment_ends_stay_where_they_are),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
