@@ -71,12 +71,15 @@ if(SPHINX_BUILD)
                    ${FOCUSLINE_MAN})
 endif()
 
-# The QGIS plugin in real QGIS 3.22, headless (skipped under the sanitizers).
-add_test(NAME qgis_plugin_pytest
-         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
-                 ${CMAKE_CURRENT_SOURCE_DIR}/plugin)
-set_tests_properties(qgis_plugin_pytest PROPERTIES
-  ENVIRONMENT "${FOCUSLINE_PYTEST_ENV};QT_QPA_PLATFORM=offscreen")
+# The QGIS plugin in real QGIS 3.22, headless; not under the sanitizers,
+# whose library QGIS's Python cannot load.
+if(NOT FOCUSLINE_SANITIZE)
+  add_test(NAME qgis_plugin_pytest
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/plugin)
+  set_tests_properties(qgis_plugin_pytest PROPERTIES
+    ENVIRONMENT "${FOCUSLINE_PYTEST_ENV};QT_QPA_PLATFORM=offscreen")
+endif()
 
 # The plugin zip holds the plugin and the library, as QGIS's "Install from ZIP" needs.
 add_test(NAME plugin_zip_is_installable

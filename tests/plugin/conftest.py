@@ -13,9 +13,15 @@ LIBRARY = os.environ.get("FOCUSLINE_LIBRARY",
                          os.path.join(ROOT, "build", "src", "libfocusline.so"))
 TOWN = os.path.join(ROOT, "testdata", "town.gpkg")
 
-if os.environ.get("FOCUSLINE_SANITIZED"):
-    pytest.skip("the sanitized library cannot be loaded into QGIS's Python",
-                allow_module_level=True)
+
+
+def pytest_collection_modifyitems(config, items):
+    """The sanitized library cannot be loaded into QGIS's Python."""
+    if os.environ.get("FOCUSLINE_SANITIZED"):
+        skip = pytest.mark.skip(reason="libfocusline is built with sanitizers")
+        for item in items:
+            item.add_marker(skip)
+
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 os.environ["FOCUSLINE_LIBRARY"] = LIBRARY

@@ -617,3 +617,12 @@ def test_library_options_refuse_positional_datasets(lib):
         gdal.PopErrorHandler()
     assert not opts
     assert "out.gpkg" in msg and "Unexpected argument" in msg
+
+
+def test_blend_paper_is_the_default_and_changes_nothing(tmp_path, segment):
+    route, pts = segment
+    a, b = tmp_path / "default.geojson", tmp_path / "paper.geojson"
+    run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, a, pts)
+    run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-blend", "PAPER", b, pts)
+    assert xy(a) == xy(b)
+    assert max_diff(xy(b), list(SEGMENT_CASES.values())) < 1e-9
