@@ -81,7 +81,10 @@ if(NOT FOCUSLINE_SANITIZE)
     ENVIRONMENT "${FOCUSLINE_PYTEST_ENV};QT_QPA_PLATFORM=offscreen")
 endif()
 
-# The plugin zip holds the plugin and the library, as QGIS's "Install from ZIP" needs.
-add_test(NAME plugin_zip_is_installable
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plugin/check_zip.py
-                 ${PROJECT_BINARY_DIR}/focusline-plugin-${PROJECT_VERSION}.zip)
+# The plugin zip holds the plugin and the library, as QGIS's "Install from
+# ZIP" needs (it loads the library into Python: not under the sanitizers).
+if(NOT FOCUSLINE_SANITIZE)
+  add_test(NAME plugin_zip_is_installable
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plugin/check_zip.py
+                   ${PROJECT_BINARY_DIR}/focusline-plugin-${PROJECT_VERSION}.zip)
+endif()
