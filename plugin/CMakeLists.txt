@@ -25,7 +25,10 @@ set(FOCUSLINE_QGIS_PLUGIN_DIR ${CMAKE_INSTALL_DATADIR}/qgis/python/plugins
     CACHE STRING "Where cmake --install puts the QGIS plugin")
 install(DIRECTORY focusline DESTINATION ${FOCUSLINE_QGIS_PLUGIN_DIR}
         PATTERN __pycache__ EXCLUDE)
-# the installed plugin finds the installed library by its full path
+# the installed plugin finds the installed library by its place relative
+# to the plugin folder
+file(RELATIVE_PATH FOCUSLINE_PLUGIN_TO_LIB /prefix/${FOCUSLINE_QGIS_PLUGIN_DIR}/focusline
+     /prefix/${CMAKE_INSTALL_LIBDIR})
 configure_file(install_paths.py.in ${CMAKE_CURRENT_BINARY_DIR}/_install_paths.py @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_install_paths.py
         DESTINATION ${FOCUSLINE_QGIS_PLUGIN_DIR}/focusline)

@@ -171,3 +171,51 @@ def test_qgis_process_runs_the_plugin_as_a_script_would(tmp_path):
                              "route", "-densify", "0.1m", ref, TOWN)
     assert code == 0, err
     assert assert_same_layer(out, "streets", ref, "streets") == 77
+
+
+def test_progress_goes_to_the_feedback(qgis_app, town_layer, tmp_path):
+    from qgis.core import QgsProcessingFeedback
+
+    class Recorder(QgsProcessingFeedback):
+        def __init__(self):
+            super().__init__()
+            self.seen = []
+
+        def setProgress(self, progress):  # noqa: N802
+            self.seen.append(progress)
+            super().setProgress(progress)
+
+    feedback = Recorder()
+    run("focusline:warpmap", {"INPUTS": [town_layer("streets"), town_layer("pois")],
+                              "ROUTE": town_layer("route"),
+                              "OUTPUT": str(tmp_path / "p.gpkg")}, feedback=feedback)
+    assert feedback.seen[0] == 0.0 and feedback.seen[-1] == 100.0
+    assert len(feedback.seen) >= 3
+    assert feedback.seen == sorted(feedback.seen)
+
+
+def test_installed_plugin_finds_the_installed_library(tmp_path):
+    """cmake --install puts the plugin where QGIS finds it (under the prefix's
+    share/qgis/python/plugins) and it loads the installed library without
+    FOCUSLINE_LIBRARY."""
+    build = os.environ.get("FOCUSLINE_BUILD_DIR", os.path.join(ROOT, "build"))
+    prefix = tmp_path / "prefix"
+    p = subprocess.run(["cmake", "--install", build, "--prefix", str(prefix)],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+    plugins = prefix / "share" / "qgis" / "python" / "plugins"
+    assert (plugins / "focusline" / "metadata.txt").exists()
+    env = {k: v for k, v in os.environ.items() if k != "FOCUSLINE_LIBRARY"}
+    env.update(QGIS_PLUGINPATH=str(plugins), QGIS_CUSTOM_CONFIG_PATH=str(tmp_path / "profile"),
+               QT_QPA_PLATFORM="offscreen")
+    qp = "/usr/bin/qgis_process.bin"
+    p = subprocess.run([qp, "plugins", "enable", "focusline"], env=env, capture_output=True,
+                       text=True, timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+    out = str(tmp_path / "installed.gpkg")
+    p = subprocess.run([qp, "run", "focusline:warplayer", "--",
+                        "INPUT=%s|layername=pois" % TOWN, "ROUTE=%s|layername=route" % TOWN,
+                        "OUTPUT=%s" % out], env=env, capture_output=True, text=True,
+                       timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert len(features(out, "installed")) == 40
