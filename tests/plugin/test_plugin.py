@@ -152,20 +152,25 @@ def test_plugin_changes_nothing_process_wide():
                 assert not forbidden.search(text), name
 
 
-def test_qgis_process_runs_the_plugin_as_a_script_would(tmp_path):
-    env = dict(os.environ, QGIS_PLUGINPATH=os.path.join(ROOT, "plugin"),
-               QGIS_CUSTOM_CONFIG_PATH=str(tmp_path / "profile"), QT_QPA_PLATFORM="offscreen")
+def qgis_process(plugin_path, profile, alg, params, env=None):
+    """Enables the plugin and runs alg with params through Debian's
+    qgis_process.bin (its qgis_process wrapper is broken), as a script would."""
+    env = dict(env or os.environ, QGIS_PLUGINPATH=str(plugin_path),
+               QGIS_CUSTOM_CONFIG_PATH=str(profile), QT_QPA_PLATFORM="offscreen")
     qp = "/usr/bin/qgis_process.bin"
     p = subprocess.run([qp, "plugins", "enable", "focusline"], env=env, capture_output=True,
                        text=True, timeout=300)
     assert p.returncode == 0, p.stdout + p.stderr
-    out = str(tmp_path / "qp.gpkg")
-    p = subprocess.run([qp, "run", "focusline:warpmap", "--",
-                        "INPUTS=%s|layername=streets" % TOWN,
-                        "ROUTE=%s|layername=route" % TOWN, "WIDTH_OLD=8", "WIDTH_NEW=40",
-                        "UNITS=1", "OUTPUT=%s" % out], env=env, capture_output=True, text=True,
-                       timeout=300)
+    p = subprocess.run([qp, "run", alg, "--"] + ["%s=%s" % kv for kv in params.items()],
+                       env=env, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stdout + p.stderr
+
+
+def test_qgis_process_runs_the_plugin_as_a_script_would(tmp_path):
+    out = str(tmp_path / "qp.gpkg")
+    qgis_process(os.path.join(ROOT, "plugin"), tmp_path / "profile", "focusline:warpmap", {
+        "INPUTS": "%s|layername=streets" % TOWN, "ROUTE": "%s|layername=route" % TOWN,
+        "WIDTH_OLD": 8, "WIDTH_NEW": 40, "UNITS": 1, "OUTPUT": out})
     ref = str(tmp_path / "cli.gpkg")
     code, err = ogrfocusline("-width", "8.0m", "40.0m", "-route", TOWN, "-route_layer",
                              "route", "-densify", "0.1m", ref, TOWN)
@@ -206,16 +211,8 @@ def test_installed_plugin_finds_the_installed_library(tmp_path):
     plugins = prefix / "share" / "qgis" / "python" / "plugins"
     assert (plugins / "focusline" / "metadata.txt").exists()
     env = {k: v for k, v in os.environ.items() if k != "FOCUSLINE_LIBRARY"}
-    env.update(QGIS_PLUGINPATH=str(plugins), QGIS_CUSTOM_CONFIG_PATH=str(tmp_path / "profile"),
-               QT_QPA_PLATFORM="offscreen")
-    qp = "/usr/bin/qgis_process.bin"
-    p = subprocess.run([qp, "plugins", "enable", "focusline"], env=env, capture_output=True,
-                       text=True, timeout=300)
-    assert p.returncode == 0, p.stdout + p.stderr
     out = str(tmp_path / "installed.gpkg")
-    p = subprocess.run([qp, "run", "focusline:warplayer", "--",
-                        "INPUT=%s|layername=pois" % TOWN, "ROUTE=%s|layername=route" % TOWN,
-                        "OUTPUT=%s" % out], env=env, capture_output=True, text=True,
-                       timeout=300)
-    assert p.returncode == 0, p.stdout + p.stderr
+    qgis_process(plugins, tmp_path / "profile", "focusline:warplayer", {
+        "INPUT": "%s|layername=pois" % TOWN, "ROUTE": "%s|layername=route" % TOWN,
+        "OUTPUT": out}, env=env)
     assert len(features(out, "installed")) == 40
