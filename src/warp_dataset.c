@@ -278,11 +278,9 @@ static int collect_route(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
     return 1;
 }
 
-/* The centre of the first source layer that has features, in its CRS. */
-static OGRLayerH first_geometry_layer(run *r, int n_src, GDALDatasetH *src,
-                                      GDALDatasetH *in)
+/* The first source layer with geometries, and its dataset in *in. */
+static OGRLayerH first_geometry_layer(int n_src, GDALDatasetH *src, GDALDatasetH *in)
 {
-    (void)r;
     for (int i = 0; i < n_src; i++)
         for (int k = 0; k < GDALDatasetGetLayerCount(src[i]); k++) {
             OGRLayerH l = GDALDatasetGetLayer(src[i], k);
@@ -343,7 +341,7 @@ static int choose_work_srs(run *r, const OGREnvelope *route_env, int n_src,
         cy = 0.5 * (route_env->MinY + route_env->MaxY);
     } else {
         GDALDatasetH ds = NULL;
-        OGRLayerH l = first_geometry_layer(r, n_src, src, &ds);
+        OGRLayerH l = first_geometry_layer(n_src, src, &ds);
         OGREnvelope env;
         if (!l || OGR_L_GetExtent(l, &env, TRUE) != OGRERR_NONE) {
             CPLError(CE_Failure, CPLE_AppDefined,
@@ -797,7 +795,7 @@ static int build(run *r, int n_src, GDALDatasetH *src)
             OGR_L_SetAttributeFilter(r->route_layer, NULL);
     } else {
         GDALDatasetH ds = NULL;
-        OGRLayerH l = first_geometry_layer(r, n_src, src, &ds);
+        OGRLayerH l = first_geometry_layer(n_src, src, &ds);
         if (l)
             ok = (r->ref = layer_srs(r, l, ds, 1)) != NULL;
     }
