@@ -29,6 +29,7 @@ endif()
 
 find_library(MATH_LIBRARY m)
 find_package(GDAL 3.6 REQUIRED)
+find_package(GEOS 3.9 REQUIRED CONFIG)
 
 add_subdirectory(src)
 add_subdirectory(apps)

@@ -26,6 +26,7 @@ static void usage(FILE *fp)
         "    [-work_srs <srs_def>|AUTO] [-s_srs <srs_def>] [-t_srs <srs_def>]\n"
         "    [-frame <xmin> <ymin> <xmax> <ymax>] [-coord_srs <srs_def>]\n"
         "    [-densify <tolerance>|NONE] [-blend paper] [-grid <spacing>]\n"
+        "    [-report <file.json>] [-conflicts] [-corridor]\n"
         "    <dst_datasource> <src_datasource> [<src_datasource>]...\n"
         "\n"
         "Warps every layer of the sources along a route with the Focus Line\n"
@@ -62,6 +63,13 @@ static void print_summary(const fl_warp_stats *s, const char *dest)
             s->work_srs, s->frame[0], s->frame[1], s->frame[2], s->frame[3],
             s->n_route_segments, s->w_old, s->w_new, s->damping, s->n_free_lines,
             s->n_focus_points, s->densify > 0.0 ? CPLSPrintf("%g", s->densify) : "NONE");
+    if (s->has_report)
+        fprintf(stderr,
+                "  quality: %lld corridor intrusions (%.1f %% of the samples between W0/2 "
+                "and W1/2 moved out), %lld folded grid cells, %lld new crossings, %lld "
+                "polygons made invalid\n",
+                s->n_intrusions, 100.0 * s->moved_out_share, s->n_folds, s->n_new_crossings,
+                s->n_made_invalid);
     if (s->n_invalid || s->n_non_finite)
         fprintf(stderr, "  %lld invalid source polygons, %lld non-finite vertices\n",
                 s->n_invalid, s->n_non_finite);

@@ -14,6 +14,7 @@ add_library(focusline SHARED
   geometry.c
   output.c
   display.c
+  quality.c
   warp_dataset.c)
 add_library(focusline::focusline ALIAS focusline)
 set_target_properties(focusline PROPERTIES
@@ -25,7 +26,7 @@ target_compile_options(focusline PRIVATE ${FOCUSLINE_WARNINGS})
 target_include_directories(focusline PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(focusline PUBLIC GDAL::GDAL)
+target_link_libraries(focusline PUBLIC GDAL::GDAL PRIVATE GEOS::geos_c)
 if(MATH_LIBRARY)
   target_link_libraries(focusline PRIVATE ${MATH_LIBRARY})
 endif()

@@ -74,6 +74,9 @@ struct fl_warp_options {
     fl_length densify;      /* densify tolerance */
     int has_grid;           /* -grid given */
     fl_length grid;         /* -grid spacing */
+    char *report;           /* -report: the quality report's JSON file */
+    int conflicts;          /* -conflicts: layers conflicts and folds */
+    int corridor;           /* -corridor: layer corridor */
 };
 
 /* The default widths, damping and tolerance, in metres on the ground. */

@@ -79,6 +79,13 @@ typedef struct fl_warp_stats {
     double w_old, w_new, damping; /* route widths and damping, working units */
     double densify;             /* densify tolerance, working units; 0: none */
     char work_srs[512];         /* the working CRS, as a label or PROJ string */
+    /* the quality report (-report, -conflicts, -corridor); docs/quality.md */
+    int has_report;             /* the measures below were made */
+    long long n_intrusions;     /* corridor intrusions */
+    double moved_out_share;     /* of samples between w0 and w1, share moved out */
+    long long n_folds;          /* folded grid cells */
+    long long n_new_crossings;  /* pairs of lines crossing only after */
+    long long n_made_invalid;   /* polygons valid before, invalid after */
 } fl_warp_stats;
 
 /**

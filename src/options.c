@@ -39,6 +39,7 @@ void fl_warp_options_free(fl_warp_options *o)
     CPLFree(o->s_srs);
     CPLFree(o->t_srs);
     CPLFree(o->coord_srs);
+    CPLFree(o->report);
     CPLFree(o);
 }
 
@@ -146,7 +147,8 @@ static int option_arity(const char *arg)
         {"-focus_point", 4}, {"-focus_line", 6}, {"-foci", 1},
         {"-work_srs", 1},   {"-s_srs", 1},       {"-t_srs", 1},
         {"-frame", 4},      {"-coord_srs", 1},   {"-densify", 1},
-        {"-blend", 1},      {"-grid", 1},
+        {"-blend", 1},      {"-grid", 1},        {"-report", 1},
+        {"-conflicts", 0},  {"-corridor", 0},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
         if (EQUAL(arg, table[i].name))
@@ -263,6 +265,12 @@ static int apply(fl_warp_options *o, fl_warp_options_for_binary *b,
                      "-blend: unknown blend '%s' (known: paper)", a[0]);
             return 0;
         }
+    } else if (EQUAL(opt, "-report")) {
+        set_string(&o->report, a[0]);
+    } else if (EQUAL(opt, "-conflicts")) {
+        o->conflicts = 1;
+    } else if (EQUAL(opt, "-corridor")) {
+        o->corridor = 1;
     } else if (EQUAL(opt, "-grid")) {
         o->has_grid = 1;
         if (!parse_length("-grid", a[0], &o->grid))

@@ -10,10 +10,12 @@
 #include "fl_geometry.h"
 #include "fl_ogr_internal.h"
 #include "fl_output.h"
+#include "fl_quality.h"
 #include "fl_srs.h"
 
 #include <cpl_conv.h>
 #include <cpl_error.h>
+#include <cpl_multiproc.h>
 #include <cpl_string.h>
 #include <cpl_vsi.h>
 
@@ -42,6 +44,8 @@ typedef struct run {
     double w_old, w_new, damping, tolerance; /* working units */
     fl_foci foci;
     fl_model *model;
+    fl_quality *quality;        /* NULL unless a quality report is asked for */
+    char *report_tmp;           /* the report, written before the commit */
     fl_geom_warper warper;
     fl_output out;
     layer_job *jobs;
@@ -651,7 +655,8 @@ static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
 }
 
 /* Reprojects, warps and reprojects back one geometry (consumed). */
-static OGRGeometryH warp_geometry(run *r, const layer_job *job, OGRGeometryH g)
+static OGRGeometryH warp_geometry(run *r, const layer_job *job, OGRGeometryH g,
+                                  long long fid)
 {
     if (!g || OGR_G_IsEmpty(g))
         return g;
@@ -666,10 +671,21 @@ static OGRGeometryH warp_geometry(run *r, const layer_job *job, OGRGeometryH g)
         r->n_unprojected++; /* written as it is */
         return g;
     }
+    OGRGeometryH before = r->quality ? OGR_G_Clone(g) : NULL;
     if (!fl_geom_warp(&r->warper, g)) {
         OGR_G_DestroyGeometry(g);
+        OGR_G_DestroyGeometry(before);
         CPLError(CE_Failure, CPLE_OutOfMemory, "out of memory while warping");
         return NULL;
+    }
+    if (before) {
+        const int ok = fl_quality_add(r->quality, before, g, job->src == r->route_layer,
+                                      OGR_L_GetName(job->dst), fid);
+        OGR_G_DestroyGeometry(before);
+        if (!ok) {
+            OGR_G_DestroyGeometry(g);
+            return NULL;
+        }
     }
     if (job->to_out && OGR_G_Transform(g, job->to_out) != OGRERR_NONE)
         r->n_unprojected++;
@@ -706,7 +722,7 @@ static int write_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
             OGR_G_DestroyGeometry(geoms[i]);
             continue;
         }
-        OGRGeometryH g = warp_geometry(r, job, geoms[i]);
+        OGRGeometryH g = warp_geometry(r, job, geoms[i], (long long)OGR_F_GetFID(f));
         if (!g && geoms[i])
             ok = 0;
         else
@@ -743,6 +759,8 @@ static int copy_dataset(run *r, GDALDatasetH ds, OGRLayerH only, int is_source)
 /* ------------------------------------------------------------------ */
 /* The run                                                              */
 /* ------------------------------------------------------------------ */
+
+static void fill_stats(run *r);
 
 static int resolve_lengths(run *r)
 {
@@ -849,6 +867,7 @@ static void fill_stats(run *r)
 {
     fl_warp_stats *s = &r->stats;
     fl_focus_info info;
+    s->n_route_segments = s->n_free_lines = s->n_focus_points = 0;
     for (size_t i = 0; i < fl_model_focus_count(r->model); i++) {
         fl_model_focus(r->model, i, &info, NULL);
         if (info.kind == FL_FOCUS_ROUTE)
@@ -873,6 +892,134 @@ static void fill_stats(run *r)
         CPLFree(proj);
     }
     snprintf(s->work_srs, sizeof s->work_srs, "%s", label);
+}
+
+/* The route lines of the model, for the distances of the quality report. */
+static int start_quality(run *r)
+{
+    r->quality = fl_quality_new(r->model, r->w_old / 2.0, r->w_new / 2.0);
+    for (size_t i = 0; i < r->foci.n_lines; i++) {
+        const fl_foci_line *l = &r->foci.lines[i];
+        if (l->kind != FL_FOCUS_ROUTE)
+            continue;
+        OGRGeometryH g = OGR_G_CreateGeometry(wkbLineString);
+        OGR_G_SetPoints(g, (int)l->n, l->x, sizeof(double), l->y, sizeof(double), NULL, 0);
+        const int ok = fl_quality_add_route(r->quality, g);
+        OGR_G_DestroyGeometry(g);
+        if (!ok)
+            return 0;
+    }
+    return 1;
+}
+
+/* Points as a layer with the given fields (conflicts, folds). */
+static int write_points_layer(run *r, const char *want, OGRSpatialReferenceH srs,
+                              OGRCoordinateTransformationH ct, int conflicts)
+{
+    const char *name = fl_output_layer_name(&r->out, want);
+    OGRLayerH l = GDALDatasetCreateLayer(r->out.ds, name, srs, wkbPoint, r->o->lco);
+    if (!l) {
+        CPLError(CE_Failure, CPLE_AppDefined, "cannot create layer '%s': %s", name,
+                 fl_last_error());
+        return 0;
+    }
+    if (conflicts) {
+        const char *names[4] = {"source_layer", "source_fid", "d_before", "d_after"};
+        const OGRFieldType types[4] = {OFTString, OFTInteger64, OFTReal, OFTReal};
+        for (int i = 0; i < 4; i++) {
+            OGRFieldDefnH fd = OGR_Fld_Create(names[i], types[i]);
+            OGR_L_CreateField(l, fd, TRUE);
+            OGR_Fld_Destroy(fd);
+        }
+    }
+    const size_t n = conflicts ? fl_quality_intrusion_count(r->quality)
+                               : fl_quality_fold_count(r->quality);
+    int ok = 1;
+    for (size_t i = 0; ok && i < n; i++) {
+        double x, y, db = 0.0, da = 0.0;
+        const char *layer = NULL;
+        long long fid = 0;
+        if (conflicts)
+            fl_quality_intrusion(r->quality, i, &x, &y, &db, &da, &layer, &fid);
+        else
+            fl_quality_fold(r->quality, i, &x, &y);
+        OGRFeatureH f = OGR_F_Create(OGR_L_GetLayerDefn(l));
+        OGRGeometryH g = OGR_G_CreateGeometry(wkbPoint);
+        OGR_G_SetPoint_2D(g, 0, x, y);
+        if (ct)
+            OGR_G_Transform(g, ct);
+        OGR_F_SetGeometryDirectly(f, g);
+        if (conflicts) {
+            OGR_F_SetFieldString(f, 0, layer);
+            OGR_F_SetFieldInteger64(f, 1, fid);
+            OGR_F_SetFieldDouble(f, 2, db);
+            OGR_F_SetFieldDouble(f, 3, da);
+        }
+        ok = OGR_L_CreateFeature(l, f) == OGRERR_NONE;
+        OGR_F_Destroy(f);
+    }
+    r->stats.n_layers++;
+    return ok;
+}
+
+static int write_corridor_layer(run *r, OGRSpatialReferenceH srs,
+                                OGRCoordinateTransformationH ct)
+{
+    OGRGeometryH g = fl_quality_corridor(r->quality);
+    if (!g)
+        return 1;
+    const char *name = fl_output_layer_name(&r->out, "corridor");
+    OGRLayerH l = GDALDatasetCreateLayer(r->out.ds, name, srs, wkbMultiPolygon, r->o->lco);
+    if (!l) {
+        OGR_G_DestroyGeometry(g);
+        CPLError(CE_Failure, CPLE_AppDefined, "cannot create layer '%s': %s", name,
+                 fl_last_error());
+        return 0;
+    }
+    if (ct)
+        OGR_G_Transform(g, ct);
+    OGRFeatureH f = OGR_F_Create(OGR_L_GetLayerDefn(l));
+    OGR_F_SetGeometryDirectly(f, OGR_G_ForceToMultiPolygon(g));
+    const int ok = OGR_L_CreateFeature(l, f) == OGRERR_NONE;
+    OGR_F_Destroy(f);
+    r->stats.n_layers++;
+    return ok;
+}
+
+/* Measures what needs every feature, writes the quality layers and the
+ * report (under a temporary name, renamed with the output). */
+static int finish_quality(run *r)
+{
+    const fl_warp_options *o = r->o;
+    fill_stats(r);
+    if (!fl_quality_finish(r->quality, &r->stats))
+        return 0;
+    if ((o->conflicts || o->corridor) && r->out.multi_layer) {
+        OGRSpatialReferenceH srs =
+            o->t_srs ? fl_srs_from_user("-t_srs", o->t_srs) : fl_srs_clone(r->ref);
+        OGRCoordinateTransformationH ct = NULL;
+        int ok = srs && fl_srs_transform(r->work, srs, &ct);
+        if (ok && o->conflicts)
+            ok = write_points_layer(r, "conflicts", srs, ct, 1) &&
+                 write_points_layer(r, "folds", srs, ct, 0);
+        if (ok && o->corridor)
+            ok = write_corridor_layer(r, srs, ct);
+        OCTDestroyCoordinateTransformation(ct);
+        fl_srs_release(srs);
+        if (!ok)
+            return 0;
+    } else if (o->conflicts || o->corridor) {
+        CPLError(CE_Warning, CPLE_AppDefined,
+                 "the output format holds one layer: the conflicts, folds and corridor "
+                 "layers are not written");
+    }
+    if (o->report) {
+        r->report_tmp = CPLStrdup(CPLSPrintf("%s.focusline-tmp-%ld", o->report,
+                                             (long)CPLGetPID()));
+        if (!fl_quality_write_json(r->quality, r->report_tmp, &r->stats))
+            return 0;
+    }
+    return 1;
 }
 
 /* Non-zero when path names the same file as one of the sources. */
@@ -941,6 +1088,8 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
                  "the output format holds one layer: the route, foci and grid "
                  "layers are not written");
     }
+    if (ok && r->quality)
+        ok = finish_quality(r);
     r->progress_base = 0.0;
     r->progress_span = 1.0;
     return ok && progress(r, 1.0);
@@ -978,7 +1127,9 @@ GDALDatasetH fl_warp_dataset(const char *dest, GDALDatasetH dst_ds, int n_src,
 
     GDALDatasetH result = NULL;
     int usage = 0;
-    if (build(&r, n_src, src) && write_all(&r, n_src, src, &usage)) {
+    if (build(&r, n_src, src) && (!(o->report || o->conflicts || o->corridor) ||
+                                  start_quality(&r)) &&
+        write_all(&r, n_src, src, &usage)) {
         fill_stats(&r);
         if (r.stats.n_invalid)
             CPLError(CE_Warning, CPLE_AppDefined,
@@ -993,7 +1144,17 @@ GDALDatasetH fl_warp_dataset(const char *dest, GDALDatasetH dst_ds, int n_src,
                      "%lld geometries could not be reprojected and were written unwarped",
                      r.n_unprojected);
         result = fl_output_commit(&r.out);
+        if (result && r.report_tmp && VSIRename(r.report_tmp, o->report) != 0) {
+            CPLError(CE_Failure, CPLE_FileIO, "-report '%s': cannot write it", o->report);
+            GDALClose(result);
+            result = NULL;
+        }
     }
+    if (r.report_tmp) {
+        VSIUnlink(r.report_tmp); /* fails once renamed, as it should */
+        CPLFree(r.report_tmp);
+    }
+    fl_quality_free(r.quality);
     fl_output_abandon(&r.out); /* after a commit, only frees what is left */
     usage = usage || r.usage;
 

@@ -1,0 +1,54 @@
+/*
+ * fl_quality.h: measuring what a warp did to a map, with GEOS (quality.c).
+ * Not installed. The measures are defined in docs/quality.md.
+ */
+#ifndef FL_QUALITY_H
+#define FL_QUALITY_H
+
+#include "focusline.h"
+#include "focusline_ogr.h"
+
+#include <ogr_api.h>
+
+typedef struct fl_quality fl_quality;
+
+/* A quality accumulator for a model (the caller keeps it) with route
+ * half-widths w0, w1. NULL after a CPLError. Release with fl_quality_free. */
+fl_quality *fl_quality_new(const fl_model *model, double w0, double w1);
+
+/* Releases q. Accepts NULL. */
+void fl_quality_free(fl_quality *q);
+
+/* Adds a route line (working CRS, linear; the caller keeps it): distances
+ * to the route are measured to all route lines added. Returns 0 after a
+ * CPLError. */
+int fl_quality_add_route(fl_quality *q, OGRGeometryH route);
+
+/* Adds one feature's geometry before and after the warp (working CRS,
+ * linear; the caller keeps both). Route features are left out of the
+ * corridor and shape measures. Returns 0 after a CPLError. */
+int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after,
+                   int is_route, const char *layer, long long fid);
+
+/* Computes what needs everything (folds, crossings, junctions) and fills
+ * the counts of *stats. Returns 0 after a CPLError. */
+int fl_quality_finish(fl_quality *q, fl_warp_stats *stats);
+
+/* Writes the report as JSON (after fl_quality_finish). 0 after a CPLError. */
+int fl_quality_write_json(const fl_quality *q, const char *path,
+                          const fl_warp_stats *stats);
+
+/* Number of corridor intrusions and fold cells recorded, and their
+ * locations (working CRS), for the conflicts layer. */
+size_t fl_quality_intrusion_count(const fl_quality *q);
+void fl_quality_intrusion(const fl_quality *q, size_t i, double *x, double *y,
+                          double *d_before, double *d_after,
+                          const char **layer, long long *fid);
+size_t fl_quality_fold_count(const fl_quality *q);
+void fl_quality_fold(const fl_quality *q, size_t i, double *x, double *y);
+
+/* The widened route symbol: the route buffered by w1, as an OGR polygon
+ * (the caller's, release with OGR_G_DestroyGeometry), or NULL. */
+OGRGeometryH fl_quality_corridor(const fl_quality *q);
+
+#endif /* FL_QUALITY_H */

@@ -1,0 +1,737 @@
+/*
+ * quality.c: what a warp did to a map, measured with GEOS (docs/quality.md):
+ * corridor intrusions, folds, new crossings, polygons made invalid, and the
+ * shape (displacement by distance from the route, junction angles).
+ */
+#include "fl_quality.h"
+
+#include "fl_geometry.h"
+#include "fl_ogr_internal.h"
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <cpl_string.h>
+#include <cpl_vsi.h>
+#include <geos_c.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define N_BANDS 5
+#define MAX_LISTED 100          /* locations listed in the JSON report */
+#define MAX_RECORDED 1000000    /* locations kept for the conflicts layer */
+#define MAX_GRID_POINTS 4000000 /* the fold grid coarsens beyond this */
+#define JUNCTION_ARM 10.0       /* metres along each street from a junction */
+#define EPS 1e-6                /* distances within this of w1 are at w1 */
+#define FL_PI 3.14159265358979323846
+
+typedef struct located {
+    double x, y, d_before, d_after;
+    int layer;
+    long long fid;
+} located;
+
+typedef struct line_rec {
+    GEOSGeometry *before, *after;
+    int layer;
+    long long fid;
+} line_rec;
+
+typedef struct street_end {
+    double x, y;     /* the end, before */
+    double before;   /* direction of the first metres, before (radians) */
+    double after;    /* the same, after */
+} street_end;
+
+typedef struct band {
+    long long n;
+    double sum, max;
+} band;
+
+struct fl_quality {
+    GEOSContextHandle_t ctx;
+    char geos_error[512];
+    const fl_model *model;
+    double w0, w1, step;
+    double frame[4];
+    fl_geom_warper warper;     /* warps the route for R' */
+    GEOSGeometry **route, **route_after;
+    size_t n_route;
+    GEOSGeometry *route_all, *route_after_all;
+    const GEOSPreparedGeometry *near_before, *near_after;
+    char **layers;             /* layer names, indexed by located.layer */
+    double *sx, *sy, *wx, *wy; /* sample scratch */
+    size_t sample_cap, n_scratch;
+    /* corridor */
+    long long n_samples, n_band, n_moved_out, n_intrusions;
+    located *intrusions;
+    size_t n_intrusions_kept, intrusions_cap;
+    band bands[N_BANDS];
+    /* crossings and polygons */
+    line_rec *lines;
+    size_t n_lines, lines_cap;
+    long long n_new_crossings;
+    long long crossings_listed[MAX_LISTED][2];
+    long long n_polygons, n_valid_before, n_made_invalid;
+    /* junctions */
+    street_end *ends;
+    size_t n_ends, ends_cap;
+    long long n_junctions, n_angles;
+    double angle_sum, angle_max;
+    /* folds */
+    double grid_step;
+    long long n_cells, n_folds;
+    located *folds;
+    size_t n_folds_kept, folds_cap;
+};
+
+/* ------------------------------------------------------------------ */
+
+static void geos_error(const char *message, void *user)
+{
+    fl_quality *q = user;
+    snprintf(q->geos_error, sizeof q->geos_error, "%s", message);
+}
+
+static void *grow(void *array, size_t *cap, size_t need, size_t size)
+{
+    if (need <= *cap)
+        return array;
+    size_t want = *cap ? *cap : 64;
+    while (want < need)
+        want *= 2;
+    void *p = CPLRealloc(array, want * size);
+    *cap = want;
+    return p;
+}
+
+static int layer_index(fl_quality *q, const char *name)
+{
+    const int i = CSLFindString(q->layers, name ? name : "");
+    if (i >= 0)
+        return i;
+    q->layers = CSLAddString(q->layers, name ? name : "");
+    return CSLCount(q->layers) - 1;
+}
+
+static GEOSGeometry *to_geos(fl_quality *q, OGRGeometryH g)
+{
+    const size_t size = (size_t)OGR_G_WkbSize(g);
+    unsigned char *wkb = CPLMalloc(size);
+    OGR_G_ExportToIsoWkb(g, wkbNDR, wkb);
+    GEOSWKBReader *reader = GEOSWKBReader_create_r(q->ctx);
+    GEOSGeometry *out = GEOSWKBReader_read_r(q->ctx, reader, wkb, size);
+    GEOSWKBReader_destroy_r(q->ctx, reader);
+    CPLFree(wkb);
+    if (!out)
+        CPLError(CE_Failure, CPLE_AppDefined, "quality report: GEOS cannot read a "
+                 "geometry: %s", q->geos_error);
+    return out;
+}
+
+static OGRGeometryH to_ogr(fl_quality *q, const GEOSGeometry *g)
+{
+    size_t size = 0;
+    GEOSWKBWriter *writer = GEOSWKBWriter_create_r(q->ctx);
+    unsigned char *wkb = GEOSWKBWriter_write_r(q->ctx, writer, g, &size);
+    GEOSWKBWriter_destroy_r(q->ctx, writer);
+    OGRGeometryH out = NULL;
+    if (wkb)
+        OGR_G_CreateFromWkbEx(wkb, NULL, &out, size);
+    GEOSFree_r(q->ctx, wkb);
+    return out;
+}
+
+fl_quality *fl_quality_new(const fl_model *model, double w0, double w1)
+{
+    fl_quality *q = CPLCalloc(1, sizeof *q);
+    q->ctx = GEOS_init_r();
+    GEOSContext_setErrorMessageHandler_r(q->ctx, geos_error, q);
+    q->model = model;
+    q->w0 = w0;
+    q->w1 = w1;
+    q->step = w0 / 2.0; /* W0 / 4 */
+    fl_model_frame(model, &q->frame[0], &q->frame[1], &q->frame[2], &q->frame[3]);
+    fl_geom_warper_init(&q->warper, model, w0 / 100.0);
+    return q;
+}
+
+void fl_quality_free(fl_quality *q)
+{
+    if (!q)
+        return;
+    if (q->near_before)
+        GEOSPreparedGeom_destroy_r(q->ctx, q->near_before);
+    if (q->near_after)
+        GEOSPreparedGeom_destroy_r(q->ctx, q->near_after);
+    if (q->route_all)
+        GEOSGeom_destroy_r(q->ctx, q->route_all); /* owns the parts */
+    else
+        for (size_t i = 0; i < q->n_route; i++)
+            GEOSGeom_destroy_r(q->ctx, q->route[i]);
+    if (q->route_after_all)
+        GEOSGeom_destroy_r(q->ctx, q->route_after_all);
+    else
+        for (size_t i = 0; i < q->n_route; i++)
+            GEOSGeom_destroy_r(q->ctx, q->route_after[i]);
+    CPLFree(q->route);
+    CPLFree(q->route_after);
+    for (size_t i = 0; i < q->n_lines; i++) {
+        GEOSGeom_destroy_r(q->ctx, q->lines[i].before);
+        GEOSGeom_destroy_r(q->ctx, q->lines[i].after);
+    }
+    CPLFree(q->lines);
+    CPLFree(q->intrusions);
+    CPLFree(q->folds);
+    CPLFree(q->ends);
+    CPLFree(q->sx);
+    CPLFree(q->sy);
+    CPLFree(q->wx);
+    CPLFree(q->wy);
+    CSLDestroy(q->layers);
+    fl_geom_warper_clear(&q->warper);
+    GEOS_finish_r(q->ctx);
+    CPLFree(q);
+}
+
+int fl_quality_add_route(fl_quality *q, OGRGeometryH route)
+{
+    if (q->route_all) {
+        CPLError(CE_Failure, CPLE_AppDefined, "quality report: route added too late");
+        return 0;
+    }
+    OGRGeometryH after = OGR_G_Clone(route);
+    fl_geom_warp(&q->warper, after);
+    GEOSGeometry *b = to_geos(q, route), *a = to_geos(q, after);
+    OGR_G_DestroyGeometry(after);
+    if (!b || !a) {
+        if (b)
+            GEOSGeom_destroy_r(q->ctx, b);
+        if (a)
+            GEOSGeom_destroy_r(q->ctx, a);
+        return 0;
+    }
+    q->route = CPLRealloc(q->route, (q->n_route + 1) * sizeof *q->route);
+    q->route_after = CPLRealloc(q->route_after, (q->n_route + 1) * sizeof *q->route_after);
+    q->route[q->n_route] = b;
+    q->route_after[q->n_route] = a;
+    q->n_route++;
+    return 1;
+}
+
+/* Prepares the distance queries on first use. */
+static int ready(fl_quality *q)
+{
+    if (q->near_before)
+        return 1;
+    if (q->n_route == 0)
+        return 1;
+    q->route_all = GEOSGeom_createCollection_r(q->ctx, GEOS_GEOMETRYCOLLECTION, q->route,
+                                               (unsigned)q->n_route);
+    q->route_after_all = GEOSGeom_createCollection_r(
+        q->ctx, GEOS_GEOMETRYCOLLECTION, q->route_after, (unsigned)q->n_route);
+    if (!q->route_all || !q->route_after_all) {
+        CPLError(CE_Failure, CPLE_AppDefined, "quality report: %s", q->geos_error);
+        return 0;
+    }
+    q->near_before = GEOSPrepare_r(q->ctx, q->route_all);
+    q->near_after = GEOSPrepare_r(q->ctx, q->route_after_all);
+    return q->near_before && q->near_after;
+}
+
+static double distance_to(fl_quality *q, const GEOSPreparedGeometry *route, double x,
+                          double y)
+{
+    GEOSGeometry *p = GEOSGeom_createPointFromXY_r(q->ctx, x, y);
+    double d = INFINITY;
+    if (p) {
+        GEOSPreparedDistance_r(q->ctx, route, p, &d);
+        GEOSGeom_destroy_r(q->ctx, p);
+    }
+    return d;
+}
+
+static int inside_frame(const fl_quality *q, double x, double y)
+{
+    return x > q->frame[0] && x < q->frame[2] && y > q->frame[1] && y < q->frame[3];
+}
+
+static void add_sample(fl_quality *q, double x, double y)
+{
+    if (q->n_scratch == q->sample_cap) {
+        size_t cap = q->sample_cap;
+        q->sx = grow(q->sx, &cap, q->n_scratch + 1, sizeof(double));
+        cap = q->sample_cap;
+        q->sy = grow(q->sy, &cap, q->n_scratch + 1, sizeof(double));
+        cap = q->sample_cap;
+        q->wx = grow(q->wx, &cap, q->n_scratch + 1, sizeof(double));
+        cap = q->sample_cap;
+        q->wy = grow(q->wy, &cap, q->n_scratch + 1, sizeof(double));
+        q->sample_cap = cap;
+    }
+    q->sx[q->n_scratch] = x;
+    q->sy[q->n_scratch] = y;
+    q->n_scratch++;
+}
+
+/* Samples of g every step along its lines and rings, and its vertices. */
+static void sample(fl_quality *q, OGRGeometryH g)
+{
+    const OGRwkbGeometryType t = wkbFlatten(OGR_G_GetGeometryType(g));
+    if (t == wkbPoint) {
+        if (!OGR_G_IsEmpty(g))
+            add_sample(q, OGR_G_GetX(g, 0), OGR_G_GetY(g, 0));
+        return;
+    }
+    if (t == wkbLineString || t == wkbLinearRing) {
+        const int n = OGR_G_GetPointCount(g);
+        for (int i = 0; i < n; i++) {
+            const double x0 = OGR_G_GetX(g, i), y0 = OGR_G_GetY(g, i);
+            add_sample(q, x0, y0);
+            if (i + 1 == n)
+                break;
+            const double x1 = OGR_G_GetX(g, i + 1), y1 = OGR_G_GetY(g, i + 1);
+            const double len = hypot(x1 - x0, y1 - y0);
+            const int k = (int)fmin(ceil(len / q->step), 1e6);
+            for (int j = 1; j < k; j++)
+                add_sample(q, x0 + (x1 - x0) * j / k, y0 + (y1 - y0) * j / k);
+        }
+        return;
+    }
+    for (int i = 0; i < OGR_G_GetGeometryCount(g); i++)
+        sample(q, OGR_G_GetGeometryRef(g, i));
+}
+
+static int band_of(const fl_quality *q, double d)
+{
+    const double W1 = 2.0 * q->w1;
+    const double edges[N_BANDS - 1] = {W1, 2.0 * W1, 5.0 * W1, 10.0 * W1};
+    int b = 0;
+    while (b < N_BANDS - 1 && d >= edges[b])
+        b++;
+    return b;
+}
+
+static void measure_corridor(fl_quality *q, OGRGeometryH before, int layer, long long fid)
+{
+    q->n_scratch = 0;
+    sample(q, before);
+    if (q->n_scratch == 0 || q->n_route == 0)
+        return;
+    memcpy(q->wx, q->sx, q->n_scratch * sizeof(double));
+    memcpy(q->wy, q->sy, q->n_scratch * sizeof(double));
+    fl_warp_xy(q->model, q->wx, sizeof(double), q->wy, sizeof(double), q->n_scratch, NULL,
+               NULL);
+    for (size_t i = 0; i < q->n_scratch; i++) {
+        if (!inside_frame(q, q->sx[i], q->sy[i]))
+            continue;
+        const double db = distance_to(q, q->near_before, q->sx[i], q->sy[i]);
+        const double da = distance_to(q, q->near_after, q->wx[i], q->wy[i]);
+        q->n_samples++;
+        band *b = &q->bands[band_of(q, db)];
+        const double moved = hypot(q->wx[i] - q->sx[i], q->wy[i] - q->sy[i]);
+        b->n++;
+        b->sum += moved;
+        b->max = fmax(b->max, moved);
+        if (!(db > q->w0))
+            continue;
+        if (db < q->w1) {
+            q->n_band++;
+            q->n_moved_out += da >= q->w1 - EPS;
+        }
+        if (da < q->w1 - EPS) {
+            q->n_intrusions++;
+            if (q->n_intrusions_kept < MAX_RECORDED) {
+                q->intrusions = grow(q->intrusions, &q->intrusions_cap,
+                                     q->n_intrusions_kept + 1, sizeof *q->intrusions);
+                const located l = {q->wx[i], q->wy[i], db, da, layer, fid};
+                q->intrusions[q->n_intrusions_kept++] = l;
+            }
+        }
+    }
+}
+
+/* The point at distance `arm` along the line from vertex `from` (0 or the
+ * last) towards the other end, or the other end. */
+static void along(OGRGeometryH line, int from_start, double arm, double *x, double *y)
+{
+    const int n = OGR_G_GetPointCount(line);
+    double left = arm;
+    for (int k = 0; k + 1 < n; k++) {
+        const int i = from_start ? k : n - 1 - k, j = from_start ? k + 1 : n - 2 - k;
+        const double x0 = OGR_G_GetX(line, i), y0 = OGR_G_GetY(line, i);
+        const double x1 = OGR_G_GetX(line, j), y1 = OGR_G_GetY(line, j);
+        const double len = hypot(x1 - x0, y1 - y0);
+        if (len >= left && len > 0.0) {
+            *x = x0 + (x1 - x0) * left / len;
+            *y = y0 + (y1 - y0) * left / len;
+            return;
+        }
+        left -= len;
+    }
+    *x = OGR_G_GetX(line, from_start ? n - 1 : 0);
+    *y = OGR_G_GetY(line, from_start ? n - 1 : 0);
+}
+
+static void record_ends(fl_quality *q, OGRGeometryH g)
+{
+    const OGRwkbGeometryType t = wkbFlatten(OGR_G_GetGeometryType(g));
+    if (t == wkbMultiLineString || t == wkbGeometryCollection) {
+        for (int i = 0; i < OGR_G_GetGeometryCount(g); i++)
+            record_ends(q, OGR_G_GetGeometryRef(g, i));
+        return;
+    }
+    if (t != wkbLineString || OGR_G_GetPointCount(g) < 2)
+        return;
+    for (int start = 0; start < 2; start++) {
+        const int v = start ? 0 : OGR_G_GetPointCount(g) - 1;
+        double p[2][2] = {{OGR_G_GetX(g, v), OGR_G_GetY(g, v)}, {0.0, 0.0}};
+        along(g, start, JUNCTION_ARM, &p[1][0], &p[1][1]);
+        double w[2][2];
+        memcpy(w, p, sizeof w);
+        fl_warp_xy(q->model, &w[0][0], 2 * sizeof(double), &w[0][1], 2 * sizeof(double), 2,
+                   NULL, NULL);
+        q->ends = grow(q->ends, &q->ends_cap, q->n_ends + 1, sizeof *q->ends);
+        const street_end e = {p[0][0], p[0][1], atan2(p[1][1] - p[0][1], p[1][0] - p[0][0]),
+                              atan2(w[1][1] - w[0][1], w[1][0] - w[0][0])};
+        q->ends[q->n_ends++] = e;
+    }
+}
+
+int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after, int is_route,
+                   const char *layer, long long fid)
+{
+    if (!before || OGR_G_IsEmpty(before) || !ready(q))
+        return q->near_before || q->n_route == 0;
+    const int li = layer_index(q, layer);
+    const OGRwkbGeometryType t = wkbFlatten(OGR_G_GetGeometryType(before));
+    if (!is_route)
+        measure_corridor(q, before, li, fid);
+    if (t == wkbLineString || t == wkbMultiLineString) {
+        GEOSGeometry *b = to_geos(q, before), *a = to_geos(q, after);
+        if (!b || !a)
+            return 0;
+        q->lines = grow(q->lines, &q->lines_cap, q->n_lines + 1, sizeof *q->lines);
+        const line_rec rec = {b, a, li, fid};
+        q->lines[q->n_lines++] = rec;
+        if (!is_route)
+            record_ends(q, before);
+    } else if (t == wkbPolygon || t == wkbMultiPolygon) {
+        GEOSGeometry *b = to_geos(q, before), *a = to_geos(q, after);
+        if (!b || !a)
+            return 0;
+        q->n_polygons++;
+        if (GEOSisValid_r(q->ctx, b) == 1) {
+            q->n_valid_before++;
+            q->n_made_invalid += GEOSisValid_r(q->ctx, a) != 1;
+        }
+        GEOSGeom_destroy_r(q->ctx, b);
+        GEOSGeom_destroy_r(q->ctx, a);
+    }
+    return 1;
+}
+
+/* ------------------------------------------------------------------ */
+
+static double orientation(const double *a, const double *b, const double *c)
+{
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+/* A grid over the frame, warped; a cell folds when either of its two
+ * triangles turns over (or collapses). */
+static void measure_folds(fl_quality *q)
+{
+    const double w = q->frame[2] - q->frame[0], h = q->frame[3] - q->frame[1];
+    double step = q->w0; /* W0 / 2 */
+    while ((w / step + 1.0) * (h / step + 1.0) > MAX_GRID_POINTS)
+        step *= 2.0;
+    const size_t nx = (size_t)ceil(w / step), ny = (size_t)ceil(h / step);
+    const double gx = w / (double)nx, gy = h / (double)ny;
+    q->grid_step = fmax(gx, gy);
+    double *rows[2] = {CPLMalloc(2 * (nx + 1) * sizeof(double)),
+                       CPLMalloc(2 * (nx + 1) * sizeof(double))};
+    for (size_t j = 0; j <= ny; j++) {
+        double *row = rows[j & 1];
+        for (size_t i = 0; i <= nx; i++) {
+            row[2 * i] = q->frame[0] + gx * (double)i;
+            row[2 * i + 1] = q->frame[1] + gy * (double)j;
+        }
+        fl_warp_xy(q->model, &row[0], 2 * sizeof(double), &row[1], 2 * sizeof(double), nx + 1,
+                   NULL, NULL);
+        if (j == 0)
+            continue;
+        const double *lo = rows[(j - 1) & 1];
+        for (size_t i = 0; i < nx; i++) {
+            const double *p00 = &lo[2 * i], *p10 = &lo[2 * i + 2];
+            const double *p01 = &row[2 * i], *p11 = &row[2 * i + 2];
+            q->n_cells++;
+            if (orientation(p00, p10, p11) > 0.0 && orientation(p00, p11, p01) > 0.0)
+                continue;
+            q->n_folds++;
+            if (q->n_folds_kept < MAX_RECORDED) {
+                q->folds = grow(q->folds, &q->folds_cap, q->n_folds_kept + 1, sizeof *q->folds);
+                const located l = {q->frame[0] + gx * ((double)i + 0.5),
+                                   q->frame[1] + gy * ((double)j - 0.5), 0, 0, 0, 0};
+                q->folds[q->n_folds_kept++] = l;
+            }
+        }
+    }
+    CPLFree(rows[0]);
+    CPLFree(rows[1]);
+}
+
+typedef struct query_ctx {
+    fl_quality *q;
+    size_t self;
+    size_t *hits;
+    size_t n_hits, cap;
+} query_ctx;
+
+static void collect_hit(void *item, void *user)
+{
+    query_ctx *c = user;
+    const size_t j = (size_t)(uintptr_t)item;
+    if (j <= c->self)
+        return;
+    c->hits = grow(c->hits, &c->cap, c->n_hits + 1, sizeof *c->hits);
+    c->hits[c->n_hits++] = j;
+}
+
+/* Pairs of lines that intersect after the warp and did not before. */
+static void measure_crossings(fl_quality *q)
+{
+    if (q->n_lines < 2)
+        return;
+    GEOSSTRtree *tree = GEOSSTRtree_create_r(q->ctx, 10);
+    for (size_t i = 0; i < q->n_lines; i++)
+        GEOSSTRtree_insert_r(q->ctx, tree, q->lines[i].after, (void *)(uintptr_t)i);
+    query_ctx c = {q, 0, NULL, 0, 0};
+    for (size_t i = 0; i < q->n_lines; i++) {
+        c.self = i;
+        c.n_hits = 0;
+        GEOSSTRtree_query_r(q->ctx, tree, q->lines[i].after, collect_hit, &c);
+        if (c.n_hits == 0)
+            continue;
+        const GEOSPreparedGeometry *prep = GEOSPrepare_r(q->ctx, q->lines[i].after);
+        for (size_t k = 0; k < c.n_hits; k++) {
+            const line_rec *o = &q->lines[c.hits[k]];
+            if (GEOSPreparedIntersects_r(q->ctx, prep, o->after) == 1 &&
+                GEOSIntersects_r(q->ctx, q->lines[i].before, o->before) == 0) {
+                if (q->n_new_crossings < MAX_LISTED) {
+                    q->crossings_listed[q->n_new_crossings][0] = (long long)i;
+                    q->crossings_listed[q->n_new_crossings][1] = (long long)c.hits[k];
+                }
+                q->n_new_crossings++;
+            }
+        }
+        GEOSPreparedGeom_destroy_r(q->ctx, prep);
+    }
+    CPLFree(c.hits);
+    GEOSSTRtree_destroy_r(q->ctx, tree);
+}
+
+static int by_position(const void *a, const void *b)
+{
+    const street_end *p = a, *r = b;
+    if (p->x != r->x)
+        return p->x < r->x ? -1 : 1;
+    if (p->y != r->y)
+        return p->y < r->y ? -1 : 1;
+    return p->before < r->before ? -1 : (p->before > r->before);
+}
+
+/* An angle in (-pi, pi]. */
+static double wrap(double a)
+{
+    while (a > FL_PI)
+        a -= 2.0 * FL_PI;
+    while (a <= -FL_PI)
+        a += 2.0 * FL_PI;
+    return a;
+}
+
+/* At junctions (>= 3 street ends at one point) away from the route, the
+ * change of the angles between neighbouring streets. */
+static void measure_junctions(fl_quality *q)
+{
+    qsort(q->ends, q->n_ends, sizeof *q->ends, by_position);
+    for (size_t i = 0; i < q->n_ends;) {
+        size_t j = i + 1;
+        while (j < q->n_ends && q->ends[j].x == q->ends[i].x && q->ends[j].y == q->ends[i].y)
+            j++;
+        const size_t n = j - i;
+        if (n >= 3 && inside_frame(q, q->ends[i].x, q->ends[i].y) &&
+            distance_to(q, q->near_before, q->ends[i].x, q->ends[i].y) > 4.0 * q->w1) {
+            q->n_junctions++;
+            for (size_t k = 0; k < n; k++) {
+                const street_end *a = &q->ends[i + k], *b = &q->ends[i + (k + 1) % n];
+                const double change = fabs(wrap((b->after - a->after) - (b->before - a->before)));
+                const double deg = change * 180.0 / FL_PI;
+                q->n_angles++;
+                q->angle_sum += deg;
+                q->angle_max = fmax(q->angle_max, deg);
+            }
+        }
+        i = j;
+    }
+}
+
+int fl_quality_finish(fl_quality *q, fl_warp_stats *stats)
+{
+    if (!ready(q))
+        return 0;
+    measure_folds(q);
+    measure_crossings(q);
+    if (q->n_route)
+        measure_junctions(q);
+    stats->has_report = 1;
+    stats->n_intrusions = q->n_intrusions;
+    stats->n_folds = q->n_folds;
+    stats->n_new_crossings = q->n_new_crossings;
+    stats->n_made_invalid = q->n_made_invalid;
+    stats->moved_out_share = q->n_band ? (double)q->n_moved_out / (double)q->n_band : 1.0;
+    return 1;
+}
+
+size_t fl_quality_intrusion_count(const fl_quality *q)
+{
+    return q->n_intrusions_kept;
+}
+
+void fl_quality_intrusion(const fl_quality *q, size_t i, double *x, double *y,
+                          double *d_before, double *d_after, const char **layer,
+                          long long *fid)
+{
+    const located *l = &q->intrusions[i];
+    *x = l->x;
+    *y = l->y;
+    *d_before = l->d_before;
+    *d_after = l->d_after;
+    *layer = q->layers[l->layer];
+    *fid = l->fid;
+}
+
+size_t fl_quality_fold_count(const fl_quality *q)
+{
+    return q->n_folds_kept;
+}
+
+void fl_quality_fold(const fl_quality *q, size_t i, double *x, double *y)
+{
+    *x = q->folds[i].x;
+    *y = q->folds[i].y;
+}
+
+OGRGeometryH fl_quality_corridor(const fl_quality *q)
+{
+    if (!q->route_after_all)
+        return NULL;
+    fl_quality *mq = (fl_quality *)q; /* GEOS calls take a non-const context */
+    GEOSGeometry *buf = GEOSBuffer_r(mq->ctx, q->route_after_all, q->w1, 16);
+    if (!buf)
+        return NULL;
+    GEOSGeometry *merged = GEOSUnaryUnion_r(mq->ctx, buf);
+    GEOSGeom_destroy_r(mq->ctx, buf);
+    OGRGeometryH out = merged ? to_ogr(mq, merged) : NULL;
+    if (merged)
+        GEOSGeom_destroy_r(mq->ctx, merged);
+    return out;
+}
+
+/* ------------------------------------------------------------------ */
+
+static void json_string(VSILFILE *fp, const char *s)
+{
+    VSIFPrintfL(fp, "\"");
+    for (; *s; s++) {
+        if (*s == '"' || *s == '\\')
+            VSIFPrintfL(fp, "\\%c", *s);
+        else if ((unsigned char)*s < 0x20)
+            VSIFPrintfL(fp, "\\u%04x", (unsigned char)*s);
+        else
+            VSIFPrintfL(fp, "%c", *s);
+    }
+    VSIFPrintfL(fp, "\"");
+}
+
+int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_stats *s)
+{
+    VSILFILE *fp = VSIFOpenL(path, "wb");
+    if (!fp) {
+        CPLError(CE_Failure, CPLE_FileIO, "-report '%s': cannot write it", path);
+        return 0;
+    }
+    VSIFPrintfL(fp, "{\n  \"focusline_version\": \"%s\",\n  \"blend\": \"paper\",\n",
+                fl_version());
+    VSIFPrintfL(fp, "  \"working_crs\": ");
+    json_string(fp, s->work_srs);
+    VSIFPrintfL(fp, ",\n  \"frame\": [%.17g, %.17g, %.17g, %.17g],\n", s->frame[0],
+                s->frame[1], s->frame[2], s->frame[3]);
+    VSIFPrintfL(fp, "  \"w_old\": %.17g,\n  \"w_new\": %.17g,\n  \"damping\": %.17g,\n",
+                s->w_old, s->w_new, s->damping);
+    VSIFPrintfL(fp, "  \"route_segments\": %zu,\n  \"free_focus_lines\": %zu,\n"
+                    "  \"focus_points\": %zu,\n",
+                s->n_route_segments, s->n_free_lines, s->n_focus_points);
+    VSIFPrintfL(fp,
+                "  \"corridor_intrusions\": {\n    \"sample_step\": %.17g,\n"
+                "    \"samples\": %lld,\n    \"samples_between_w_old_and_w_new\": %lld,\n"
+                "    \"moved_out\": %lld,\n    \"moved_out_share\": %.6f,\n"
+                "    \"count\": %lld,\n    \"first\": [",
+                q->step, q->n_samples, q->n_band, q->n_moved_out,
+                q->n_band ? (double)q->n_moved_out / (double)q->n_band : 1.0, q->n_intrusions);
+    for (size_t i = 0; i < q->n_intrusions_kept && i < MAX_LISTED; i++) {
+        const located *l = &q->intrusions[i];
+        VSIFPrintfL(fp, "%s\n      {\"x\": %.3f, \"y\": %.3f, \"d_before\": %.3f, "
+                        "\"d_after\": %.3f, \"layer\": ",
+                    i ? "," : "", l->x, l->y, l->d_before, l->d_after);
+        json_string(fp, q->layers[l->layer]);
+        VSIFPrintfL(fp, ", \"fid\": %lld}", l->fid);
+    }
+    VSIFPrintfL(fp, "]\n  },\n");
+    VSIFPrintfL(fp, "  \"folds\": {\n    \"grid_step\": %.17g,\n    \"cells\": %lld,\n"
+                    "    \"count\": %lld,\n    \"first\": [",
+                q->grid_step, q->n_cells, q->n_folds);
+    for (size_t i = 0; i < q->n_folds_kept && i < MAX_LISTED; i++)
+        VSIFPrintfL(fp, "%s\n      [%.3f, %.3f]", i ? "," : "", q->folds[i].x, q->folds[i].y);
+    VSIFPrintfL(fp, "]\n  },\n");
+    VSIFPrintfL(fp, "  \"new_crossings\": {\n    \"line_features\": %zu,\n"
+                    "    \"count\": %lld,\n    \"first\": [",
+                q->n_lines, q->n_new_crossings);
+    for (long long i = 0; i < q->n_new_crossings && i < MAX_LISTED; i++) {
+        const line_rec *a = &q->lines[q->crossings_listed[i][0]];
+        const line_rec *b = &q->lines[q->crossings_listed[i][1]];
+        VSIFPrintfL(fp, "%s\n      [", i ? "," : "");
+        json_string(fp, q->layers[a->layer]);
+        VSIFPrintfL(fp, ", %lld, ", a->fid);
+        json_string(fp, q->layers[b->layer]);
+        VSIFPrintfL(fp, ", %lld]", b->fid);
+    }
+    VSIFPrintfL(fp, "]\n  },\n");
+    VSIFPrintfL(fp, "  \"polygons_made_invalid\": {\n    \"polygons\": %lld,\n"
+                    "    \"valid_before\": %lld,\n    \"count\": %lld\n  },\n",
+                q->n_polygons, q->n_valid_before, q->n_made_invalid);
+    VSIFPrintfL(fp, "  \"shape\": {\n    \"displacement_by_distance\": [");
+    const double W1 = 2.0 * q->w1;
+    const double edges[N_BANDS + 1] = {0.0, W1, 2.0 * W1, 5.0 * W1, 10.0 * W1, -1.0};
+    for (int b = 0; b < N_BANDS; b++) {
+        const band *x = &q->bands[b];
+        VSIFPrintfL(fp, "%s\n      {\"from\": %.17g, \"to\": ", b ? "," : "", edges[b]);
+        if (edges[b + 1] < 0.0)
+            VSIFPrintfL(fp, "null");
+        else
+            VSIFPrintfL(fp, "%.17g", edges[b + 1]);
+        VSIFPrintfL(fp, ", \"samples\": %lld, \"mean\": %.6f, \"max\": %.6f}", x->n,
+                    x->n ? x->sum / (double)x->n : 0.0, x->max);
+    }
+    VSIFPrintfL(fp, "],\n    \"junction_angles\": {\"junctions\": %lld, \"angles\": %lld, "
+                    "\"mean_change_deg\": %.6f, \"max_change_deg\": %.6f}\n  }\n}\n",
+                q->n_junctions, q->n_angles, q->n_angles ? q->angle_sum / (double)q->n_angles : 0.0,
+                q->angle_max);
+    const int ok = VSIFCloseL(fp) == 0;
+    if (!ok)
+        CPLError(CE_Failure, CPLE_FileIO, "-report '%s': writing failed", path);
+    return ok;
+}

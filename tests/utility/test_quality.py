@@ -1,0 +1,134 @@
+"""The quality report (-report, -conflicts, -corridor; docs/quality.md):
+each measure on a case counted by hand, and the paper model's numbers on
+the demo town and on Munich."""
+import json
+import math
+import os
+
+import pytest
+from osgeo import ogr
+
+from conftest import (MUNICH, TOWN, TRAUMPFAD, listing, read_features, run, run_ok,
+                      temporaries,
+                      write_layers)
+
+# frame 0..200 x 0..200, one route segment (50,100)-(150,100), W0 8, W1 40
+# (w0 = 4, w1 = 20), damping 40; the sample step is W0/4 = 2
+FRAME = ["-frame", 0, 0, 200, 200]
+WIDTH = ["-width", 8, 40, "-damping", 40]
+
+
+def straight(tmp_path, streets):
+    """A source with the route and the given street lines (WKT)."""
+    return write_layers(tmp_path / "src.gpkg", [
+        {"name": "route", "geom": ogr.wkbLineString,
+         "features": [{"wkt": "LINESTRING (50 100, 150 100)"}]},
+        {"name": "streets", "geom": ogr.wkbLineString,
+         "features": [{"wkt": w} for w in streets]}])
+
+
+def report(tmp_path, src, *extra):
+    out, rep = tmp_path / "out.gpkg", tmp_path / "report.json"
+    _, err = run_ok("-route_layer", "route", *FRAME, *WIDTH, "-report", rep, *extra, out, src)
+    with open(rep, encoding="utf-8") as fh:
+        return json.load(fh), err, out
+
+
+def test_a_parallel_street_inside_the_new_corridor_moves_out(tmp_path):
+    # 10 m off the route, inside the core: every sample goes beyond w1
+    r, err, _ = report(tmp_path, straight(tmp_path, ["LINESTRING (60 110, 140 110)"]))
+    c = r["corridor_intrusions"]
+    assert c["count"] == 0
+    assert c["samples_between_w_old_and_w_new"] == 41  # 60..140 every 2 m
+    assert c["moved_out"] == 41 and c["moved_out_share"] == 1.0
+    assert "quality: 0 corridor intrusions (100.0 %" in err
+
+
+def test_a_street_continuing_the_route_is_an_intrusion_on_the_axis(tmp_path):
+    # beyond the route's end, on its axis, nothing moves: the samples at
+    # 6, 8, ..., 18 m from the end are farther than w0 = 4 and nearer than w1 = 20
+    r, err, _ = report(tmp_path, straight(tmp_path, ["LINESTRING (150 100, 190 100)"]))
+    c = r["corridor_intrusions"]
+    assert c["count"] == 7
+    assert sorted(round(p["d_after"], 6) for p in c["first"]) == [6, 8, 10, 12, 14, 16, 18]
+    assert all(p["layer"] == "streets" for p in c["first"])
+    assert "quality: 7 corridor intrusions" in err
+
+
+def test_route_features_are_not_samples(tmp_path):
+    r, _, _ = report(tmp_path, straight(tmp_path, []))
+    assert r["corridor_intrusions"]["samples"] == 0
+
+
+def test_a_single_focus_line_folds_nothing(tmp_path):
+    r, _, _ = report(tmp_path, straight(tmp_path, ["LINESTRING (60 110, 140 110)"]))
+    f = r["folds"]
+    assert f["count"] == 0
+    assert f["grid_step"] == 4.0 and f["cells"] == 50 * 50
+
+
+def test_conflicts_and_corridor_layers(tmp_path):
+    r, _, out = report(tmp_path, straight(tmp_path, ["LINESTRING (150 100, 190 100)"]),
+                       "-conflicts", "-corridor")
+    conflicts = read_features(out, "conflicts")
+    assert len(conflicts) == r["corridor_intrusions"]["count"] == 7
+    _, attrs, geom = conflicts[0]
+    assert attrs["source_layer"] == "streets" and 4 < attrs["d_before"] < 20
+    assert read_features(out, "folds") == []
+    corridor = read_features(out, "corridor")
+    assert len(corridor) == 1
+    area = corridor[0][2].GetArea()
+    # a 100 m route buffered by w1 = 20: 2 * 20 * 100 + pi * 20^2
+    assert abs(area - (4000 + math.pi * 400)) / area < 0.005
+
+
+def test_no_report_is_left_by_a_failed_run(tmp_path):
+    src = straight(tmp_path, ["LINESTRING (60 110, 140 110)"])
+    rep = tmp_path / "report.json"
+    before = listing(tmp_path)
+    rc, _, err = run("-route_layer", "route", "-frame", 0, 0, 20, 20, *WIDTH, "-report", rep,
+                     tmp_path / "out.gpkg", src)
+    assert rc == 1 and "outside the frame" in err
+    assert listing(tmp_path) == before and temporaries(tmp_path) == []
+
+
+def test_the_demo_town_with_the_paper_model(tmp_path):
+    out, rep = tmp_path / "town.gpkg", tmp_path / "town.json"
+    run_ok("-route_layer", "route", "-report", rep, out, TOWN)
+    with open(rep, encoding="utf-8") as fh:
+        r = json.load(fh)
+    assert r["blend"] == "paper" and r["route_segments"] == 16
+    c = r["corridor_intrusions"]
+    assert c["samples"] == 14114 and c["count"] == 81
+    assert c["moved_out"] == 783 and c["samples_between_w_old_and_w_new"] == 864
+    # the paper's model folds the plane at the sharp turns of the route
+    assert r["folds"]["count"] == 95
+    xs = [p[0] for p in r["folds"]["first"]]
+    assert 500300 <= min(xs) and max(xs) <= 500800
+    assert r["new_crossings"]["count"] == 0
+    assert r["polygons_made_invalid"] == {"polygons": 36, "valid_before": 36, "count": 0}
+    bands = r["shape"]["displacement_by_distance"]
+    assert [b["from"] for b in bands] == [0, 40, 80, 200, 400]
+    # the distortion fades with the distance from the route
+    means = [b["mean"] for b in bands if b["samples"]]
+    assert means == sorted(means, reverse=True)
+
+
+def test_munich_with_the_paper_model_has_the_known_weaknesses(tmp_path):
+    pbf = MUNICH
+    if not pbf.exists():
+        pytest.skip("no shared Munich data")
+    out, rep = tmp_path / "munich.gpkg", tmp_path / "munich.json"
+    run_ok("-route", pbf, "-route_layer", "multilinestrings", "-route_where", TRAUMPFAD,
+           "-report", rep, out, pbf, timeout=180)
+    with open(rep, encoding="utf-8") as fh:
+        r = json.load(fh)
+    c = r["corridor_intrusions"]
+    # MODEL.md: the paper's model moves 42-69 % out of the corridor, and folds
+    assert 0.42 <= c["moved_out_share"] <= 0.69
+    assert c["count"] == 5820
+    assert r["folds"]["count"] == 42
+    assert r["new_crossings"]["count"] == 10
+    assert r["polygons_made_invalid"]["count"] == 2
+    ja = r["shape"]["junction_angles"]
+    assert ja["junctions"] == 236 and ja["max_change_deg"] < 5
