@@ -557,6 +557,8 @@ static double wrap(double a)
  * change of the angles between neighbouring streets. */
 static void measure_junctions(fl_quality *q)
 {
+    if (q->n_ends == 0)
+        return;
     qsort(q->ends, q->n_ends, sizeof *q->ends, by_position);
     for (size_t i = 0; i < q->n_ends;) {
         size_t j = i + 1;
