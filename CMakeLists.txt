@@ -34,6 +34,7 @@ find_package(GEOS 3.9 REQUIRED CONFIG)
 add_subdirectory(src)
 add_subdirectory(apps)
 add_subdirectory(plugin)
+add_subdirectory(ogr_driver)
 add_subdirectory(examples)
 
 # The manual page, built with Sphinx from docs/ogrfocusline.rst.

@@ -8,7 +8,7 @@ if [ "${1:-build}" = demo ]; then
     want="$want python3 python3-gdal python3-matplotlib"
 fi
 if [ "${1:-build}" = test ]; then
-    want="$want libcmocka-dev python3 python3-gdal python3-pytest python3-sphinx qgis python3-qgis qgis-providers"
+    want="$want libcmocka-dev python3 python3-gdal python3-pytest python3-sphinx qgis python3-qgis qgis-providers libxml2-utils"
 fi
 missing=""
 for p in $want; do

@@ -15,13 +15,15 @@ add_library(focusline SHARED
   output.c
   display.c
   quality.c
-  warp_dataset.c)
+  warp_dataset.c
+  description.c
+  view.c)
 add_library(focusline::focusline ALIAS focusline)
 set_target_properties(focusline PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
   C_VISIBILITY_PRESET hidden
-  PUBLIC_HEADER "focusline.h;focusline_ogr.h")
+  PUBLIC_HEADER "focusline.h;focusline_ogr.h;focusline_view.h")
 target_compile_options(focusline PRIVATE ${FOCUSLINE_WARNINGS})
 target_include_directories(focusline PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

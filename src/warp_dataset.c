@@ -11,6 +11,7 @@
 #include "fl_ogr_internal.h"
 #include "fl_output.h"
 #include "fl_quality.h"
+#include "fl_run.h"
 #include "fl_srs.h"
 
 #include <cpl_conv.h>
@@ -32,7 +33,8 @@ typedef struct layer_job {
 } layer_job;
 
 /* Everything one run holds. */
-typedef struct run {
+typedef struct fl_run run;
+struct fl_run {
     const fl_warp_options *o;
     fl_warp_stats stats;
     GDALDatasetH route_ds;      /* -route, opened here; NULL otherwise */
@@ -55,7 +57,7 @@ typedef struct run {
     const char *dest;           /* the destination name */
     long long n_unprojected;
     int usage;
-} run;
+};
 
 /* ------------------------------------------------------------------ */
 /* Errors: GDAL's errors are captured while the run goes on; the last   */
@@ -1095,6 +1097,20 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
     return ok && progress(r, 1.0);
 }
 
+/* Releases what a run holds (not the run itself). */
+static void release(run *r)
+{
+    free_jobs(r);
+    fl_geom_warper_clear(&r->warper);
+    fl_model_free(r->model);
+    fl_foci_clear(&r->foci);
+    fl_srs_release(r->s_srs);
+    fl_srs_release(r->ref);
+    fl_srs_release(r->work);
+    if (r->route_ds)
+        GDALClose(r->route_ds);
+}
+
 GDALDatasetH fl_warp_dataset(const char *dest, GDALDatasetH dst_ds, int n_src,
                              GDALDatasetH *src, const fl_warp_options *o, int *usage_error)
 {
@@ -1158,15 +1174,7 @@ GDALDatasetH fl_warp_dataset(const char *dest, GDALDatasetH dst_ds, int n_src,
     fl_output_abandon(&r.out); /* after a commit, only frees what is left */
     usage = usage || r.usage;
 
-    free_jobs(&r);
-    fl_geom_warper_clear(&r.warper);
-    fl_model_free(r.model);
-    fl_foci_clear(&r.foci);
-    fl_srs_release(r.s_srs);
-    fl_srs_release(r.ref);
-    fl_srs_release(r.work);
-    if (r.route_ds)
-        GDALClose(r.route_ds);
+    release(&r);
     if (o->stats && result)
         *o->stats = r.stats;
 
@@ -1181,4 +1189,96 @@ GDALDatasetH fl_warp_dataset(const char *dest, GDALDatasetH dst_ds, int n_src,
     if (usage_error)
         *usage_error = usage;
     return result;
+}
+
+/* ------------------------------------------------------------------ */
+/* Runs that others drive (the OGR driver's warped views)               */
+/* ------------------------------------------------------------------ */
+
+fl_run *fl_run_open(const fl_warp_options *o, int n_src, GDALDatasetH *src)
+{
+    if (!o->route && !o->route_layer && !o->foci && o->n_points == 0 && o->n_lines == 0) {
+        CPLError(CE_Failure, CPLE_IllegalArg,
+                 "nothing to distort: give a route (-route or -route_layer) or free "
+                 "foci (-focus_point, -focus_line, -foci)");
+        return NULL;
+    }
+    run *r = CPLCalloc(1, sizeof *r);
+    r->o = o;
+    if (!build(r, n_src, src)) {
+        fl_run_close(r);
+        return NULL;
+    }
+    fl_geom_warper_init(&r->warper, r->model, r->tolerance);
+    fill_stats(r);
+    return r;
+}
+
+void fl_run_close(fl_run *r)
+{
+    if (!r)
+        return;
+    release(r);
+    CPLFree(r);
+}
+
+const fl_model *fl_run_model(const fl_run *r)
+{
+    return r->model;
+}
+
+const fl_warp_stats *fl_run_stats(const fl_run *r)
+{
+    return &r->stats;
+}
+
+double fl_run_metres_per_unit(const fl_run *r)
+{
+    return OSRGetLinearUnits(r->work, NULL);
+}
+
+int fl_run_layer_prepare(fl_run *r, GDALDatasetH ds, OGRLayerH layer, int is_source,
+                         fl_run_layer *out)
+{
+    memset(out, 0, sizeof *out);
+    if (OGR_L_GetGeomType(layer) == wkbNone)
+        return 1;
+    OGRSpatialReferenceH in = layer_srs(r, layer, ds, is_source);
+    if (!in)
+        return 0;
+    out->srs = r->o->t_srs ? fl_srs_from_user("-t_srs", r->o->t_srs) : fl_srs_clone(in);
+    const int ok = out->srs && fl_srs_transform(in, r->work, &out->to_work) &&
+                   fl_srs_transform(r->work, out->srs, &out->to_out);
+    fl_srs_release(in);
+    if (!ok)
+        fl_run_layer_clear(out);
+    return ok;
+}
+
+void fl_run_layer_clear(fl_run_layer *l)
+{
+    OCTDestroyCoordinateTransformation(l->to_work);
+    OCTDestroyCoordinateTransformation(l->to_out);
+    fl_srs_release(l->srs);
+    memset(l, 0, sizeof *l);
+}
+
+OGRGeometryH fl_run_warp(fl_run *r, const fl_run_layer *l, OGRGeometryH g)
+{
+    layer_job job;
+    memset(&job, 0, sizeof job);
+    job.to_work = l->to_work;
+    job.to_out = l->to_out;
+    return warp_geometry(r, &job, g, -1);
+}
+
+OGRSpatialReferenceH fl_run_display_srs(const fl_run *r, OGRCoordinateTransformationH *ct)
+{
+    OGRSpatialReferenceH srs =
+        r->o->t_srs ? fl_srs_from_user("-t_srs", r->o->t_srs) : fl_srs_clone(r->ref);
+    if (srs && !fl_srs_transform(r->work, srs, ct)) {
+        fl_srs_release(srs);
+        return NULL;
+    }
+    return srs;
 }

@@ -89,3 +89,13 @@ if(NOT FOCUSLINE_SANITIZE)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plugin/check_zip.py
                    ${PROJECT_BINARY_DIR}/focusline-plugin-${PROJECT_VERSION}.zip)
 endif()
+
+# The OGR driver plugin through GDAL's own programs and QGIS; not under the
+# sanitizers (ogrinfo and QGIS cannot load sanitized plugins).
+if(NOT FOCUSLINE_SANITIZE)
+  add_test(NAME ogr_driver_pytest
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/driver)
+  set_tests_properties(ogr_driver_pytest PROPERTIES
+    ENVIRONMENT "${FOCUSLINE_PYTEST_ENV};QT_QPA_PLATFORM=offscreen")
+endif()
