@@ -183,3 +183,19 @@ def test_comments_before_the_root_are_fine_and_other_xml_is_not_claimed(tmp_path
     other.write_text("<!-- <FocusLineDataSource> -->\n<Other/>", encoding="utf-8")
     code, out, err = gdal_program("ogrinfo", "-ro", "-so", other)
     assert code != 0 and "using driver `FocusLine'" not in out and "FocusLine" not in err
+
+
+def test_cmake_install_puts_the_plugin_where_gdal_driver_path_finds_it(tmp_path):
+    import subprocess
+    from conftest import BUILD
+    prefix = tmp_path / "prefix"
+    p = subprocess.run(["cmake", "--install", str(BUILD), "--prefix", str(prefix)],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stdout + p.stderr
+    plugins = sorted(prefix.rglob("gdalplugins/ogr_FocusLine.so"))
+    assert len(plugins) == 1
+    env = dict(os.environ, GDAL_DRIVER_PATH=str(plugins[0].parent),
+               LD_LIBRARY_PATH=str(plugins[0].parent.parent))
+    p = subprocess.run(["ogrinfo", "--formats"], env=env, capture_output=True, text=True,
+                       timeout=120)
+    assert "FocusLine -vector- (rov)" in p.stdout
