@@ -1,10 +1,14 @@
 """The OGR driver plugin, loaded by GDAL's own programs through
 GDAL_DRIVER_PATH (Debian's python3 for osgeo)."""
 import os
+import sys
 import subprocess
 from pathlib import Path
 
 import pytest
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import ogr_features  # noqa: E402
 
 ROOT = Path(os.environ.get("FOCUSLINE_SOURCE_DIR") or Path(__file__).resolve().parents[2])
 BUILD = Path(os.environ.get("FOCUSLINE_BUILD_DIR") or ROOT / "build")
@@ -50,23 +54,8 @@ def town_map(tmp_path):
 
 
 def features(path, layer):
-    """{fid: (attributes, vertices)} of a layer, read with osgeo."""
-    from osgeo import gdal, ogr
+    """{fid: (attributes, vertices)} of a layer, read with the plugin on the
+    driver path."""
+    from osgeo import gdal
     gdal.SetConfigOption("GDAL_DRIVER_PATH", str(DRIVER_DIR))
-    ds = gdal.OpenEx(str(path), gdal.OF_VECTOR)
-    assert ds is not None, path
-    lyr = ds.GetLayerByName(layer)
-    out = {}
-    for f in lyr:
-        g = f.GetGeometryRef()
-        pts = []
-        if g is not None:
-            stack = [g]
-            while stack:
-                h = stack.pop(0)
-                if h.GetGeometryCount():
-                    stack[:0] = [h.GetGeometryRef(i) for i in range(h.GetGeometryCount())]
-                else:
-                    pts += h.GetPoints() or []
-        out[f.GetFID()] = ({k: f.GetField(k) for k in f.keys()}, pts)
-    return out
+    return ogr_features.features(path, layer)

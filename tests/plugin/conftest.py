@@ -5,6 +5,9 @@ import sys
 
 import pytest
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import ogr_features  # noqa: E402
+
 ROOT = os.environ.get("FOCUSLINE_SOURCE_DIR",
                       os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
 BINARY = os.environ.get("FOCUSLINE_OGRFOCUSLINE",
@@ -69,27 +72,7 @@ def ogrfocusline(*args):
     return p.returncode, p.stderr
 
 
-def features(path, layer_name):
-    """{fid: (attributes dict, list of (x, y) of every vertex)} of a layer."""
-    from osgeo import ogr
-    ds = ogr.Open(path)
-    assert ds is not None, path
-    layer = ds.GetLayerByName(layer_name)
-    assert layer is not None, (path, layer_name)
-    out = {}
-    for f in layer:
-        g = f.GetGeometryRef()
-        pts = []
-        if g is not None:
-            stack = [g]
-            while stack:
-                h = stack.pop(0)
-                if h.GetGeometryCount():
-                    stack[:0] = [h.GetGeometryRef(i) for i in range(h.GetGeometryCount())]
-                else:
-                    pts += h.GetPoints() or []
-        out[f.GetFID()] = ({k: f.GetField(k) for k in f.keys()}, pts)
-    return out
+features = ogr_features.features
 
 
 def assert_same_layer(path_a, layer_a, path_b, layer_b, tol=1e-9):
