@@ -1,0 +1,120 @@
+#!/usr/bin/python3
+"""End-to-end benchmark: ogrfocusline against ogr2ogr -t_srs on the same
+data to the same output format, side by side, with wall time, peak memory
+(GNU time) and throughput. Not a test.
+
+    bench/bench_e2e.py [--build build] [--sizes 200000,2000000] [--keep DIR]
+
+Inputs: the Munich OpenStreetMap extract from ../shared/data (when present),
+read from the .pbf with a real route; and generated cities (a street grid
+with many vertices per street, in EPSG:25833) of the given vertex counts,
+each with a staircase route of 100 segments through it.
+"""
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+from osgeo import gdal, ogr, osr
+
+gdal.UseExceptions()
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+
+
+def timed(cmd):
+    """(seconds, peak MiB, stderr) of a command, via GNU time."""
+    p = subprocess.run(["/usr/bin/time", "-f", "%e %M"] + [str(c) for c in cmd],
+                       capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit("failed: %s\n%s" % (" ".join(map(str, cmd)), p.stderr))
+    last = p.stderr.strip().splitlines()[-1].split()
+    return float(last[0]), float(last[1]) / 1024.0, p.stderr
+
+
+def city(path, n_vertices):
+    """A square city of streets every 50 m, each street with vertices every
+    `step` m, chosen so that the total is about n_vertices; and a route."""
+    side = max(1000.0, 5.0 * n_vertices ** 0.5)
+    n_streets = int(side / 50.0) + 1
+    step = 2.0 * n_streets * side / n_vertices
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(25833)
+    x0, y0 = 500000.0, 5800000.0
+    ds = ogr.GetDriverByName("GPKG").CreateDataSource(path)
+    streets = ds.CreateLayer("streets", srs, ogr.wkbLineString)
+    streets.CreateField(ogr.FieldDefn("name", ogr.OFTString))
+    streets.StartTransaction()
+    count = 0
+    for axis in (0, 1):
+        for i in range(n_streets):
+            g = ogr.Geometry(ogr.wkbLineString)
+            k = int(side / step)
+            for j in range(k + 1):
+                a, b = i * 50.0, j * side / k
+                g.AddPoint_2D(x0 + (a if axis == 0 else b), y0 + (b if axis == 0 else a))
+            count += k + 1
+            f = ogr.Feature(streets.GetLayerDefn())
+            f.SetField("name", "street %d-%d" % (axis, i))
+            f.SetGeometry(g)
+            streets.CreateFeature(f)
+    streets.CommitTransaction()
+    route = ds.CreateLayer("route", srs, ogr.wkbLineString)
+    g = ogr.Geometry(ogr.wkbLineString)
+    cx, cy = x0 + side * 0.25, y0 + side * 0.25
+    for s in range(101):  # a staircase of 100 segments of 50 m
+        g.AddPoint_2D(cx + 50.0 * ((s + 1) // 2), cy + 50.0 * (s // 2))
+    f = ogr.Feature(route.GetLayerDefn())
+    f.SetGeometry(g)
+    route.CreateFeature(f)
+    ds = None
+    return count
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--sizes", default="200000,2000000")
+    ap.add_argument("--keep")
+    args = ap.parse_args(argv[1:])
+    binary = os.path.join(args.build, "apps", "ogrfocusline")
+    work = args.keep or tempfile.mkdtemp(prefix="focusline-bench-")
+    os.makedirs(work, exist_ok=True)
+    rows = []
+    munich = os.path.join(ROOT, "..", "shared", "data", "munich_altstadt", "munchen.osm.pbf")
+    if os.path.exists(munich):
+        out = os.path.join(work, "munich_fl.gpkg")
+        t_fl, m_fl, err = timed([binary, "-overwrite", "-route", munich, "-route_layer",
+                                 "multilinestrings", "-route_where",
+                                 "name = 'Traumpfad München-Venedig'", out, munich])
+        vin = int(err.split(" vertices in")[0].split()[-1])
+        foci = int(err.split(" route segments")[0].split()[-1])
+        t_o2o, m_o2o, _ = timed(["ogr2ogr", "-overwrite", "-t_srs", "EPSG:25832",
+                                 os.path.join(work, "munich_o2o.gpkg"), munich])
+        rows.append(("Munich .pbf, all layers", vin, foci, t_fl, t_o2o, m_fl, m_o2o))
+    for n in [int(s) for s in args.sizes.split(",") if s]:
+        src = os.path.join(work, "city_%d.gpkg" % n)
+        if not os.path.exists(src):
+            city(src, n)
+        out = os.path.join(work, "city_%d_fl.gpkg" % n)
+        t_fl, m_fl, err = timed([binary, "-overwrite", "-route_layer", "route", out, src])
+        vin = int(err.split(" vertices in")[0].split()[-1])
+        foci = int(err.split(" route segments")[0].split()[-1])
+        t_o2o, m_o2o, _ = timed(["ogr2ogr", "-overwrite", "-t_srs", "EPSG:4326",
+                                 os.path.join(work, "city_%d_o2o.gpkg" % n), src])
+        rows.append(("generated city, %d vertices" % n, vin, foci, t_fl, t_o2o, m_fl, m_o2o))
+    print("%-32s %10s %6s %9s %9s %7s %10s %10s %16s" % (
+        "data", "vertices", "foci", "focusl s", "ogr2ogr s", "ratio", "focusl MiB",
+        "ogr2ogr MiB", "vertex*foci/s"))
+    for name, vin, foci, t_fl, t_o2o, m_fl, m_o2o in rows:
+        print("%-32s %10d %6d %9.2f %9.2f %7.2f %10.1f %10.1f %16.3e" % (
+            name, vin, foci, t_fl, t_o2o, t_fl / max(t_o2o, 1e-3), m_fl, m_o2o,
+            vin * foci / max(t_fl, 1e-3)))
+    if not args.keep:
+        shutil.rmtree(work)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
