@@ -17,8 +17,11 @@ typedef struct fl_output {
     char **names;        /* layer names used so far (CSL) */
 } fl_output;
 
-/* A layer name not used yet in the output (want, want_2, want_3, ...;
- * compared without case), recorded as used. Rotating static storage. */
+/* A name not in *names yet (want, want_2, want_3, ...; compared without
+ * case), added to *names; the result lives in *names. */
+const char *fl_unique_name(char ***names, const char *want);
+
+/* fl_unique_name over the layer names used so far in the output. */
 const char *fl_output_layer_name(fl_output *out, const char *want);
 
 /* Picks the driver (format, or guessed from dest's extension like ogr2ogr),

@@ -236,11 +236,16 @@ void fl_output_abandon(fl_output *out)
     out->names = NULL;
 }
 
-const char *fl_output_layer_name(fl_output *out, const char *want)
+const char *fl_unique_name(char ***names, const char *want)
 {
     const char *name = want;
-    for (int k = 2; CSLFindString(out->names, name) >= 0; k++)
+    for (int k = 2; CSLFindString(*names, name) >= 0; k++)
         name = CPLSPrintf("%s_%d", want, k);
-    out->names = CSLAddString(out->names, name);
-    return name;
+    *names = CSLAddString(*names, name);
+    return (*names)[CSLCount(*names) - 1];
+}
+
+const char *fl_output_layer_name(fl_output *out, const char *want)
+{
+    return fl_unique_name(&out->names, want);
 }

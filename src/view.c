@@ -73,15 +73,6 @@ void fl_view_close(fl_view *v)
     CPLFree(v);
 }
 
-static const char *unique_name(fl_view *v, const char *want)
-{
-    const char *name = want;
-    for (int k = 2; CSLFindString(v->names, name) >= 0; k++)
-        name = CPLSPrintf("%s_%d", want, k);
-    v->names = CSLAddString(v->names, name);
-    return v->names[CSLCount(v->names) - 1];
-}
-
 /* The definition of a warped layer: the source's fields, linear geometry
  * types in the output CRS. */
 static OGRFeatureDefnH warped_defn(const char *name, OGRLayerH src, OGRSpatialReferenceH srs)
@@ -112,7 +103,7 @@ static int add_layer(fl_view *v, GDALDatasetH ds, OGRLayerH src, int warped)
     l->ds = ds;
     l->src = src;
     l->warped = warped;
-    l->name = CPLStrdup(unique_name(v, OGR_L_GetName(src)));
+    l->name = CPLStrdup(fl_unique_name(&v->names, OGR_L_GetName(src)));
     if (warped && !fl_run_layer_prepare(v->run, ds, src, 1, &l->how)) {
         clear_layer(l);
         return 0;
