@@ -1097,6 +1097,17 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
     return ok && progress(r, 1.0);
 }
 
+/* A run needs a route or a free focus; a usage error otherwise. */
+static int has_foci(const fl_warp_options *o)
+{
+    if (o->route || o->route_layer || o->foci || o->n_points || o->n_lines)
+        return 1;
+    CPLError(CE_Failure, CPLE_IllegalArg,
+             "nothing to distort: give a route (-route or -route_layer) or free foci "
+             "(-focus_point, -focus_line, -foci)");
+    return 0;
+}
+
 /* Releases what a run holds (not the run itself). */
 static void release(run *r)
 {
@@ -1125,12 +1136,9 @@ GDALDatasetH fl_warp_dataset(const char *dest, GDALDatasetH dst_ds, int n_src,
                         : "fl_warp_dataset: need options, a destination and sources");
         return NULL;
     }
-    if (!o->route && !o->route_layer && !o->foci && o->n_points == 0 && o->n_lines == 0) {
+    if (!has_foci(o)) {
         if (usage_error)
             *usage_error = 1;
-        CPLError(CE_Failure, CPLE_IllegalArg,
-                 "nothing to distort: give a route (-route or -route_layer) or free "
-                 "foci (-focus_point, -focus_line, -foci)");
         return NULL;
     }
 
@@ -1197,12 +1205,8 @@ GDALDatasetH fl_warp_dataset(const char *dest, GDALDatasetH dst_ds, int n_src,
 
 fl_run *fl_run_open(const fl_warp_options *o, int n_src, GDALDatasetH *src)
 {
-    if (!o->route && !o->route_layer && !o->foci && o->n_points == 0 && o->n_lines == 0) {
-        CPLError(CE_Failure, CPLE_IllegalArg,
-                 "nothing to distort: give a route (-route or -route_layer) or free "
-                 "foci (-focus_point, -focus_line, -foci)");
+    if (!has_foci(o))
         return NULL;
-    }
     run *r = CPLCalloc(1, sizeof *r);
     r->o = o;
     if (!build(r, n_src, src)) {
