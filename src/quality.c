@@ -75,6 +75,7 @@ struct fl_quality {
     long long n_new_crossings;
     long long crossings_listed[MAX_LISTED][2];
     long long n_polygons, n_valid_before, n_made_invalid;
+    long long n_not_measured;  /* features GEOS could not read */
     /* junctions */
     street_end *ends;
     size_t n_ends, ends_cap;
@@ -125,10 +126,7 @@ static GEOSGeometry *to_geos(fl_quality *q, OGRGeometryH g)
     GEOSGeometry *out = GEOSWKBReader_read_r(q->ctx, reader, wkb, size);
     GEOSWKBReader_destroy_r(q->ctx, reader);
     CPLFree(wkb);
-    if (!out)
-        CPLError(CE_Failure, CPLE_AppDefined, "quality report: GEOS cannot read a "
-                 "geometry: %s", q->geos_error);
-    return out;
+    return out; /* NULL for a geometry GEOS rejects (a ring of 2 points) */
 }
 
 static OGRGeometryH to_ogr(fl_quality *q, const GEOSGeometry *g)
@@ -211,6 +209,8 @@ int fl_quality_add_route(fl_quality *q, OGRGeometryH route)
             GEOSGeom_destroy_r(q->ctx, b);
         if (a)
             GEOSGeom_destroy_r(q->ctx, a);
+        CPLError(CE_Failure, CPLE_AppDefined, "quality report: GEOS cannot read the route: %s",
+                 q->geos_error);
         return 0;
     }
     q->route = CPLRealloc(q->route, (q->n_route + 1) * sizeof *q->route);
@@ -400,6 +400,18 @@ static void record_ends(fl_quality *q, OGRGeometryH g)
     }
 }
 
+/* A geometry GEOS cannot take (degenerate rings) is left out of the GEOS
+ * measures and counted; it does not stop the run. */
+static int skip(fl_quality *q, GEOSGeometry *b, GEOSGeometry *a)
+{
+    if (b)
+        GEOSGeom_destroy_r(q->ctx, b);
+    if (a)
+        GEOSGeom_destroy_r(q->ctx, a);
+    q->n_not_measured++;
+    return 1;
+}
+
 int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after, int is_route,
                    const char *layer, long long fid)
 {
@@ -412,7 +424,7 @@ int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after, int i
     if (t == wkbLineString || t == wkbMultiLineString) {
         GEOSGeometry *b = to_geos(q, before), *a = to_geos(q, after);
         if (!b || !a)
-            return 0;
+            return skip(q, b, a);
         q->lines = grow(q->lines, &q->lines_cap, q->n_lines + 1, sizeof *q->lines);
         const line_rec rec = {b, a, li, fid};
         q->lines[q->n_lines++] = rec;
@@ -421,7 +433,7 @@ int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after, int i
     } else if (t == wkbPolygon || t == wkbMultiPolygon) {
         GEOSGeometry *b = to_geos(q, before), *a = to_geos(q, after);
         if (!b || !a)
-            return 0;
+            return skip(q, b, a);
         q->n_polygons++;
         if (GEOSisValid_r(q->ctx, b) == 1) {
             q->n_valid_before++;
@@ -715,6 +727,7 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
     VSIFPrintfL(fp, "  \"polygons_made_invalid\": {\n    \"polygons\": %lld,\n"
                     "    \"valid_before\": %lld,\n    \"count\": %lld\n  },\n",
                 q->n_polygons, q->n_valid_before, q->n_made_invalid);
+    VSIFPrintfL(fp, "  \"features_geos_cannot_read\": %lld,\n", q->n_not_measured);
     VSIFPrintfL(fp, "  \"shape\": {\n    \"displacement_by_distance\": [");
     const double W1 = 2.0 * q->w1;
     const double edges[N_BANDS + 1] = {0.0, W1, 2.0 * W1, 5.0 * W1, 10.0 * W1, -1.0};

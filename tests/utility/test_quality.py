@@ -132,3 +132,27 @@ def test_munich_with_the_paper_model_has_the_known_weaknesses(tmp_path):
     assert r["polygons_made_invalid"]["count"] == 2
     ja = r["shape"]["junction_angles"]
     assert ja["junctions"] == 236 and ja["max_change_deg"] < 5
+
+
+def test_helsinki_with_the_paper_model_and_geometries_geos_rejects(tmp_path):
+    from conftest import HELSINKI
+    if not HELSINKI.exists():
+        pytest.skip("no shared Helsinki data")
+    out, rep = tmp_path / "helsinki.gpkg", tmp_path / "helsinki.json"
+    # a walking route derived from the streets: Unioninkatu's carriageway
+    _, err = run_ok("-route", HELSINKI, "-route_layer", "lines", "-route_where",
+                    "name = 'Unioninkatu' AND highway NOT IN "
+                    "('footway', 'cycleway', 'steps', 'path')",
+                    "-report", rep, out, HELSINKI, timeout=180)
+    with open(rep, encoding="utf-8") as fh:
+        r = json.load(fh)
+    assert r["route_segments"] == 124
+    c = r["corridor_intrusions"]
+    assert 0.42 <= c["moved_out_share"] <= 0.69
+    assert c["count"] == 8432
+    assert r["folds"]["count"] == 83
+    assert r["new_crossings"]["count"] == 848
+    assert r["polygons_made_invalid"]["count"] == 7
+    # degenerate rings of the extract are left out of the GEOS measures, and
+    # do not stop the run
+    assert r["features_geos_cannot_read"] == 11
