@@ -216,3 +216,33 @@ def test_installed_plugin_finds_the_installed_library(tmp_path):
         "INPUT": "%s|layername=pois" % TOWN, "ROUTE": "%s|layername=route" % TOWN,
         "OUTPUT": out}, env=env)
     assert len(features(out, "installed")) == 40
+
+
+def test_warp_map_writes_the_quality_report_and_layers(qgis_app, town_layer, tmp_path):
+    import json
+    from qgis.core import QgsProcessingFeedback
+
+    class Log(QgsProcessingFeedback):
+        def __init__(self):
+            super().__init__()
+            self.lines = []
+
+        def pushInfo(self, info):  # noqa: N802
+            self.lines.append(info)
+            super().pushInfo(info)
+
+    out, rep = str(tmp_path / "q.gpkg"), str(tmp_path / "q.json")
+    log = Log()
+    result = run("focusline:warpmap", {
+        "INPUTS": [town_layer(n) for n in ("streets", "pois", "buildings", "route_parallel",
+                                           "frame")],
+        "ROUTE": town_layer("route"), "REPORT": rep, "CONFLICTS": True, "CORRIDOR": True,
+        "OUTPUT": out}, feedback=log)
+    assert result["REPORT"] == rep
+    with open(rep, encoding="utf-8") as fh:
+        r = json.load(fh)
+    # the same numbers as ogrfocusline -report on the demo town
+    assert r["corridor_intrusions"]["count"] == 81 and r["folds"]["count"] == 95
+    assert any("Quality: 81 corridor intrusions" in line for line in log.lines)
+    assert len(features(out, "conflicts")) == 81
+    assert len(features(out, "corridor")) == 1

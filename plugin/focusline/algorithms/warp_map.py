@@ -6,6 +6,7 @@ from qgis.core import (
     QgsProcessingContext,
     QgsProcessingException,
     QgsProcessingOutputMultipleLayers,
+    QgsProcessingParameterBoolean,
     QgsProcessingParameterFileDestination,
     QgsProcessingParameterMultipleLayers,
     QgsProcessingUtils,
@@ -20,6 +21,9 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
     INPUTS = "INPUTS"
     OUTPUT = "OUTPUT"
     OUTPUT_LAYERS = "OUTPUT_LAYERS"
+    REPORT = "REPORT"
+    CONFLICTS = "CONFLICTS"
+    CORRIDOR = "CORRIDOR"
 
     def name(self):
         return "warpmap"
@@ -32,12 +36,23 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
                 "distortion, so that the route symbol can be drawn with the new "
                 "width, and writes them all to one GeoPackage (one layer per input "
                 "layer, same names, fields and CRS, plus the foci used and the "
-                "grid). The layers are loaded into the project.</p>" + COMMON_HELP)
+                "grid). The layers are loaded into the project.</p>"
+                "<p><b>Quality report</b> (optional JSON file), <b>conflicts</b> and "
+                "<b>corridor</b>: what the warp did to the map (corridor intrusions, "
+                "folds, new crossings, polygons made invalid), as ogrfocusline's -report, "
+                "-conflicts and -corridor.</p>" + COMMON_HELP)
 
     def initAlgorithm(self, config=None):  # noqa: N802
         self.addParameter(QgsProcessingParameterMultipleLayers(
             self.INPUTS, "Layers to warp", QgsProcessing.TypeVectorAnyGeometry))
         self.add_common_parameters()
+        self.addParameter(QgsProcessingParameterBoolean(
+            self.CONFLICTS, "Add the layers conflicts and folds (quality report)", False))
+        self.addParameter(QgsProcessingParameterBoolean(
+            self.CORRIDOR, "Add the layer corridor (the widened route symbol)", False))
+        self.addParameter(QgsProcessingParameterFileDestination(
+            self.REPORT, "Quality report", "JSON (*.json)", optional=True,
+            createByDefault=False))
         self.addParameter(QgsProcessingParameterFileDestination(
             self.OUTPUT, "Warped map", "GeoPackage (*.gpkg)"))
         self.addOutput(QgsProcessingOutputMultipleLayers(self.OUTPUT_LAYERS, "Warped layers"))
@@ -65,8 +80,17 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
             entries.append((name, path, src_layer))
         sources = [self.write_vrt(os.path.join(workdir, "inputs.vrt"), entries)]
         args = self.build_options(parameters, context, feedback, workdir)
+        report = self.parameterAsFileOutput(parameters, self.REPORT, context)
+        if report:
+            args += ["-report", report]
+        if self.parameterAsBool(parameters, self.CONFLICTS, context):
+            args.append("-conflicts")
+        if self.parameterAsBool(parameters, self.CORRIDOR, context):
+            args.append("-corridor")
         dest = self.parameterAsFileOutput(parameters, self.OUTPUT, context)
         self.run_library(dest, sources, args, feedback)
+        if report:
+            self.push_report_summary(report, feedback)
 
         out_layers = []
         ds = ogr.Open(dest)
@@ -82,4 +106,20 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
                 context.addLayerToLoadOnCompletion(
                     layer.id(), QgsProcessingContext.LayerDetails(name, context.project(),
                                                                   self.OUTPUT_LAYERS))
-        return {self.OUTPUT: dest, self.OUTPUT_LAYERS: out_layers}
+        result = {self.OUTPUT: dest, self.OUTPUT_LAYERS: out_layers}
+        if report:
+            result[self.REPORT] = report
+        return result
+
+    @staticmethod
+    def push_report_summary(path, feedback):
+        """The quality report's main numbers, in the log (docs/quality.md)."""
+        import json
+        with open(path, encoding="utf-8") as fh:
+            r = json.load(fh)
+        c = r["corridor_intrusions"]
+        feedback.pushInfo(
+            "Quality: %d corridor intrusions (%.1f %% of the samples between W0/2 and W1/2 "
+            "moved out), %d folded grid cells, %d new crossings, %d polygons made invalid"
+            % (c["count"], 100.0 * c["moved_out_share"], r["folds"]["count"],
+               r["new_crossings"]["count"], r["polygons_made_invalid"]["count"]))
