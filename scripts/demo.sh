@@ -5,7 +5,7 @@
 set -eu
 cd "$(dirname "$0")/.."
 scripts/deps.sh demo
-cmake -S . -B build -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
+cmake -S . -B build -DFOCUSLINE_BUILD_TESTS=OFF -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
 cmake --build build -j "$(nproc 2>/dev/null || echo 2)" --target ogrfocusline >/dev/null
 mkdir -p build/demo
 out=build/demo/town_warped.gpkg
