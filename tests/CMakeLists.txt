@@ -23,6 +23,9 @@ focusline_c_test(test_reference_cases ${CMAKE_CURRENT_SOURCE_DIR}/data/reference
 focusline_c_test(test_warp_options ${PROJECT_SOURCE_DIR}/testdata/town.gpkg
                  ${CMAKE_CURRENT_BINARY_DIR}/scratch_warp_options)
 target_link_libraries(test_warp_options PRIVATE GDAL::GDAL)
+focusline_c_test(test_view ${PROJECT_SOURCE_DIR}/testdata/town.gpkg
+                 ${CMAKE_CURRENT_BINARY_DIR}/scratch_view)
+target_link_libraries(test_view PRIVATE GDAL::GDAL)
 
 # The reference file is what the independent script computes today.
 if(Python3_Interpreter_FOUND)
