@@ -59,13 +59,21 @@ set(FOCUSLINE_PYTEST_ENV
     "FOCUSLINE_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data"
     "PROJ_NETWORK=OFF")
 if(FOCUSLINE_SANITIZE)
-  # the Python interpreter is not built with the sanitizers: preload them
+  # Python is not built with the sanitizers: tests that load the library
+  # into the interpreter (ctypes) skip themselves
   list(APPEND FOCUSLINE_PYTEST_ENV "FOCUSLINE_SANITIZED=1")
 endif()
-add_test(NAME ogrfocusline_pytest
-         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
-                 ${CMAKE_CURRENT_SOURCE_DIR}/utility)
-set_tests_properties(ogrfocusline_pytest PROPERTIES ENVIRONMENT "${FOCUSLINE_PYTEST_ENV}")
+
+# A pytest suite (a folder of tests/) as one CTest test.
+function(focusline_pytest name folder)
+  add_test(NAME ${name}
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/${folder})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "${FOCUSLINE_PYTEST_ENV};QT_QPA_PLATFORM=offscreen")
+endfunction()
+
+focusline_pytest(ogrfocusline_pytest utility)
 
 # Every option of ogrfocusline --help is documented, in the page and the man page.
 if(SPHINX_BUILD)
@@ -75,30 +83,15 @@ if(SPHINX_BUILD)
                    ${FOCUSLINE_MAN})
 endif()
 
-# The QGIS plugin in real QGIS 3.22, headless; not under the sanitizers,
-# whose library QGIS's Python cannot load.
+# Not under the sanitizers: QGIS's Python, ogrinfo and ogr2ogr cannot load a
+# sanitized library or plugin.
 if(NOT FOCUSLINE_SANITIZE)
-  add_test(NAME qgis_plugin_pytest
-           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
-                   ${CMAKE_CURRENT_SOURCE_DIR}/plugin)
-  set_tests_properties(qgis_plugin_pytest PROPERTIES
-    ENVIRONMENT "${FOCUSLINE_PYTEST_ENV};QT_QPA_PLATFORM=offscreen")
-endif()
-
-# The plugin zip holds the plugin and the library, as QGIS's "Install from
-# ZIP" needs (it loads the library into Python: not under the sanitizers).
-if(NOT FOCUSLINE_SANITIZE)
+  # the QGIS plugin in real QGIS 3.22, headless
+  focusline_pytest(qgis_plugin_pytest plugin)
+  # the plugin zip holds the plugin and the library, as "Install from ZIP" needs
   add_test(NAME plugin_zip_is_installable
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plugin/check_zip.py
                    ${PROJECT_BINARY_DIR}/focusline-plugin-${PROJECT_VERSION}.zip)
-endif()
-
-# The OGR driver plugin through GDAL's own programs and QGIS; not under the
-# sanitizers (ogrinfo and QGIS cannot load sanitized plugins).
-if(NOT FOCUSLINE_SANITIZE)
-  add_test(NAME ogr_driver_pytest
-           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
-                   ${CMAKE_CURRENT_SOURCE_DIR}/driver)
-  set_tests_properties(ogr_driver_pytest PROPERTIES
-    ENVIRONMENT "${FOCUSLINE_PYTEST_ENV};QT_QPA_PLATFORM=offscreen")
+  # the OGR driver plugin through GDAL's own programs and QGIS
+  focusline_pytest(ogr_driver_pytest driver)
 endif()
