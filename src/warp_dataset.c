@@ -57,7 +57,10 @@ struct fl_run {
     const char *dest;           /* the destination name */
     long long n_unprojected;
     int usage;
+    int in_transaction;         /* a group of features is open on the output */
 };
+
+#define FL_TRANSACTION_SIZE 100000
 
 /* ------------------------------------------------------------------ */
 /* Errors: GDAL's errors are captured while the run goes on; the last   */
@@ -262,6 +265,29 @@ static int locate_route(run *r, int n_src, GDALDatasetH *src)
         return 0;
     }
     return 1;
+}
+
+/* Formats read in dataset order (OSM) parse every layer of the file to
+ * read one: limit them to `layer` (NULL: all layers again). */
+static void interest_only(GDALDatasetH ds, OGRLayerH layer)
+{
+    GDALDriverH drv = GDALGetDatasetDriver(ds);
+    if (!drv || !EQUAL(GDALGetDriverShortName(drv), "OSM"))
+        return;
+    char *sql = CPLStrdup("SET interest_layers = ");
+    for (int i = 0; i < GDALDatasetGetLayerCount(ds); i++) {
+        OGRLayerH l = GDALDatasetGetLayer(ds, i);
+        if (layer && l != layer)
+            continue;
+        const char *name = OGR_L_GetName(l);
+        const size_t len = strlen(sql);
+        sql = CPLRealloc(sql, len + strlen(name) + 2);
+        snprintf(sql + len, strlen(name) + 2, "%s%s", sql[len - 1] == ' ' ? "" : ",", name);
+    }
+    OGRLayerH result = GDALDatasetExecuteSQL(ds, sql, NULL, NULL);
+    if (result)
+        GDALDatasetReleaseResultSet(ds, result);
+    CPLFree(sql);
 }
 
 typedef struct route_read {
@@ -696,6 +722,8 @@ static OGRGeometryH warp_geometry(run *r, const layer_job *job, OGRGeometryH g,
 
 #define MAX_GEOM_FIELDS 16
 
+static int commit_group(run *r, int again);
+
 static int write_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
 {
     (void)ctx;
@@ -737,9 +765,27 @@ static int write_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
     }
     OGR_F_Destroy(out);
     r->stats.n_features++;
+    if (ok && r->in_transaction && r->stats.n_features % FL_TRANSACTION_SIZE == 0)
+        ok = commit_group(r, 1);
     if (ok && (r->stats.n_features & 255) == 0)
         ok = progress(r, r->fraction);
     return ok;
+}
+
+/* Commits the features written so far when the output has transactions
+ * (SQLite-based formats write a feature a transaction otherwise), and
+ * starts the next group when `again`. */
+static int commit_group(run *r, int again)
+{
+    if (!r->in_transaction)
+        return 1;
+    r->in_transaction = 0;
+    if (GDALDatasetCommitTransaction(r->out.ds) != OGRERR_NONE) {
+        CPLError(CE_Failure, CPLE_FileIO, "writing '%s' failed: %s", r->dest, fl_last_error());
+        return 0;
+    }
+    r->in_transaction = again && GDALDatasetStartTransaction(r->out.ds, FALSE) == OGRERR_NONE;
+    return 1;
 }
 
 /* Copies every layer of ds (or only `only`) through the model. */
@@ -750,7 +796,11 @@ static int copy_dataset(run *r, GDALDatasetH ds, OGRLayerH only, int is_source)
     for (int i = 0; i < n; i++)
         if (!add_job(r, ds, only ? only : GDALDatasetGetLayer(ds, i), is_source))
             return 0;
-    const int ok = for_each_feature(r, ds, only, write_feature, NULL);
+    /* features in groups of FL_TRANSACTION_SIZE, as ogr2ogr does */
+    r->in_transaction = GDALDatasetTestCapability(r->out.ds, ODsCTransactions) &&
+                        GDALDatasetStartTransaction(r->out.ds, FALSE) == OGRERR_NONE;
+    int ok = for_each_feature(r, ds, only, write_feature, NULL);
+    ok = commit_group(r, 0) && ok;
     /* these layers are done: forget them, so a later dataset with the same
      * layer handles cannot be confused with them */
     for (size_t i = first; i < r->n_jobs; i++)
@@ -800,7 +850,9 @@ static int build(run *r, int n_src, GDALDatasetH *src)
     int ok = 1;
     if (r->route_layer) {
         r->ref = layer_srs(r, r->route_layer, r->route_src_ds, r->route_src_ds != r->route_ds);
+        interest_only(r->route_src_ds, r->route_layer);
         ok = r->ref && for_each_feature(r, r->route_src_ds, r->route_layer, collect_route, &rr);
+        interest_only(r->route_src_ds, NULL);
         if (ok && rr.n_lines == 0) {
             CPLError(CE_Failure, CPLE_AppDefined,
                      "the route layer '%s' of '%s' has no line geometries%s",

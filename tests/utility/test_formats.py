@@ -7,7 +7,7 @@ import zipfile
 import pytest
 from osgeo import gdal, ogr
 
-from conftest import (KREMS, MUNICH, TOWN_COUNTS, TOWN_X0, TOWN_Y0, extract_layers,
+from conftest import (KREMS, MUNICH, TOWN_COUNTS, TRAUMPFAD, TOWN_X0, TOWN_Y0, extract_layers,
                       layer_names, listing, max_diff, need, open_vector, read_features, run,
                       run_ok, summary, temporaries, town_route, vertices)
 
@@ -320,3 +320,17 @@ def test_progress_does_not_corrupt_a_dataset_written_to_stdout(tmp_path, town, s
                     src)
     assert out.lstrip().startswith("{"), out[:80]
     assert len(json.loads(out)["features"]) == 77
+
+
+def test_a_route_layer_inside_the_osm_source_leaves_every_layer_whole(tmp_path):
+    # the route pre-pass reads only the route's layer of the .pbf; the copy
+    # afterwards must read every layer again
+    pbf = need(MUNICH)
+    out = tmp_path / "out.gpkg"
+    _, err = run_ok("-route_layer", "multilinestrings", "-route_where", TRAUMPFAD,
+                    "-densify", "NONE", out, pbf, timeout=180)
+    ds = open_vector(out)
+    got = {ds.GetLayer(i).GetName(): ds.GetLayer(i).GetFeatureCount()
+           for i in range(ds.GetLayerCount())}
+    assert got == {"points": 7321, "lines": 3785, "multilinestrings": 126,
+                   "multipolygons": 3052, "other_relations": 415, "focus_lines": 86}
