@@ -25,7 +25,7 @@ static void usage(FILE *fp)
         "    [-foci <datasource>]\n"
         "    [-work_srs <srs_def>|AUTO] [-s_srs <srs_def>] [-t_srs <srs_def>]\n"
         "    [-frame <xmin> <ymin> <xmax> <ymax>] [-coord_srs <srs_def>]\n"
-        "    [-densify <tolerance>|NONE] [-blend paper] [-grid <spacing>]\n"
+        "    [-densify <tolerance>|NONE] [-blend flow|paper] [-grid <spacing>]\n"
         "    [-report <file.json>] [-conflicts] [-corridor]\n"
         "    <dst_datasource> <src_datasource> [<src_datasource>]...\n"
         "\n"

@@ -7,6 +7,12 @@ add_library(focusline SHARED
   focus_point.c
   model.c
   blend.c
+  smooth_distance.c
+  flow_grid.c
+  flow_cap.c
+  flow.c
+  flow_repair.c
+  parallel.c
   densify.c
   options.c
   srs.c
@@ -28,7 +34,8 @@ target_compile_options(focusline PRIVATE ${FOCUSLINE_WARNINGS})
 target_include_directories(focusline PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(focusline PUBLIC GDAL::GDAL PRIVATE GEOS::geos_c)
+find_package(Threads REQUIRED)
+target_link_libraries(focusline PUBLIC GDAL::GDAL PRIVATE GEOS::geos_c Threads::Threads)
 if(MATH_LIBRARY)
   target_link_libraries(focusline PRIVATE ${MATH_LIBRARY})
 endif()

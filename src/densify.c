@@ -82,7 +82,7 @@ static int path_push(fl_path *p, double x, double y, double source)
 static sample warp_at(const edge_ctx *c, double t)
 {
     sample s = {t, c->x0 + t * (c->x1 - c->x0), c->y0 + t * (c->y1 - c->y0)};
-    fl_blend_point(c->model, &s.x, &s.y);
+    fl_model_warp_point(c->model, &s.x, &s.y);
     return s;
 }
 
@@ -142,6 +142,9 @@ fl_status fl_warp_densify(const fl_model *model, const double *x,
     if (isnan(tolerance))
         return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
                             "densify: tolerance is NaN");
+    const fl_status ready = fl_model_ready(model, "fl_warp_densify", err);
+    if (ready != FL_OK)
+        return ready;
     out->n = 0;
     const int densify = tolerance > 0.0 && isfinite(tolerance);
     int depth = max_depth <= 0 ? FL_DENSIFY_MAX_DEPTH : max_depth;
@@ -156,7 +159,7 @@ fl_status fl_warp_densify(const fl_model *model, const double *x,
         const int finite = isfinite(xi) && isfinite(yi);
         sample cur = {1.0, xi, yi};
         if (finite)
-            fl_blend_point(model, &cur.x, &cur.y);
+            fl_model_warp_point(model, &cur.x, &cur.y);
         else
             bad++;
 

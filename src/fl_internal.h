@@ -26,11 +26,16 @@ typedef struct fl_focus {
     double damping;  /* damping length a */
 } fl_focus;
 
+struct fl_flow;
+
 struct fl_model {
     fl_frame frame;
     fl_focus *foci;
     size_t n_foci;
     size_t capacity;
+    fl_blend blend;
+    struct fl_flow *flow; /* FL_BLEND_FLOW: built by fl_model_prepare,
+                           * dropped by every change of the model */
 };
 
 /* A displacement vector. */
@@ -71,7 +76,16 @@ fl_vec fl_focus_point_eval(const fl_focus *focus, const fl_frame *frame,
  * moves nothing (r = 0, r_max <= r, s1 >= 1). */
 double fl_radial_shift(double r, double r_max, double w0, double w1);
 
-/* blend.c: the polyfocal blend at one point, which must be finite. */
-void fl_blend_point(const fl_model *model, double *x, double *y);
+/* blend.c: the polyfocal blend of the given foci at one point, which must
+ * be finite. */
+void fl_blend_foci(const fl_frame *frame, const fl_focus *foci, size_t n,
+                   double *x, double *y);
+/* The model's map (its blend) at one finite point; the model must be
+ * ready (fl_model_ready). */
+void fl_model_warp_point(const fl_model *model, double *x, double *y);
+/* FL_OK when the model can warp; else an error naming the missing
+ * fl_model_prepare, from function `who`. */
+fl_status fl_model_ready(const fl_model *model, const char *who,
+                         fl_error *err);
 
 #endif /* FL_INTERNAL_H */

@@ -74,6 +74,7 @@ struct fl_warp_options {
     fl_length densify;      /* densify tolerance */
     int has_grid;           /* -grid given */
     fl_length grid;         /* -grid spacing */
+    int blend;              /* -blend: an fl_blend */
     char *report;           /* -report: the quality report's JSON file */
     int conflicts;          /* -conflicts: layers conflicts and folds */
     int corridor;           /* -corridor: layer corridor */

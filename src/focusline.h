@@ -175,18 +175,70 @@ FL_API fl_status fl_model_focus(const fl_model *model, size_t index,
                                 fl_focus_info *info, fl_error *err);
 
 /* ------------------------------------------------------------------ */
+/* Blends                                                              */
+/* ------------------------------------------------------------------ */
+
+/** How the foci combine into one map. */
+typedef enum fl_blend {
+    /* The paper's polyfocal blend of all foci (eqs. 7-8), exactly. The
+     * default of a new model. */
+    FL_BLEND_PAPER = 0,
+    /* The flow model (docs/quality.md): the route's segments together push
+     * the map along the gradient lines of a smooth route distance, so that
+     * what was farther than W0/2 from the route ends farther than W1/2
+     * where there is room, without folding; the free foci (focus lines and
+     * points) then apply with the paper's blend, moved along with the map.
+     * All route segments use the widths of the first one. Needs
+     * fl_model_prepare before warping. */
+    FL_BLEND_FLOW = 1
+} fl_blend;
+
+/**
+ * Chooses the model's blend. Changing it drops what fl_model_prepare
+ * built. Fails with FL_ERR_INVALID_ARGUMENT on a NULL model or an unknown
+ * blend.
+ */
+FL_API fl_status fl_model_set_blend(fl_model *model, fl_blend blend,
+                                    fl_error *err);
+
+/** The model's blend (FL_BLEND_PAPER for NULL). */
+FL_API fl_blend fl_model_get_blend(const fl_model *model);
+
+/**
+ * Builds what the blend needs before warping (for FL_BLEND_FLOW: the
+ * smooth route distance, the fade lengths and the flow's displacement on a
+ * grid around the route, and its fold repair); a no-op for FL_BLEND_PAPER.
+ * Call it after the last fl_model_add_* (which drops the result) and before
+ * warping, from one thread; n_threads threads do the work (0: one per
+ * core). fl_warp_xy and fl_warp_densify fail on a flow model that is not
+ * prepared. The model owns what is built; fl_model_free releases it. Fails
+ * with FL_ERR_INVALID_ARGUMENT on NULL, FL_ERR_NO_MEMORY when out of
+ * memory (the model is then unprepared but otherwise unchanged).
+ */
+FL_API fl_status fl_model_prepare(fl_model *model, int n_threads,
+                                  fl_error *err);
+
+/**
+ * Numbers of the prepared flow model, for reports: *folds_left the grid
+ * cells its repair could not unfold (0 is the aim), *repair_rounds the
+ * repair's rounds. Any pointer may be NULL; both are 0 for a paper model.
+ */
+FL_API void fl_model_flow_stats(const fl_model *model, long *folds_left,
+                                int *repair_rounds);
+
+/* ------------------------------------------------------------------ */
 /* Warping                                                             */
 /* ------------------------------------------------------------------ */
 
 /**
- * Warps n points in place through the polyfocal blend of all foci
- * (eqs. 7-8). Strides are in bytes, as in proj_trans_generic, so x and y
+ * Warps n points in place through the model's blend (FL_BLEND_PAPER: the
+ * polyfocal blend of all foci, eqs. 7-8). Strides are in bytes, as in proj_trans_generic, so x and y
  * may live in one interleaved array (x_stride = y_stride = 2 * sizeof
  * (double) for xy pairs, 3 * sizeof(double) for xyz, ...); Z and M values
  * are never touched. Points with a NaN or infinite coordinate are left as
  * they are and counted in *n_non_finite (when not NULL); they are not an
- * error. Does not allocate. Fails only on a NULL model or arrays. The
- * caller keeps ownership of the arrays.
+ * error. Does not allocate. Fails only on a NULL model or arrays, or a flow
+ * model that is not prepared. The caller keeps ownership of the arrays.
  */
 FL_API fl_status fl_warp_xy(const fl_model *model, double *x, size_t x_stride,
                             double *y, size_t y_stride, size_t n,

@@ -86,6 +86,7 @@ typedef struct fl_warp_stats {
     long long n_folds;          /* folded grid cells */
     long long n_new_crossings;  /* pairs of lines crossing only after */
     long long n_made_invalid;   /* polygons valid before, invalid after */
+    int blend;                  /* the fl_blend of the model (-blend) */
 } fl_warp_stats;
 
 /**

@@ -1,7 +1,7 @@
 /*
  * model.c: building a Focus Line model (frame and foci) with validation.
  */
-#include "fl_internal.h"
+#include "fl_flow.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -53,13 +53,63 @@ void fl_model_free(fl_model *model)
 {
     if (!model)
         return;
+    fl_flow_free(model->flow);
     free(model->foci);
     free(model);
+}
+
+/* Every change of the model drops what fl_model_prepare built. */
+static void unprepare(fl_model *model)
+{
+    fl_flow_free(model->flow);
+    model->flow = NULL;
+}
+
+fl_status fl_model_set_blend(fl_model *model, fl_blend blend, fl_error *err)
+{
+    if (!model)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "fl_model_set_blend: NULL model");
+    if (blend != FL_BLEND_PAPER && blend != FL_BLEND_FLOW)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "fl_model_set_blend: unknown blend %d",
+                            (int)blend);
+    if (blend != model->blend)
+        unprepare(model);
+    model->blend = blend;
+    return FL_OK;
+}
+
+fl_blend fl_model_get_blend(const fl_model *model)
+{
+    return model ? model->blend : FL_BLEND_PAPER;
+}
+
+fl_status fl_model_prepare(fl_model *model, int n_threads, fl_error *err)
+{
+    if (!model)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "fl_model_prepare: NULL model");
+    unprepare(model);
+    if (model->blend != FL_BLEND_FLOW)
+        return FL_OK;
+    return fl_flow_build(model, n_threads, &model->flow, err);
+}
+
+void fl_model_flow_stats(const fl_model *model, long *folds_left,
+                         int *repair_rounds)
+{
+    const fl_flow *f = model ? model->flow : NULL;
+    if (folds_left)
+        *folds_left = f ? f->folds_left : 0;
+    if (repair_rounds)
+        *repair_rounds = f ? f->repair_rounds : 0;
 }
 
 /* Makes room for `extra` more foci. */
 static fl_status reserve(fl_model *model, size_t extra, fl_error *err)
 {
+    unprepare(model);
     if (model->capacity - model->n_foci >= extra)
         return FL_OK;
     size_t want = model->capacity ? model->capacity : 16;

@@ -260,9 +260,13 @@ static int apply(fl_warp_options *o, fl_warp_options_for_binary *b,
             }
         }
     } else if (EQUAL(opt, "-blend")) {
-        if (!EQUAL(a[0], "paper")) {
+        if (EQUAL(a[0], "paper")) {
+            o->blend = FL_BLEND_PAPER;
+        } else if (EQUAL(a[0], "flow")) {
+            o->blend = FL_BLEND_FLOW;
+        } else {
             CPLError(CE_Failure, CPLE_IllegalArg,
-                     "-blend: unknown blend '%s' (known: paper)", a[0]);
+                     "-blend: unknown blend '%s' (known: flow, paper)", a[0]);
             return 0;
         }
     } else if (EQUAL(opt, "-report")) {
@@ -330,6 +334,7 @@ fl_warp_options *fl_warp_options_new(char **argv,
     o->w_new.unit = FL_UNIT_M;
     o->densify.value = FL_DEFAULT_DENSIFY_M;
     o->densify.unit = FL_UNIT_M;
+    o->blend = FL_BLEND_FLOW;
 
     const int argc = CSLCount(argv);
     for (int i = 0; i < argc; i++) {

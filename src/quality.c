@@ -678,8 +678,8 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
         CPLError(CE_Failure, CPLE_FileIO, "-report '%s': cannot write it", path);
         return 0;
     }
-    VSIFPrintfL(fp, "{\n  \"focusline_version\": \"%s\",\n  \"blend\": \"paper\",\n",
-                fl_version());
+    VSIFPrintfL(fp, "{\n  \"focusline_version\": \"%s\",\n  \"blend\": \"%s\",\n",
+                fl_version(), s->blend == FL_BLEND_FLOW ? "flow" : "paper");
     VSIFPrintfL(fp, "  \"working_crs\": ");
     json_string(fp, s->work_srs);
     VSIFPrintfL(fp, ",\n  \"frame\": [%.17g, %.17g, %.17g, %.17g],\n", s->frame[0],

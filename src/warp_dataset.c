@@ -913,6 +913,12 @@ static int build(run *r, int n_src, GDALDatasetH *src)
     r->model = fl_foci_build_model(&r->foci, frame);
     if (!r->model)
         return 0;
+    fl_error err;
+    if (fl_model_set_blend(r->model, (fl_blend)r->o->blend, &err) != FL_OK ||
+        fl_model_prepare(r->model, 0, &err) != FL_OK) {
+        CPLError(CE_Failure, CPLE_AppDefined, "%s", err.message);
+        return 0;
+    }
     memcpy(r->stats.frame, frame, sizeof frame);
     return 1;
 }
@@ -933,6 +939,7 @@ static void fill_stats(run *r)
     }
     s->w_old = r->w_old;
     s->w_new = r->w_new;
+    s->blend = (int)fl_model_get_blend(r->model);
     s->damping = r->damping;
     s->densify = r->tolerance;
     s->n_vertices_in = (long long)r->warper.n_vertices_in;

@@ -1,0 +1,147 @@
+/*
+ * fl_flow.h: the flow model (blend FL_BLEND_FLOW, docs/quality.md), shared
+ * by its source files. Not installed.
+ *
+ * The route's map is the time-1 flow of one vector field along the
+ * gradient lines of a smooth route distance d_s, so that every point at
+ * level c = d_s(P) ends on the level Psi_F(c) = F D(c/F; c0/F, c1/F) (the
+ * paper's D), with a fade length F that is one value per gradient line
+ * ("blockage cap") and a local repair of the cells the flow still folds.
+ * Everything the warp needs is sampled once on a grid of nodes around the
+ * route (tiles allocated only there), so warping a point costs the same
+ * however many segments the route has.
+ */
+#ifndef FL_FLOW_H
+#define FL_FLOW_H
+
+#include "fl_internal.h"
+
+/* Nodes per tile side. */
+#define FL_TILE 32
+
+/* The smooth route distance d_s = (3/4 Phi)^(-1/4), Phi = sum over
+ * segments of the integral of |P - x|^-5 along the segment plus vertex
+ * terms c_v |P - V|^-4 (smooth_distance.c). */
+typedef struct fl_sdist {
+    double *seg;    /* 4 per segment: ax, ay, bx, by */
+    size_t n_seg;
+    double *vert;   /* 3 per vertex term: x, y, c_v */
+    size_t n_vert;
+} fl_sdist;
+
+/* Builds the field from the model's route foci (consecutive segments that
+ * share an end form one polyline); w0, w1 are the route's half-widths.
+ * Owns its arrays: release with fl_sdist_free. */
+fl_status fl_sdist_init(fl_sdist *field, const fl_model *model, double w0,
+                        double w1, fl_error *err);
+void fl_sdist_free(fl_sdist *field);
+/* d_s at (x, y): 0 on the route, +inf without segments. */
+double fl_sdist_eval(const fl_sdist *field, double x, double y);
+
+/* The model's constants, all lengths in metres (flow.c chooses them from
+ * the route's widths). */
+typedef struct fl_flow_params {
+    double c0, c1;       /* the level map sends c0 to c1 */
+    double fmax;         /* longest fade length */
+    double temper;       /* T of the soft minimum of fmax and the cap */
+    double band;         /* nothing at level >= band moves */
+    double gmin;         /* |g| clamp of the velocity */
+    double g_lo, g_hi;   /* blockage: beta = 1 below g_lo, 0 above g_hi */
+    double b_star;       /* blockage length that stops a gradient line */
+    double room0, room1; /* room fade: no motion for F <= room0 c1 */
+    double kappa;        /* least slope of the level map at the fade end */
+    int steps;           /* RK4 steps of the flow */
+    double h;            /* node spacing */
+    double sigma;        /* Gaussian of the repair's reference map */
+    double r_win, r_in;  /* repair window radius (grows) and full core */
+    int repair_iterations;
+} fl_flow_params;
+
+/* What the build stores at each node (x0 + i h, y0 + j h). */
+typedef struct fl_flow_node {
+    double q;      /* min(d_s, 4 fmax)^2 */
+    double ell;    /* blockage cap of the gradient line through the node */
+    double dx, dy; /* the flow's displacement of the node */
+    double cx, cy; /* fl_flow_base at the cell centre (+h/2, +h/2) */
+    double tx, ty; /* scratch of the separable smoothing */
+    double sx, sy; /* the smoothed displacement (repair reference) */
+    double k;      /* repair window weight in [0, 1] */
+} fl_flow_node;
+
+typedef struct fl_flow {
+    fl_flow_params p;
+    fl_frame frame;
+    fl_sdist field;
+    double x0, y0;         /* node (0, 0) */
+    long ni, nj;           /* nodes per row and column */
+    long ti, tj;           /* tiles per row and column */
+    fl_flow_node **tiles;  /* ti * tj, NULL where no node matters */
+    fl_focus *free_foci;   /* free foci, their geometry moved by the flow */
+    size_t n_free;
+    long folds_left;       /* grid cells still folded after the repair */
+    int repair_rounds;     /* repair iterations used */
+} fl_flow;
+
+/* flow_grid.c: tiles and interpolation. */
+/* The node (i, j), or NULL when outside the grid or its tile is inactive. */
+fl_flow_node *fl_flow_node_at(const fl_flow *flow, long i, long j);
+/* Node position. */
+void fl_flow_node_xy(const fl_flow *flow, long i, long j, double *x,
+                     double *y);
+/* c = sqrt(q) and g = grad c at (x, y) from a cubic convolution (Keys,
+ * a = -1/2: C1, exact for quadratics, so exact along straight route
+ * parts); 0 where a node of the 4x4 stencil is missing. */
+int fl_flow_sample(const fl_flow *flow, double x, double y, double *c,
+                   double *gx, double *gy);
+/* The flow's node displacements (dx, dy) interpolated at (x, y) by the
+ * same cubic convolution; 0 where a node of the stencil is missing. */
+int fl_flow_interp_disp(const fl_flow *f, double x, double y, double *dx,
+                        double *dy);
+/* Bilinear interpolation of the node field at byte offset `field`
+ * (offsetof(fl_flow_node, ...)); `missing` where a node is missing. */
+double fl_flow_bilinear(const fl_flow *flow, double x, double y,
+                        size_t field, double missing);
+/* Calls fn for every node of the listed tiles (NULL: of every allocated
+ * tile), the tiles shared out over n_threads threads; fn may write only
+ * the node it is given. */
+typedef void (*fl_flow_node_fn)(fl_flow *flow, fl_flow_node *node, long i,
+                                long j, double x, double y, void *arg);
+fl_status fl_flow_for_nodes(fl_flow *flow, const size_t *tiles, size_t n,
+                            int n_threads, fl_flow_node_fn fn, void *arg,
+                            fl_error *err);
+/* Allocates the tiles within reach of the route and fills q, growing the
+ * region until its border lies beyond the band. */
+fl_status fl_flow_grid_build(fl_flow *flow, int n_threads, fl_error *err);
+
+/* flow_cap.c: the blockage cap of the gradient line through (x, y). */
+double fl_flow_trace_cap(const fl_flow *flow, double x, double y);
+
+/* flow.c: the flow's displacement of (x, y), integrated (no repair). */
+void fl_flow_displace(const fl_flow *flow, double x, double y, double *dx,
+                      double *dy);
+/* The map's displacement before the repair: integrated near the route
+ * (level below 3 h), the nodes' displacements interpolated beyond 4 h,
+ * blended smoothly in between. Equal to the node value at every node. */
+void fl_flow_base(const fl_flow *flow, double x, double y, double *dx,
+                  double *dy);
+
+/* flow_repair.c: smooths the node displacements and grows the repair
+ * window around folded cells until none is left (or the rounds run out). */
+fl_status fl_flow_repair(fl_flow *flow, int n_threads, fl_error *err);
+
+/* flow.c */
+fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
+                        fl_error *err);
+void fl_flow_free(fl_flow *flow);
+/* The whole map of the flow blend at one finite point. */
+void fl_flow_warp_point(const fl_flow *flow, double *x, double *y);
+
+/* parallel.c: runs fn(ctx, i) for every i in [0, n) on up to n_threads
+ * threads (0: one per online core), the calling thread included; when a
+ * thread cannot start, the others do its share. */
+void fl_parallel_for(size_t n, int n_threads,
+                     void (*fn)(void *ctx, size_t i), void *ctx);
+/* The number of threads n_threads asks for (0: one per online core). */
+int fl_parallel_threads(int n_threads);
+
+#endif /* FL_FLOW_H */

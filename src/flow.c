@@ -1,0 +1,382 @@
+/*
+ * flow.c: the flow model's map and its construction.
+ *
+ * A point at level c = d_s(P) (smooth_distance.c) moves along the gradient
+ * lines of d_s, as the time-1 flow of
+ *     v(X, t) = rho (Psi_F(z) - z) g / max(|g|^2, gmin^2),
+ *     g = grad d_s, z = H_t^-1(c(X)), H_t(y) = y + t rho (Psi_F(y) - y),
+ * so that where F is constant along the line it ends on the level
+ * Psi_F(c) = F D(c/F; c0/F, c1/F), the paper's D (eq. 6) across a fade
+ * length F. F is the soft minimum of fmax and the line's blockage cap
+ * (flow_cap.c); rho fades the motion out where F leaves no room for the
+ * new width, and bounds the compression at the fade end. v is Lipschitz,
+ * so its exact flow is one-to-one and keeps the frame; what remains of
+ * the discretisation's folds is repaired locally (flow_repair.c).
+ */
+#include "fl_flow.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+
+static double smoothstep(double t)
+{
+    t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+    return t * t * (3.0 - 2.0 * t);
+}
+
+/* D'(s; s0, s1) for s in [0, 1]. */
+static double distortion_slope(double s, double s0, double s1)
+{
+    if (s <= s0)
+        return 2.0 * (s0 - s1) / (s0 * s0) * s + 2.0 * s1 / s0 - 1.0;
+    const double b = 1.0 - s1, x = 1.0 - s;
+    const double g = (s0 - s1) / (b * b), h = 2.0 * (1.0 - s0) / b - 1.0;
+    const double root = sqrt(h * h + 4.0 * g * x);
+    const double hs = h + root;
+    return (2.0 * hs - 4.0 * g * x / root) / (hs * hs);
+}
+
+static double psi(const fl_flow_params *p, double y, double fade)
+{
+    if (y >= fade)
+        return y;
+    return fade * fl_distortion(y / fade, p->c0 / fade, p->c1 / fade);
+}
+
+static double psi_slope(const fl_flow_params *p, double y, double fade)
+{
+    if (y >= fade)
+        return 1.0;
+    return distortion_slope(y / fade, p->c0 / fade, p->c1 / fade);
+}
+
+/* Fade length F and motion weight rho at (x, y), level c. */
+static void fade_at(const fl_flow *f, double x, double y, double c,
+                    double *fade, double *rho)
+{
+    const fl_flow_params *p = &f->p;
+    const double a1 = p->fmax;
+    const double a2 =
+        fl_flow_bilinear(f, x, y, offsetof(fl_flow_node, ell), p->fmax);
+    const double m = a1 < a2 ? a1 : a2;
+    double F = m - p->temper * log(exp(-(a1 - m) / p->temper) +
+                                   exp(-(a2 - m) / p->temper));
+    if (F < c)
+        F = c;
+    const double floor_fade = p->c1 * 1.0001;
+    double r = 0.0;
+    if (F > floor_fade) {
+        r = smoothstep((F - p->room0 * p->c1) /
+                       ((p->room1 - p->room0) * p->c1));
+        /* the level map's slope at the fade end, 1 - r + r / hh, stays
+         * at least kappa */
+        const double s0 = p->c0 / F, s1 = p->c1 / F;
+        const double hh = 2.0 * (1.0 - s0) / (1.0 - s1) - 1.0;
+        double den = 1.0 - 1.0 / hh;
+        if (den < 1e-12)
+            den = 1e-12;
+        const double bound = (1.0 - p->kappa) / den;
+        if (bound < 1.0)
+            r *= bound;
+    }
+    *fade = F > floor_fade ? F : floor_fade;
+    *rho = r;
+}
+
+/* The velocity at (x, y) and time t; *z is the warm start of the level
+ * inverse and receives it. */
+static void velocity(const fl_flow *f, double x, double y, double t,
+                     double *z, double *vx, double *vy)
+{
+    const fl_flow_params *p = &f->p;
+    double c, gx, gy;
+    *vx = *vy = 0.0;
+    if (!fl_flow_sample(f, x, y, &c, &gx, &gy))
+        return;
+    double F, rho;
+    fade_at(f, x, y, c, &F, &rho);
+    if (c >= F || rho == 0.0)
+        return;
+    double w = *z;
+    if (w < 0.0)
+        w = 0.0;
+    if (w > c)
+        w = c;
+    for (int it = 0; it < 3; it++) {
+        const double H = w + t * rho * (psi(p, w, F) - w) - c;
+        const double dH = 1.0 + t * rho * (psi_slope(p, w, F) - 1.0);
+        w -= H / dH;
+        if (w < 0.0)
+            w = 0.0;
+        if (w > F)
+            w = F;
+    }
+    *z = w;
+    const double u = rho * (psi(p, w, F) - w);
+    double g2 = gx * gx + gy * gy;
+    if (g2 < p->gmin * p->gmin)
+        g2 = p->gmin * p->gmin;
+    *vx = u * gx / g2;
+    *vy = u * gy / g2;
+}
+
+void fl_flow_displace(const fl_flow *f, double x, double y, double *dx,
+                      double *dy)
+{
+    *dx = *dy = 0.0;
+    double c, gx, gy;
+    if (!fl_frame_contains_strictly(&f->frame, x, y) ||
+        !fl_flow_sample(f, x, y, &c, &gx, &gy) || c >= f->p.band)
+        return;
+    const double dt = 1.0 / f->p.steps;
+    double px = x, py = y, z = c;
+    for (int k = 0; k < f->p.steps; k++) {
+        const double t = k * dt;
+        double k1x, k1y, k2x, k2y, k3x, k3y, k4x, k4y;
+        velocity(f, px, py, t, &z, &k1x, &k1y);
+        double z2 = z, z3 = z, z4 = z;
+        velocity(f, px + 0.5 * dt * k1x, py + 0.5 * dt * k1y, t + 0.5 * dt,
+                 &z2, &k2x, &k2y);
+        velocity(f, px + 0.5 * dt * k2x, py + 0.5 * dt * k2y, t + 0.5 * dt,
+                 &z3, &k3x, &k3y);
+        velocity(f, px + dt * k3x, py + dt * k3y, t + dt, &z4, &k4x, &k4y);
+        px += dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        py += dt / 6.0 * (k1y + 2.0 * k2y + 2.0 * k3y + k4y);
+    }
+    *dx = px - x;
+    *dy = py - y;
+}
+
+void fl_flow_base(const fl_flow *f, double x, double y, double *dx,
+                  double *dy)
+{
+    double c, gx, gy;
+    *dx = *dy = 0.0;
+    if (!fl_frame_contains_strictly(&f->frame, x, y) ||
+        !fl_flow_sample(f, x, y, &c, &gx, &gy) || c >= f->p.band)
+        return;
+    const double near = 3.0 * f->p.h, far = 4.0 * f->p.h;
+    double ix = 0.0, iy = 0.0, ex = 0.0, ey = 0.0;
+    if (c > near && !fl_flow_interp_disp(f, x, y, &ix, &iy))
+        return;
+    if (c >= far) {
+        *dx = ix;
+        *dy = iy;
+        return;
+    }
+    fl_flow_displace(f, x, y, &ex, &ey);
+    const double w = smoothstep((c - near) / (far - near));
+    *dx = (1.0 - w) * ex + w * ix;
+    *dy = (1.0 - w) * ey + w * iy;
+}
+
+/* The route's map (flow plus repair), without the free foci. */
+static void route_map(const fl_flow *f, double *x, double *y)
+{
+    double dx, dy;
+    fl_flow_base(f, *x, *y, &dx, &dy);
+    const double k =
+        fl_flow_bilinear(f, *x, *y, offsetof(fl_flow_node, k), 0.0);
+    if (k > 0.0) {
+        const double sx =
+            fl_flow_bilinear(f, *x, *y, offsetof(fl_flow_node, sx), 0.0);
+        const double sy =
+            fl_flow_bilinear(f, *x, *y, offsetof(fl_flow_node, sy), 0.0);
+        dx = (1.0 - k) * dx + k * sx;
+        dy = (1.0 - k) * dy + k * sy;
+    }
+    *x += dx;
+    *y += dy;
+}
+
+void fl_flow_warp_point(const fl_flow *f, double *x, double *y)
+{
+    if (f->tiles)
+        route_map(f, x, y);
+    if (f->n_free)
+        fl_blend_foci(&f->frame, f->free_foci, f->n_free, x, y);
+}
+
+static fl_flow_params params_for(double w0, double w1)
+{
+    fl_flow_params p;
+    p.c0 = 0.84 * w0;
+    p.c1 = w1;
+    p.fmax = 5.0 * w1;
+    p.temper = 0.5 * w1;
+    p.band = p.fmax + 3.0 * p.temper;
+    p.gmin = 0.3;
+    p.g_lo = 0.3;
+    p.g_hi = 0.6;
+    p.b_star = 0.75 * w0;
+    p.room0 = 1.0;
+    p.room1 = 1.3;
+    p.kappa = 0.3;
+    p.steps = 16;
+    double h = 0.5 * w0;
+    if (h < w1 / 20.0)
+        h = w1 / 20.0;
+    if (h > w1 / 5.0)
+        h = w1 / 5.0;
+    p.h = h;
+    p.sigma = 1.5 * h;
+    p.r_win = 3.0 * h;
+    p.r_in = 1.5 * h;
+    p.repair_iterations = 8;
+    return p;
+}
+
+static void cap_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
+                     double y, void *arg)
+{
+    (void)i;
+    (void)j;
+    (void)arg;
+    n->ell = n->q < f->p.band * f->p.band ? fl_flow_trace_cap(f, x, y)
+                                          : f->p.fmax;
+}
+
+static void flow_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
+                      double y, void *arg)
+{
+    (void)i;
+    (void)j;
+    (void)arg;
+    fl_flow_displace(f, x, y, &n->dx, &n->dy);
+}
+
+/* After every node's displacement is known: the base map at the cells'
+ * centres, for the repair's second grid. */
+static void centre_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
+                        double y, void *arg)
+{
+    (void)i;
+    (void)j;
+    (void)arg;
+    fl_flow_base(f, x + 0.5 * f->p.h, y + 0.5 * f->p.h, &n->cx, &n->cy);
+}
+
+void fl_flow_free(fl_flow *f)
+{
+    if (!f)
+        return;
+    if (f->tiles)
+        for (long k = 0; k < f->ti * f->tj; k++)
+            free(f->tiles[k]);
+    free(f->tiles);
+    free(f->free_foci);
+    fl_sdist_free(&f->field);
+    free(f);
+}
+
+/* The free foci (designer's lines and points), their geometry carried
+ * along by the route's map: they apply after it, where their features
+ * went. */
+static fl_status move_free_foci(fl_flow *f, const fl_model *model,
+                                fl_error *err)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < model->n_foci; i++)
+        n += model->foci[i].kind != FL_FOCUS_ROUTE;
+    if (n == 0)
+        return FL_OK;
+    f->free_foci = malloc(n * sizeof *f->free_foci);
+    if (!f->free_foci)
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the free foci");
+    for (size_t i = 0; i < model->n_foci; i++) {
+        const fl_focus *src = &model->foci[i];
+        if (src->kind == FL_FOCUS_ROUTE)
+            continue;
+        fl_focus g = *src;
+        if (f->tiles) {
+            route_map(f, &g.ax, &g.ay);
+            route_map(f, &g.bx, &g.by);
+        }
+        if (g.kind == FL_FOCUS_POINT) {
+            g.bx = g.ax;
+            g.by = g.ay;
+        } else {
+            const double len = hypot(g.bx - g.ax, g.by - g.ay);
+            if (len > 0.0) {
+                g.length = len;
+                g.ux = (g.bx - g.ax) / len;
+                g.uy = (g.by - g.ay) / len;
+            } else {
+                g = *src;
+            }
+        }
+        f->free_foci[f->n_free++] = g;
+    }
+    return FL_OK;
+}
+
+fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
+                        fl_error *err)
+{
+    *out = NULL;
+    fl_flow *f = calloc(1, sizeof *f);
+    if (!f)
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the flow model");
+    f->frame = model->frame;
+    const fl_focus *first = NULL;
+    double xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY;
+    for (size_t i = 0; i < model->n_foci; i++) {
+        const fl_focus *s = &model->foci[i];
+        if (s->kind != FL_FOCUS_ROUTE)
+            continue;
+        if (!first)
+            first = s;
+        xmin = fmin(xmin, fmin(s->ax, s->bx));
+        xmax = fmax(xmax, fmax(s->ax, s->bx));
+        ymin = fmin(ymin, fmin(s->ay, s->by));
+        ymax = fmax(ymax, fmax(s->ay, s->by));
+    }
+    fl_status st = FL_OK;
+    if (first && first->w1 > first->w0) {
+        f->p = params_for(first->w0, first->w1);
+        st = fl_sdist_init(&f->field, model, first->w0, first->w1, err);
+        if (st != FL_OK)
+            goto fail;
+        const double h = f->p.h, m = f->p.band + 8.0 * h;
+        double x0 = fmax(xmin - m, f->frame.xmin - 4.0 * h);
+        double y0 = fmax(ymin - m, f->frame.ymin - 4.0 * h);
+        double x1 = fmin(xmax + m, f->frame.xmax + 4.0 * h);
+        double y1 = fmin(ymax + m, f->frame.ymax + 4.0 * h);
+        if (x1 > x0 && y1 > y0) {
+            f->x0 = x0;
+            f->y0 = y0;
+            f->ni = (long)ceil((x1 - x0) / h) + 1;
+            f->nj = (long)ceil((y1 - y0) / h) + 1;
+            f->ti = (f->ni + FL_TILE - 1) / FL_TILE;
+            f->tj = (f->nj + FL_TILE - 1) / FL_TILE;
+            st = fl_flow_grid_build(f, n_threads, err);
+            if (st != FL_OK)
+                goto fail;
+            if (st == FL_OK)
+                st = fl_flow_for_nodes(f, NULL, 0, n_threads, cap_node, NULL,
+                                       err);
+            if (st == FL_OK)
+                st = fl_flow_for_nodes(f, NULL, 0, n_threads, flow_node,
+                                       NULL, err);
+            if (st == FL_OK)
+                st = fl_flow_for_nodes(f, NULL, 0, n_threads, centre_node,
+                                       NULL, err);
+            if (st != FL_OK)
+                goto fail;
+            st = fl_flow_repair(f, n_threads, err);
+            if (st != FL_OK)
+                goto fail;
+        }
+    }
+    st = move_free_foci(f, model, err);
+    if (st != FL_OK)
+        goto fail;
+    *out = f;
+    return FL_OK;
+fail:
+    fl_flow_free(f);
+    return st;
+}

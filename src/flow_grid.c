@@ -1,0 +1,301 @@
+/*
+ * flow_grid.c: the flow model's node grid. Tiles of FL_TILE x FL_TILE nodes
+ * are allocated only within reach of the route, and the smooth route
+ * distance is sampled there once; everything else reads it back through
+ * a cubic convolution (value and gradient) or bilinearly.
+ */
+#include "fl_flow.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+
+fl_flow_node *fl_flow_node_at(const fl_flow *f, long i, long j)
+{
+    if (i < 0 || j < 0 || i >= f->ni || j >= f->nj)
+        return NULL;
+    fl_flow_node *t = f->tiles[(j / FL_TILE) * f->ti + i / FL_TILE];
+    return t ? &t[(j % FL_TILE) * FL_TILE + i % FL_TILE] : NULL;
+}
+
+void fl_flow_node_xy(const fl_flow *f, long i, long j, double *x, double *y)
+{
+    *x = f->x0 + (double)i * f->p.h;
+    *y = f->y0 + (double)j * f->p.h;
+}
+
+/* Keys' cubic convolution weights (a = -1/2) and their t-derivatives for
+ * the nodes -1, 0, 1, 2 of a cell, t in [0, 1). */
+static void keys(double t, double w[4], double dw[4])
+{
+    const double t2 = t * t, t3 = t2 * t;
+    w[0] = 0.5 * (-t3 + 2.0 * t2 - t);
+    w[1] = 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0);
+    w[2] = 0.5 * (-3.0 * t3 + 4.0 * t2 + t);
+    w[3] = 0.5 * (t3 - t2);
+    dw[0] = 0.5 * (-3.0 * t2 + 4.0 * t - 1.0);
+    dw[1] = 0.5 * (9.0 * t2 - 10.0 * t);
+    dw[2] = 0.5 * (-9.0 * t2 + 8.0 * t + 1.0);
+    dw[3] = 0.5 * (3.0 * t2 - 2.0 * t);
+}
+
+/* The 4x4 nodes around (x, y) and the cubic convolution's weights along
+ * x and y (and their derivatives); 0 where a node is missing. */
+typedef struct stencil {
+    const fl_flow_node *n[4][4]; /* [row b][column a] */
+    double wx[4], dwx[4], wy[4], dwy[4];
+} stencil;
+
+static int stencil_at(const fl_flow *f, double x, double y, stencil *st)
+{
+    const double u = (x - f->x0) / f->p.h, v = (y - f->y0) / f->p.h;
+    if (!(u >= 1.0 && v >= 1.0 && u < (double)(f->ni - 2) &&
+          v < (double)(f->nj - 2)))
+        return 0;
+    const long i = (long)u, j = (long)v;
+    for (int b = 0; b < 4; b++)
+        for (int a = 0; a < 4; a++) {
+            st->n[b][a] = fl_flow_node_at(f, i - 1 + a, j - 1 + b);
+            if (!st->n[b][a])
+                return 0;
+        }
+    keys(u - (double)i, st->wx, st->dwx);
+    keys(v - (double)j, st->wy, st->dwy);
+    return 1;
+}
+
+int fl_flow_sample(const fl_flow *f, double x, double y, double *c,
+                   double *gx, double *gy)
+{
+    stencil st;
+    if (!stencil_at(f, x, y, &st))
+        return 0;
+    double q = 0.0, qx = 0.0, qy = 0.0;
+    for (int b = 0; b < 4; b++) {
+        double row = 0.0, drow = 0.0;
+        for (int a = 0; a < 4; a++) {
+            row += st.wx[a] * st.n[b][a]->q;
+            drow += st.dwx[a] * st.n[b][a]->q;
+        }
+        q += st.wy[b] * row;
+        qx += st.wy[b] * drow;
+        qy += st.dwy[b] * row;
+    }
+    if (q < 1e-18)
+        q = 1e-18;
+    const double cc = sqrt(q);
+    *c = cc;
+    *gx = qx / f->p.h / (2.0 * cc);
+    *gy = qy / f->p.h / (2.0 * cc);
+    return 1;
+}
+
+int fl_flow_interp_disp(const fl_flow *f, double x, double y, double *dx,
+                        double *dy)
+{
+    stencil st;
+    if (!stencil_at(f, x, y, &st))
+        return 0;
+    double sx = 0.0, sy = 0.0;
+    for (int b = 0; b < 4; b++) {
+        double rx = 0.0, ry = 0.0;
+        for (int a = 0; a < 4; a++) {
+            rx += st.wx[a] * st.n[b][a]->dx;
+            ry += st.wx[a] * st.n[b][a]->dy;
+        }
+        sx += st.wy[b] * rx;
+        sy += st.wy[b] * ry;
+    }
+    *dx = sx;
+    *dy = sy;
+    return 1;
+}
+
+typedef struct tiles_job {
+    fl_flow *flow;
+    const size_t *tiles;
+    fl_flow_node_fn fn;
+    void *arg;
+} tiles_job;
+
+static void run_tile(void *ctx, size_t k)
+{
+    tiles_job *job = ctx;
+    fl_flow *f = job->flow;
+    const size_t t = job->tiles[k];
+    const long a = (long)(t % (size_t)f->ti), b = (long)(t / (size_t)f->ti);
+    for (long jj = 0; jj < FL_TILE; jj++)
+        for (long ii = 0; ii < FL_TILE; ii++) {
+            const long i = a * FL_TILE + ii, j = b * FL_TILE + jj;
+            double x, y;
+            fl_flow_node_xy(f, i, j, &x, &y);
+            job->fn(f, &f->tiles[t][jj * FL_TILE + ii], i, j, x, y, job->arg);
+        }
+}
+
+fl_status fl_flow_for_nodes(fl_flow *f, const size_t *tiles, size_t n,
+                            int n_threads, fl_flow_node_fn fn, void *arg,
+                            fl_error *err)
+{
+    size_t *all = NULL;
+    if (!tiles) {
+        all = malloc((size_t)(f->ti * f->tj) * sizeof *all);
+        if (!all)
+            return fl_set_error(err, FL_ERR_NO_MEMORY,
+                                "out of memory for the flow model");
+        n = 0;
+        for (long k = 0; k < f->ti * f->tj; k++)
+            if (f->tiles[k])
+                all[n++] = (size_t)k;
+        tiles = all;
+    }
+    tiles_job job = {f, tiles, fn, arg};
+    fl_parallel_for(n, n_threads, run_tile, &job);
+    free(all);
+    return FL_OK;
+}
+
+static double field_of(const fl_flow_node *n, size_t field)
+{
+    return *(const double *)(const void *)((const char *)n + field);
+}
+
+double fl_flow_bilinear(const fl_flow *f, double x, double y, size_t field,
+                        double missing)
+{
+    const double u = (x - f->x0) / f->p.h, v = (y - f->y0) / f->p.h;
+    if (!(u >= 0.0 && v >= 0.0 && u < (double)(f->ni - 1) &&
+          v < (double)(f->nj - 1)))
+        return missing;
+    const long i = (long)u, j = (long)v;
+    const double s = u - (double)i, t = v - (double)j;
+    const fl_flow_node *n00 = fl_flow_node_at(f, i, j);
+    const fl_flow_node *n10 = fl_flow_node_at(f, i + 1, j);
+    const fl_flow_node *n01 = fl_flow_node_at(f, i, j + 1);
+    const fl_flow_node *n11 = fl_flow_node_at(f, i + 1, j + 1);
+    if (!n00 || !n10 || !n01 || !n11)
+        return missing;
+    return (1.0 - t) * ((1.0 - s) * field_of(n00, field) +
+                        s * field_of(n10, field)) +
+           t * ((1.0 - s) * field_of(n01, field) + s * field_of(n11, field));
+}
+
+/* Distance from (x, y) to the nearest route segment. */
+static double route_distance(const fl_sdist *field, double x, double y)
+{
+    double best = INFINITY;
+    for (size_t k = 0; k < field->n_seg; k++) {
+        const double *s = field->seg + 4 * k;
+        const double abx = s[2] - s[0], aby = s[3] - s[1];
+        double t = ((x - s[0]) * abx + (y - s[1]) * aby) /
+                   (abx * abx + aby * aby);
+        t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+        const double d = hypot(x - s[0] - t * abx, y - s[1] - t * aby);
+        if (d < best)
+            best = d;
+    }
+    return best;
+}
+
+static void fill_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
+                      double y, void *arg)
+{
+    (void)i;
+    (void)j;
+    (void)arg;
+    const double cap = 4.0 * f->p.fmax;
+    double d = fl_sdist_eval(&f->field, x, y);
+    if (d > cap)
+        d = cap;
+    *n = (fl_flow_node){.q = d * d, .ell = f->p.fmax};
+}
+
+/* Allocates and fills the listed tiles. */
+static fl_status activate(fl_flow *f, size_t *list, size_t n, int n_threads,
+                          fl_error *err)
+{
+    for (size_t k = 0; k < n; k++) {
+        f->tiles[list[k]] =
+            malloc((size_t)FL_TILE * FL_TILE * sizeof(fl_flow_node));
+        if (!f->tiles[list[k]])
+            return fl_set_error(err, FL_ERR_NO_MEMORY,
+                                "out of memory for the flow model's grid");
+    }
+    return fl_flow_for_nodes(f, list, n, n_threads, fill_node, NULL, err);
+}
+
+/* Non-zero when a node of active tile (a, b) within 4 nodes of its side
+ * towards (a + da, b + db) lies below level `level`. */
+static int low_near_side(const fl_flow *f, long a, long b, int da, int db,
+                         double level)
+{
+    const fl_flow_node *t = f->tiles[b * f->ti + a];
+    const double l2 = level * level;
+    for (long jj = 0; jj < FL_TILE; jj++) {
+        if ((db < 0 && jj >= 4) || (db > 0 && jj < FL_TILE - 4))
+            continue;
+        for (long ii = 0; ii < FL_TILE; ii++) {
+            if ((da < 0 && ii >= 4) || (da > 0 && ii < FL_TILE - 4))
+                continue;
+            if (t[jj * FL_TILE + ii].q < l2)
+                return 1;
+        }
+    }
+    return 0;
+}
+
+fl_status fl_flow_grid_build(fl_flow *f, int n_threads, fl_error *err)
+{
+    const size_t nt = (size_t)f->ti * (size_t)f->tj;
+    f->tiles = calloc(nt, sizeof *f->tiles);
+    size_t *list = malloc(nt * sizeof *list);
+    unsigned char *want = calloc(nt, 1);
+    fl_status st = FL_OK;
+    if (!f->tiles || !list || !want) {
+        st = fl_set_error(err, FL_ERR_NO_MEMORY,
+                          "out of memory for the flow model's grid");
+        goto done;
+    }
+    const double h = f->p.h, side = FL_TILE * h;
+    const double reach = f->p.band + 6.0 * h + side * 0.7071067811865476;
+    size_t n = 0;
+    for (long b = 0; b < f->tj; b++)
+        for (long a = 0; a < f->ti; a++) {
+            const double cx = f->x0 + ((double)a + 0.5) * side;
+            const double cy = f->y0 + ((double)b + 0.5) * side;
+            if (route_distance(&f->field, cx, cy) < reach)
+                list[n++] = (size_t)(b * f->ti + a);
+        }
+    /* Grow until every node near the region's border is beyond the band:
+     * d_s is a soft minimum and can lie below the true distance. */
+    while (n > 0) {
+        st = activate(f, list, n, n_threads, err);
+        if (st != FL_OK)
+            goto done;
+        n = 0;
+        for (long b = 0; b < f->tj; b++)
+            for (long a = 0; a < f->ti; a++) {
+                if (!f->tiles[b * f->ti + a])
+                    continue;
+                for (int db = -1; db <= 1; db++)
+                    for (int da = -1; da <= 1; da++) {
+                        const long na = a + da, nb = b + db;
+                        if ((da == 0 && db == 0) || na < 0 || nb < 0 ||
+                            na >= f->ti || nb >= f->tj)
+                            continue;
+                        const size_t k = (size_t)(nb * f->ti + na);
+                        if (f->tiles[k] || want[k])
+                            continue;
+                        if (low_near_side(f, a, b, da, db,
+                                          f->p.band + 4.0 * h)) {
+                            want[k] = 1;
+                            list[n++] = k;
+                        }
+                    }
+            }
+    }
+done:
+    free(list);
+    free(want);
+    return st;
+}

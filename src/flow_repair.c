@@ -1,0 +1,251 @@
+/*
+ * flow_repair.c: the flow model's local fold repair.
+ *
+ * The flow of a Lipschitz field is one-to-one, but where it is strongly
+ * non-linear over a few metres (the edge of a blocked zone, the bisector
+ * of an acute turn, cells astride a sharp route vertex) a grid cell's
+ * straight-edged image can still flip. Around every such cell the flow's
+ * displacement is blended with a Gaussian-smoothed copy of itself:
+ *     P' = P + (1 - k(P)) Delta(P) + k(P) S(P),
+ * k = 1 within r_in of a folded cell, falling smoothly to 0 at R. The
+ * folds are looked for on the node grid and on the grid of cell centres;
+ * each round adds the cells still folded with a radius 1.5 times larger.
+ * k and S live on the nodes and are read bilinearly, so the map checked
+ * here is the map applied.
+ */
+#include "fl_flow.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+static double smoothstep(double t)
+{
+    t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+    return t * t * (3.0 - 2.0 * t);
+}
+
+typedef struct smoothing {
+    const double *w; /* kernel weights, 2 radius + 1 */
+    long radius;
+    int pass;        /* 0: along x into t, 1: along y into s */
+} smoothing;
+
+static void smooth_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
+                        double y, void *arg)
+{
+    (void)x;
+    (void)y;
+    const smoothing *sm = arg;
+    double sx = 0.0, sy = 0.0;
+    for (long r = -sm->radius; r <= sm->radius; r++) {
+        const fl_flow_node *m = sm->pass == 0 ? fl_flow_node_at(f, i + r, j)
+                                              : fl_flow_node_at(f, i, j + r);
+        if (!m)
+            continue; /* beyond the grid nothing moves */
+        const double w = sm->w[r + sm->radius];
+        sx += w * (sm->pass == 0 ? m->dx : m->tx);
+        sy += w * (sm->pass == 0 ? m->dy : m->ty);
+    }
+    if (sm->pass == 0) {
+        n->tx = sx;
+        n->ty = sy;
+    } else {
+        n->sx = sx;
+        n->sy = sy;
+    }
+}
+
+/* The repaired displacement of node (i, j) (0, 0 where missing). */
+static void node_disp(const fl_flow *f, long i, long j, double *dx,
+                      double *dy, int *ok)
+{
+    const fl_flow_node *n = fl_flow_node_at(f, i, j);
+    if (!n) {
+        *dx = *dy = 0.0;
+        *ok = 0;
+        return;
+    }
+    *ok = 1;
+    *dx = (1.0 - n->k) * n->dx + n->k * n->sx;
+    *dy = (1.0 - n->k) * n->dy + n->k * n->sy;
+}
+
+/* The repaired displacement of the centre of cell (i, j). */
+static void centre_disp(const fl_flow *f, long i, long j, double *dx,
+                        double *dy, int *ok)
+{
+    const fl_flow_node *n[4] = {
+        fl_flow_node_at(f, i, j), fl_flow_node_at(f, i + 1, j),
+        fl_flow_node_at(f, i, j + 1), fl_flow_node_at(f, i + 1, j + 1)};
+    *dx = *dy = 0.0;
+    *ok = 0;
+    if (!n[0] || !n[1] || !n[2] || !n[3])
+        return;
+    *ok = 1;
+    double k = 0.0, sx = 0.0, sy = 0.0;
+    for (int q = 0; q < 4; q++) {
+        k += 0.25 * n[q]->k;
+        sx += 0.25 * n[q]->sx;
+        sy += 0.25 * n[q]->sy;
+    }
+    *dx = (1.0 - k) * n[0]->cx + k * sx;
+    *dy = (1.0 - k) * n[0]->cy + k * sy;
+}
+
+static double cross(const double *a, const double *b, const double *c)
+{
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+/* Non-zero when the quad p00 p10 p11 p01 (counter-clockwise before the
+ * map) has a triangle that is flat or flipped after it. */
+static int quad_folded(double p[4][2])
+{
+    return cross(p[0], p[1], p[2]) <= 0.0 || cross(p[0], p[2], p[3]) <= 0.0;
+}
+
+typedef struct centres {
+    double *xy;
+    size_t n, cap;
+} centres;
+
+static int push(centres *c, double x, double y)
+{
+    if (c->n == c->cap) {
+        const size_t want = c->cap ? 2 * c->cap : 256;
+        double *g = realloc(c->xy, 2 * want * sizeof *g);
+        if (!g)
+            return 0;
+        c->xy = g;
+        c->cap = want;
+    }
+    c->xy[2 * c->n] = x;
+    c->xy[2 * c->n + 1] = y;
+    c->n++;
+    return 1;
+}
+
+/* Collects the centres of the folded cells of both grids. */
+static int find_folds(const fl_flow *f, centres *out)
+{
+    const double h = f->p.h;
+    static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    out->n = 0;
+    for (long t = 0; t < f->ti * f->tj; t++) {
+        if (!f->tiles[t])
+            continue;
+        const long a = t % f->ti, b = t / f->ti;
+        for (long jj = 0; jj < FL_TILE; jj++)
+            for (long ii = 0; ii < FL_TILE; ii++) {
+                const long i = a * FL_TILE + ii, j = b * FL_TILE + jj;
+                if (i >= f->ni - 1 || j >= f->nj - 1)
+                    continue;
+                double x, y, p[4][2], moved = 0.0;
+                int all = 1;
+                fl_flow_node_xy(f, i, j, &x, &y);
+                /* the node grid's cell (i, j) */
+                for (int q = 0; q < 4; q++) {
+                    double dx, dy;
+                    int ok;
+                    node_disp(f, i + corner[q][0], j + corner[q][1], &dx, &dy,
+                              &ok);
+                    all &= ok;
+                    moved += fabs(dx) + fabs(dy);
+                    p[q][0] = x + corner[q][0] * h + dx;
+                    p[q][1] = y + corner[q][1] * h + dy;
+                }
+                if (all && moved > 0.0 && quad_folded(p) &&
+                    !push(out, x + 0.5 * h, y + 0.5 * h))
+                    return 0;
+                /* the dual cell around node (i, j): centres of the cells
+                 * (i-1, j-1), (i, j-1), (i, j), (i-1, j) */
+                all = 1;
+                moved = 0.0;
+                for (int q = 0; q < 4; q++) {
+                    double dx, dy;
+                    int ok;
+                    const long ci = i - 1 + corner[q][0], cj = j - 1 + corner[q][1];
+                    centre_disp(f, ci, cj, &dx, &dy, &ok);
+                    all &= ok;
+                    moved += fabs(dx) + fabs(dy);
+                    p[q][0] = x + (corner[q][0] - 0.5) * h + dx;
+                    p[q][1] = y + (corner[q][1] - 0.5) * h + dy;
+                }
+                if (all && moved > 0.0 && quad_folded(p) && !push(out, x, y))
+                    return 0;
+            }
+    }
+    return 1;
+}
+
+/* k = max(k, smoothstep((R - d) / (R - r_in))) around every centre. */
+static void widen(fl_flow *f, const centres *c, double radius)
+{
+    const double h = f->p.h, r_in = f->p.r_in;
+    const long reach = (long)ceil(radius / h) + 1;
+    for (size_t m = 0; m < c->n; m++) {
+        const double cx = c->xy[2 * m], cy = c->xy[2 * m + 1];
+        const long ci = (long)floor((cx - f->x0) / h);
+        const long cj = (long)floor((cy - f->y0) / h);
+        for (long j = cj - reach; j <= cj + reach + 1; j++)
+            for (long i = ci - reach; i <= ci + reach + 1; i++) {
+                fl_flow_node *n = fl_flow_node_at(f, i, j);
+                if (!n)
+                    continue;
+                double x, y;
+                fl_flow_node_xy(f, i, j, &x, &y);
+                const double d = hypot(x - cx, y - cy);
+                if (d >= radius)
+                    continue;
+                const double k = smoothstep((radius - d) / (radius - r_in));
+                if (k > n->k)
+                    n->k = k;
+            }
+    }
+}
+
+fl_status fl_flow_repair(fl_flow *f, int n_threads, fl_error *err)
+{
+    const long radius = (long)(4.0 * f->p.sigma / f->p.h + 0.5);
+    double *w = malloc((size_t)(2 * radius + 1) * sizeof *w);
+    centres c = {0};
+    fl_status st = FL_OK;
+    if (!w) {
+        st = fl_set_error(err, FL_ERR_NO_MEMORY,
+                          "out of memory for the flow model's repair");
+        goto done;
+    }
+    double sum = 0.0;
+    const double s = f->p.sigma / f->p.h;
+    for (long r = -radius; r <= radius; r++)
+        sum += w[r + radius] = exp(-0.5 * (double)(r * r) / (s * s));
+    for (long r = -radius; r <= radius; r++)
+        w[r + radius] /= sum;
+    smoothing sm = {w, radius, 0};
+    st = fl_flow_for_nodes(f, NULL, 0, n_threads, smooth_node, &sm, err);
+    sm.pass = 1;
+    if (st == FL_OK)
+        st = fl_flow_for_nodes(f, NULL, 0, n_threads, smooth_node, &sm, err);
+    if (st != FL_OK)
+        goto done;
+
+    double r = f->p.r_win;
+    f->repair_rounds = 0;
+    for (;;) {
+        if (!find_folds(f, &c)) {
+            st = fl_set_error(err, FL_ERR_NO_MEMORY,
+                              "out of memory for the flow model's repair");
+            goto done;
+        }
+        if (c.n == 0 || f->repair_rounds == f->p.repair_iterations)
+            break;
+        widen(f, &c, r);
+        r *= 1.5;
+        f->repair_rounds++;
+    }
+    f->folds_left = (long)c.n;
+done:
+    free(w);
+    free(c.xy);
+    return st;
+}

@@ -1,0 +1,176 @@
+/*
+ * smooth_distance.c: a smooth distance to the route,
+ * d_s = (3/4 Phi)^(-1/4), Phi = sum over segments of int |P - x|^-5 ds
+ * plus vertex terms c_v |P - V|^-4. For one infinite straight line d_s is
+ * the exact distance; the vertex terms, fitted at turns (on the convex
+ * side) and at route ends, keep d_s from exceeding the true distance there.
+ * Inside a wedge or between two legs, d_s is a soft minimum of the legs'
+ * distances, smooth across the ridge between them.
+ */
+#include "fl_flow.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+/* The tail of the integral beyond an end seen at distance rho, offset lam
+ * along the segment and squared perpendicular distance r2:
+ * (3 q^2 - r2 q^3) / 3 with q = 1 / (rho (rho + |lam|)), a stable form of
+ * int_{|lam|}^inf ((t^2 + r2)^-5/2) dt. */
+static double tail(double rho, double lam, double r2)
+{
+    const double den = rho * (rho + fabs(lam));
+    if (!(den > 0.0))
+        return INFINITY;
+    const double q = 1.0 / den;
+    return (3.0 * q * q - r2 * q * q * q) / 3.0;
+}
+
+static double segment_phi(const double *s, double px, double py)
+{
+    const double abx = s[2] - s[0], aby = s[3] - s[1];
+    const double len = hypot(abx, aby);
+    const double ux = abx / len, uy = aby / len;
+    const double dx = px - s[0], dy = py - s[1];
+    const double lam = dx * ux + dy * uy;
+    const double perp = dy * ux - dx * uy;
+    const double r2 = perp * perp;
+    const double rho_a = hypot(dx, dy);
+    const double rho_b = hypot(px - s[2], py - s[3]);
+    const double lb = lam - len;
+    if (lam > 0.0 && lb < 0.0) {
+        if (r2 == 0.0)
+            return INFINITY;
+        return 4.0 / (3.0 * r2 * r2) - tail(rho_a, lam, r2) -
+               tail(rho_b, lb, r2);
+    }
+    return fabs(tail(rho_a, lam, r2) - tail(rho_b, lb, r2));
+}
+
+static double segments_phi(const fl_sdist *f, double px, double py)
+{
+    double phi = 0.0;
+    for (size_t i = 0; i < f->n_seg; i++)
+        phi += segment_phi(f->seg + 4 * i, px, py);
+    return phi;
+}
+
+double fl_sdist_eval(const fl_sdist *f, double x, double y)
+{
+    double phi = segments_phi(f, x, y);
+    for (size_t i = 0; i < f->n_vert; i++) {
+        const double *v = f->vert + 3 * i;
+        const double r2 = (x - v[0]) * (x - v[0]) + (y - v[1]) * (y - v[1]);
+        phi += r2 > 0.0 ? v[2] / (r2 * r2) : INFINITY;
+    }
+    if (isinf(phi))
+        return 0.0;
+    if (!(phi > 0.0))
+        return INFINITY;
+    return pow(0.75 * phi, -0.25);
+}
+
+void fl_sdist_free(fl_sdist *f)
+{
+    if (!f)
+        return;
+    free(f->seg);
+    free(f->vert);
+    f->seg = f->vert = NULL;
+    f->n_seg = f->n_vert = 0;
+}
+
+/* The vertex term at V with outward unit direction (bx, by): the least
+ * c_v >= 0 for which d_s(V + rho b) <= rho at rho = w0 and w1, counting
+ * the segments only (the value of a straight line at that distance). */
+static double vertex_weight(const fl_sdist *f, double vx, double vy,
+                            double bx, double by, double w0, double w1)
+{
+    double cv = 0.0;
+    const double rhos[2] = {w0, w1};
+    for (int k = 0; k < 2; k++) {
+        const double rho = rhos[k], rho4 = rho * rho * rho * rho;
+        const double need =
+            4.0 / (3.0 * rho4) - segments_phi(f, vx + rho * bx, vy + rho * by);
+        if (need * rho4 > cv)
+            cv = need * rho4;
+    }
+    return cv;
+}
+
+static void unit(double *x, double *y)
+{
+    const double n = hypot(*x, *y);
+    *x /= n;
+    *y /= n;
+}
+
+fl_status fl_sdist_init(fl_sdist *f, const fl_model *model, double w0,
+                        double w1, fl_error *err)
+{
+    *f = (fl_sdist){0};
+    size_t n = 0;
+    for (size_t i = 0; i < model->n_foci; i++)
+        n += model->foci[i].kind == FL_FOCUS_ROUTE;
+    if (n == 0)
+        return FL_OK;
+    f->seg = malloc(4 * n * sizeof *f->seg);
+    /* at most two vertex terms per segment (both ends of a lone segment) */
+    f->vert = malloc(6 * n * sizeof *f->vert);
+    if (!f->seg || !f->vert) {
+        fl_sdist_free(f);
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the smooth route distance");
+    }
+    const fl_focus **route = malloc(n * sizeof *route);
+    if (!route) {
+        fl_sdist_free(f);
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the smooth route distance");
+    }
+    for (size_t i = 0, k = 0; i < model->n_foci; i++) {
+        const fl_focus *s = &model->foci[i];
+        if (s->kind != FL_FOCUS_ROUTE)
+            continue;
+        route[k] = s;
+        double *d = f->seg + 4 * k++;
+        d[0] = s->ax;
+        d[1] = s->ay;
+        d[2] = s->bx;
+        d[3] = s->by;
+    }
+    f->n_seg = n;
+
+    /* Vertex terms: polylines are runs of segments that share an end. */
+    for (size_t k = 0; k < n; k++) {
+        const fl_focus *s = route[k];
+        const int joined_before =
+            k > 0 && route[k - 1]->bx == s->ax && route[k - 1]->by == s->ay;
+        const int joined_after =
+            k + 1 < n && route[k + 1]->ax == s->bx && route[k + 1]->ay == s->by;
+        double *v;
+        if (!joined_before) { /* the start of a polyline */
+            v = f->vert + 3 * f->n_vert++;
+            v[0] = s->ax;
+            v[1] = s->ay;
+            v[2] = vertex_weight(f, s->ax, s->ay, -s->ux, -s->uy, w0, w1);
+        }
+        if (!joined_after) { /* its end */
+            v = f->vert + 3 * f->n_vert++;
+            v[0] = s->bx;
+            v[1] = s->by;
+            v[2] = vertex_weight(f, s->bx, s->by, s->ux, s->uy, w0, w1);
+        } else { /* a turn at B: outward on the convex side */
+            const fl_focus *t = route[k + 1];
+            double sx = -s->ux + t->ux, sy = -s->uy + t->uy;
+            if (hypot(sx, sy) < 1e-6)
+                continue; /* straight on */
+            unit(&sx, &sy);
+            v = f->vert + 3 * f->n_vert++;
+            v[0] = s->bx;
+            v[1] = s->by;
+            v[2] = vertex_weight(f, s->bx, s->by, -sx, -sy, w0, w1);
+        }
+    }
+    free(route);
+    return FL_OK;
+}

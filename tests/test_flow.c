@@ -1,0 +1,286 @@
+/*
+ * test_flow.c: the flow blend (FL_BLEND_FLOW, docs/quality.md). Along a
+ * long straight route the flow is the level map of the paper's D across
+ * the fade length F = fmax - T ln 2 (fmax = 5 w1, T = w1 / 2: the soft
+ * minimum of fmax with an unblocked cap, which is fmax too), computed here
+ * with the public fl_distortion. Sharp turns and close parallel legs must
+ * not fold; the model must be prepared before it warps.
+ */
+#include "fl_test.h"
+
+#include <stdlib.h>
+
+/* W0 8, W1 40: half-widths w0 4, w1 20; c0 = 0.84 w0, c1 = w1. */
+#define W_OLD 8.0
+#define W_NEW 40.0
+#define C0 (0.84 * 4.0)
+#define C1 20.0
+#define FADE (100.0 - 10.0 * log(2.0))
+
+static double level_map(double c)
+{
+    return c >= FADE ? c : FADE * fl_distortion(c / FADE, C0 / FADE, C1 / FADE);
+}
+
+static fl_model *flow_model(const double *x, const double *y, size_t n,
+                            double half_frame, int prepare)
+{
+    fl_error err;
+    fl_model *m = fl_model_new(-half_frame, -half_frame, half_frame, half_frame, &err);
+    assert_non_null(m);
+    assert_int_equal(fl_model_add_polyline(m, FL_FOCUS_ROUTE, x, sizeof x[0], y,
+                                           sizeof y[0], n, W_OLD, W_NEW, 40.0, NULL,
+                                           &err),
+                     FL_OK);
+    assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    if (prepare)
+        assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    return m;
+}
+
+/* A route of 2400 m, long enough that its ends change d_s in the middle
+ * by less than a millimetre up to the fade length; built once for
+ * the whole group. */
+static int straight_setup(void **state)
+{
+    const double x[2] = {-1200.0, 1200.0}, y[2] = {0.0, 0.0};
+    *state = flow_model(x, y, 2, 2000.0, 1);
+    return 0;
+}
+
+static int straight_teardown(void **state)
+{
+    fl_model_free(*state);
+    return 0;
+}
+
+/* Near the route (levels below 3 h = 6 m) every point is integrated: the
+ * flow meets the level map to 1e-5 m (16 RK4 steps) and moves straight
+ * out. */
+static void test_straight_route_near_levels_are_the_level_map(void **state)
+{
+    const fl_model *m = *state;
+    const double levels[] = {0.5, 1.0, 2.0, C0, 5.0, 5.9};
+    for (size_t k = 0; k < sizeof levels / sizeof levels[0]; k++) {
+        const double c = levels[k];
+        FL_ASSERT_WARP(m, 0.0, c, 0.0, level_map(c), 1e-5);
+        FL_ASSERT_WARP(m, 123.0, -c, 123.0, -level_map(c), 1e-5);
+    }
+    /* W0/2 (old half-width, times 0.84) goes to W1/2 */
+    FL_ASSERT_WARP(m, 0.0, C0, 0.0, C1, 1e-5);
+}
+
+/* Farther out the nodes' displacements are interpolated (cubic
+ * convolution on the 2 m grid): within 2 mm of the level map. */
+static void test_straight_route_far_levels_are_interpolated(void **state)
+{
+    const fl_model *m = *state;
+    const double levels[] = {7.0, 10.0, 15.3, 20.0, 40.0, 61.7, 80.0, 90.0};
+    for (size_t k = 0; k < sizeof levels / sizeof levels[0]; k++) {
+        const double c = levels[k];
+        FL_ASSERT_WARP(m, 0.7, c, 0.7, level_map(c), 2e-3);
+        FL_ASSERT_WARP(m, -91.1, -c, -91.1, -level_map(c), 2e-3);
+    }
+}
+
+/* The route itself, and everything beyond the fade length or outside the
+ * frame, stays where it is. */
+static void test_what_does_not_move(void **state)
+{
+    const fl_model *m = *state;
+    FL_ASSERT_WARP(m, 0.0, 0.0, 0.0, 0.0, 1e-9);
+    FL_ASSERT_WARP(m, 517.3, 0.0, 517.3, 0.0, 1e-9);
+    /* the fade end: the interpolation's stencil reaches 2 nodes (4 m) */
+    FL_ASSERT_WARP(m, 0.0, 95.0, 0.0, 95.0, 0.03);
+    FL_ASSERT_WARP(m, 0.0, 100.0, 0.0, 100.0, 0.0);
+    FL_ASSERT_WARP(m, 0.0, -140.0, 0.0, -140.0, 0.0);
+    FL_ASSERT_WARP(m, 0.0, 900.0, 0.0, 900.0, 0.0);
+    FL_ASSERT_WARP(m, 1500.0, 10.0, 1500.0, 10.0, 0.0);
+}
+
+/* Counts the triangles of a grid (step `step` over [x0, x1] x [y0, y1])
+ * that are flat or flipped after the warp. */
+static long folded_triangles(const fl_model *m, double x0, double y0, double x1,
+                             double y1, double step)
+{
+    const long nx = (long)((x1 - x0) / step) + 1, ny = (long)((y1 - y0) / step) + 1;
+    double *px = malloc((size_t)(nx * ny) * sizeof *px);
+    double *py = malloc((size_t)(nx * ny) * sizeof *py);
+    assert_non_null(px);
+    assert_non_null(py);
+    for (long j = 0; j < ny; j++)
+        for (long i = 0; i < nx; i++) {
+            px[j * nx + i] = x0 + (double)i * step;
+            py[j * nx + i] = y0 + (double)j * step;
+        }
+    assert_int_equal(fl_warp_xy(m, px, sizeof *px, py, sizeof *py, (size_t)(nx * ny),
+                                NULL, NULL),
+                     FL_OK);
+    long folded = 0;
+    for (long j = 0; j + 1 < ny; j++)
+        for (long i = 0; i + 1 < nx; i++) {
+            const long a = j * nx + i, b = a + 1, c = a + nx + 1, d = a + nx;
+            const double t1 = (px[b] - px[a]) * (py[c] - py[a]) -
+                              (py[b] - py[a]) * (px[c] - px[a]);
+            const double t2 = (px[c] - px[a]) * (py[d] - py[a]) -
+                              (py[c] - py[a]) * (px[d] - px[a]);
+            folded += (t1 <= 0.0) + (t2 <= 0.0);
+        }
+    free(px);
+    free(py);
+    return folded;
+}
+
+/* A hairpin of about 6 degrees: the paper's blend folds here; the flow
+ * with its repair does not, on a grid finer than its own. */
+static void test_hairpin_does_not_fold(void **state)
+{
+    (void)state;
+    const double x[3] = {0.0, 300.0, 0.0}, y[3] = {0.0, 0.0, 30.0};
+    fl_model *m = flow_model(x, y, 3, 1000.0, 1);
+    long left = -1;
+    int rounds = -1;
+    fl_model_flow_stats(m, &left, &rounds);
+    assert_int_equal(left, 0);
+    assert_true(rounds >= 0 && rounds <= 8);
+    assert_int_equal(folded_triangles(m, -150.0, -150.0, 450.5, 180.5, 1.5), 0);
+
+    fl_error err;
+    fl_model *paper = flow_model(x, y, 3, 1000.0, 0);
+    assert_int_equal(fl_model_set_blend(paper, FL_BLEND_PAPER, &err), FL_OK);
+    assert_true(folded_triangles(paper, -150.0, -150.0, 450.5, 180.5, 1.5) > 0);
+    fl_model_free(paper);
+    fl_model_free(m);
+}
+
+/* Two legs 15 m apart: what lies between them stays between them (the
+ * route does not move), the ridge line in the middle stays put, and
+ * nothing folds. */
+static void test_parallel_legs_keep_their_order(void **state)
+{
+    (void)state;
+    const double x[4] = {0.0, 400.0, 400.0, 0.0}, y[4] = {0.0, 0.0, 15.0, 15.0};
+    fl_model *m = flow_model(x, y, 4, 1000.0, 1);
+    for (double px = 40.0; px <= 360.0; px += 7.3)
+        for (double py = 0.5; py < 15.0; py += 0.5) {
+            double wx = px, wy = py;
+            fl_warp_xy(m, &wx, sizeof wx, &wy, sizeof wy, 1, NULL, NULL);
+            assert_true(wy > 0.0 && wy < 15.0);
+        }
+    FL_ASSERT_WARP(m, 200.0, 7.5, 200.0, 7.5, 1e-6);
+    assert_int_equal(folded_triangles(m, -150.0, -150.0, 550.5, 170.5, 1.5), 0);
+    fl_model_free(m);
+}
+
+/* The model is prepared after the last change and before warping. */
+static void test_prepare_is_required(void **state)
+{
+    (void)state;
+    fl_error err;
+    const double x[2] = {-100.0, 100.0}, y[2] = {0.0, 0.0};
+    fl_model *m = flow_model(x, y, 2, 500.0, 0);
+    double px = 0.0, py = 10.0;
+    FL_ASSERT_ERROR(fl_warp_xy(m, &px, sizeof px, &py, sizeof py, 1, NULL, &err), err,
+                    FL_ERR_INVALID_ARGUMENT, "call fl_model_prepare");
+    assert_int_equal(fl_model_prepare(m, 2, &err), FL_OK);
+    assert_int_equal(fl_warp_xy(m, &px, sizeof px, &py, sizeof py, 1, NULL, &err), FL_OK);
+    assert_true(py > 10.0);
+    /* a new focus drops the preparation */
+    assert_int_equal(fl_model_add_focus_point(m, 300.0, 300.0, 5.0, 10.0, &err), FL_OK);
+    fl_path path = {0};
+    FL_ASSERT_ERROR(fl_warp_densify(m, &px, sizeof px, &py, sizeof py, 1, 0.1, 0, &path,
+                                    NULL, &err),
+                    err, FL_ERR_INVALID_ARGUMENT, "not prepared");
+    fl_path_free(&path);
+    /* a paper model needs nothing */
+    assert_int_equal(fl_model_set_blend(m, FL_BLEND_PAPER, &err), FL_OK);
+    assert_int_equal(fl_warp_xy(m, &px, sizeof px, &py, sizeof py, 1, NULL, &err), FL_OK);
+    FL_ASSERT_ERROR(fl_model_set_blend(m, (fl_blend)7, &err), err,
+                    FL_ERR_INVALID_ARGUMENT, "unknown blend 7");
+    assert_int_equal(fl_model_get_blend(m), FL_BLEND_PAPER);
+    assert_int_equal(fl_model_get_blend(NULL), FL_BLEND_PAPER);
+    FL_ASSERT_ERROR(fl_model_prepare(NULL, 0, &err), err, FL_ERR_INVALID_ARGUMENT,
+                    "NULL model");
+    fl_model_free(m);
+}
+
+/* Free foci apply after the route's map, with the paper's blend: far from
+ * the route (where the flow moves nothing) a focus point acts exactly as
+ * in a paper model of its own; without a route, the flow blend is the
+ * paper blend of the free foci. */
+static void test_free_foci_after_the_route(void **state)
+{
+    (void)state;
+    fl_error err;
+    const double x[2] = {-100.0, 100.0}, y[2] = {0.0, 0.0};
+    fl_model *m = flow_model(x, y, 2, 1000.0, 0);
+    fl_model *alone = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
+    fl_model *free_flow = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
+    assert_int_equal(fl_model_add_focus_point(m, 0.0, 500.0, 20.0, 40.0, &err), FL_OK);
+    assert_int_equal(fl_model_add_focus_point(alone, 0.0, 500.0, 20.0, 40.0, &err), FL_OK);
+    assert_int_equal(fl_model_add_focus_line(free_flow, -50.0, 0.0, 50.0, 0.0, 8.0, 40.0,
+                                             40.0, &err),
+                     FL_OK);
+    assert_int_equal(fl_model_set_blend(free_flow, FL_BLEND_FLOW, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(free_flow, 0, &err), FL_OK);
+    fl_model *paper_line = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
+    assert_int_equal(fl_model_add_focus_line(paper_line, -50.0, 0.0, 50.0, 0.0, 8.0, 40.0,
+                                             40.0, &err),
+                     FL_OK);
+    for (double px = -60.0; px <= 60.0; px += 9.7)
+        for (double py = 440.0; py <= 560.0; py += 9.7) {
+            double ax = px, ay = py, bx = px, by = py;
+            fl_warp_xy(m, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+            fl_warp_xy(alone, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+            FL_ASSERT_NEAR(ax, bx, 0.0);
+            FL_ASSERT_NEAR(ay, by, 0.0);
+            double cx = px, cy = py - 500.0, dx = px, dy = py - 500.0;
+            fl_warp_xy(free_flow, &cx, sizeof cx, &cy, sizeof cy, 1, NULL, NULL);
+            fl_warp_xy(paper_line, &dx, sizeof dx, &dy, sizeof dy, 1, NULL, NULL);
+            FL_ASSERT_NEAR(cx, dx, 0.0);
+            FL_ASSERT_NEAR(cy, dy, 0.0);
+        }
+    fl_model_free(m);
+    fl_model_free(alone);
+    fl_model_free(free_flow);
+    fl_model_free(paper_line);
+}
+
+/* One thread or two build the same model, bit for bit. */
+static void test_threads_build_the_same_model(void **state)
+{
+    (void)state;
+    fl_error err;
+    const double x[4] = {0.0, 200.0, 150.0, 400.0}, y[4] = {0.0, 10.0, 120.0, 90.0};
+    fl_model *a = flow_model(x, y, 4, 800.0, 0);
+    fl_model *b = flow_model(x, y, 4, 800.0, 0);
+    assert_int_equal(fl_model_prepare(a, 1, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(b, 2, &err), FL_OK);
+    for (double px = -100.0; px <= 500.0; px += 3.7)
+        for (double py = -100.0; py <= 250.0; py += 3.7) {
+            double ax = px, ay = py, bx = px, by = py;
+            fl_warp_xy(a, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+            fl_warp_xy(b, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+            FL_ASSERT_NEAR(ax, bx, 0.0);
+            FL_ASSERT_NEAR(ay, by, 0.0);
+        }
+    fl_model_free(a);
+    fl_model_free(b);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_straight_route_near_levels_are_the_level_map),
+        cmocka_unit_test(test_straight_route_far_levels_are_interpolated),
+        cmocka_unit_test(test_what_does_not_move),
+        cmocka_unit_test(test_hairpin_does_not_fold),
+        cmocka_unit_test(test_parallel_legs_keep_their_order),
+        cmocka_unit_test(test_prepare_is_required),
+        cmocka_unit_test(test_free_foci_after_the_route),
+        cmocka_unit_test(test_threads_build_the_same_model),
+    };
+    /* the group's state, the straight route, is every test's initial state */
+    return cmocka_run_group_tests(tests, straight_setup, straight_teardown);
+}
