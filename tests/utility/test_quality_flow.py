@@ -1,0 +1,79 @@
+"""The flow blend (-blend flow, the default) measured by the quality report
+against the paper's model on the demo town and on real routes of Munich
+and Helsinki (docs/quality.md gives the same numbers). The paper model's
+numbers are asserted in test_quality.py."""
+import json
+
+import pytest
+
+from conftest import HELSINKI, MUNICH, TOWN, TRAUMPFAD, run_ok
+
+UNIONINKATU = ("name = 'Unioninkatu' AND highway NOT IN "
+               "('footway', 'cycleway', 'steps', 'path')")
+
+
+def report(tmp_path, *args, timeout=60):
+    out, rep = tmp_path / "out.gpkg", tmp_path / "report.json"
+    # options first, then the output, then the source (the last argument)
+    run_ok(*args[:-1], "-report", rep, out, args[-1], timeout=timeout)
+    with open(rep, encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
+    r = report(tmp_path, "-route_layer", "route", TOWN)
+    assert r["blend"] == "flow" and r["route_segments"] == 16
+    c = r["corridor_intrusions"]
+    # the paper's model: 81 intrusions, 783 of 864 moved out, 95 folds
+    assert c["samples"] == 14114 and c["count"] == 24
+    assert c["moved_out"] == 840 and c["samples_between_w_old_and_w_new"] == 864
+    assert r["folds"]["count"] == 0
+    assert r["new_crossings"]["count"] == 0
+    assert r["polygons_made_invalid"]["count"] == 0
+    # junctions away from the route keep their angles
+    assert r["shape"]["junction_angles"]["max_change_deg"] < 0.5
+    bands = r["shape"]["displacement_by_distance"]
+    # nothing beyond the fade length (5 W1/2 = 100 m plus its soft end) moves
+    assert [b["max"] for b in bands if b["from"] >= 200] == [0.0, 0.0]
+
+
+def test_explicit_flow_equals_the_default(tmp_path):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    a = report(tmp_path / "a", "-route_layer", "route", TOWN)
+    b = report(tmp_path / "b", "-route_layer", "route", "-blend", "flow", TOWN)
+    for key in ("corridor_intrusions", "folds", "new_crossings", "shape"):
+        assert a[key] == b[key]
+
+
+def test_munich_with_the_flow_model(tmp_path):
+    if not MUNICH.exists():
+        pytest.skip("no shared Munich data")
+    r = report(tmp_path, "-route", MUNICH, "-route_layer", "multilinestrings",
+               "-route_where", TRAUMPFAD, MUNICH, timeout=300)
+    assert r["route_segments"] == 86
+    c = r["corridor_intrusions"]
+    # paper: 5820 intrusions, 59.8 % moved out, 42 folds, 10 new crossings,
+    # 2 polygons made invalid
+    assert c["count"] == 244 and c["moved_out"] == 14231
+    assert r["folds"]["count"] == 0
+    # the 9 pairs were 1 to 24 mm apart before the warp (lines that nearly
+    # touch in the data): within the densify tolerance of 0.1 m
+    assert r["new_crossings"]["count"] == 9
+    assert r["polygons_made_invalid"]["count"] == 0
+
+
+def test_helsinki_with_the_flow_model(tmp_path):
+    if not HELSINKI.exists():
+        pytest.skip("no shared Helsinki data")
+    r = report(tmp_path, "-route", HELSINKI, "-route_layer", "lines", "-route_where",
+               UNIONINKATU, HELSINKI, timeout=300)
+    assert r["route_segments"] == 124
+    c = r["corridor_intrusions"]
+    # paper: 8432 intrusions, 43.7 % moved out, 83 folds, 848 new crossings,
+    # 7 polygons made invalid
+    assert c["count"] == 2040 and c["moved_out"] == 12935
+    assert r["folds"]["count"] == 0
+    assert r["new_crossings"]["count"] == 4
+    assert r["polygons_made_invalid"]["count"] == 1
+    assert r["features_geos_cannot_read"] == 11
