@@ -22,8 +22,11 @@
 /* The smooth route distance d_s = (3/4 Phi)^(-1/4), Phi = sum over
  * segments of the integral of |P - x|^-5 along the segment plus vertex
  * terms c_v |P - V|^-4 (smooth_distance.c). */
+/* Doubles per segment of fl_sdist: ax, ay, bx, by, ux, uy, length. */
+#define FL_SEG 7
+
 typedef struct fl_sdist {
-    double *seg;    /* 4 per segment: ax, ay, bx, by */
+    double *seg;    /* FL_SEG per segment */
     size_t n_seg;
     double *vert;   /* 3 per vertex term: x, y, c_v */
     size_t n_vert;
@@ -37,6 +40,26 @@ fl_status fl_sdist_init(fl_sdist *field, const fl_model *model, double w0,
 void fl_sdist_free(fl_sdist *field);
 /* d_s at (x, y): 0 on the route, +inf without segments. */
 double fl_sdist_eval(const fl_sdist *field, double x, double y);
+
+/* The segments and vertex terms within reach of one tile, for evaluating
+ * d_s exactly near the route: each term is weighted by a smooth window of
+ * its distance (1 below r1, 0 beyond r2); beyond r1 a segment changes d_s
+ * near the route by less than (3 h / r1)^4 of it. */
+typedef struct fl_sdist_near {
+    size_t *seg, n_seg;
+    size_t *vert, n_vert;
+    double r1, r2;
+} fl_sdist_near;
+
+/* Lists the terms within reach + r2 of (cx, cy). Release with
+ * fl_sdist_near_free. */
+fl_status fl_sdist_near_init(fl_sdist_near *near, const fl_sdist *field,
+                             double cx, double cy, double reach, double r1,
+                             double r2, fl_error *err);
+void fl_sdist_near_free(fl_sdist_near *near);
+/* d_s from the listed terms, windowed. */
+double fl_sdist_eval_near(const fl_sdist *field, const fl_sdist_near *near,
+                          double x, double y);
 
 /* The model's constants, all lengths in metres (flow.c chooses them from
  * the route's widths). */
@@ -55,6 +78,9 @@ typedef struct fl_flow_params {
     double sigma;        /* Gaussian of the repair's reference map */
     double r_win, r_in;  /* repair window radius (grows) and full core */
     int repair_iterations;
+    double exact_level;  /* below it d_s is evaluated exactly (not gridded) */
+    double near_r1, near_r2; /* window of the exact d_s's terms */
+    double keep_level;   /* the repair's reference reaches full weight here */
 } fl_flow_params;
 
 /* What the build stores at each node (x0 + i h, y0 + j h). */
@@ -66,6 +92,8 @@ typedef struct fl_flow_node {
     double tx, ty; /* scratch of the separable smoothing */
     double sx, sy; /* the smoothed displacement (repair reference) */
     double k;      /* repair window weight in [0, 1] */
+    double keep;   /* fl_flow_keep at the node */
+    double ckeep;  /* fl_flow_keep at the cell centre */
 } fl_flow_node;
 
 typedef struct fl_flow {
@@ -76,6 +104,7 @@ typedef struct fl_flow {
     long ni, nj;           /* nodes per row and column */
     long ti, tj;           /* tiles per row and column */
     fl_flow_node **tiles;  /* ti * tj, NULL where no node matters */
+    fl_sdist_near *near;   /* ti * tj: the terms near each allocated tile */
     fl_focus *free_foci;   /* free foci, their geometry moved by the flow */
     size_t n_free;
     long folds_left;       /* grid cells still folded after the repair */
@@ -97,6 +126,11 @@ int fl_flow_sample(const fl_flow *flow, double x, double y, double *c,
  * same cubic convolution; 0 where a node of the stencil is missing. */
 int fl_flow_interp_disp(const fl_flow *f, double x, double y, double *dx,
                         double *dy);
+/* c and g = grad c at (x, y) from d_s itself (the terms near its tile,
+ * central differences), for points near the route: exact on curves and at
+ * sharp vertices, 0 on the route. 0 outside the allocated tiles. */
+int fl_flow_sample_exact(const fl_flow *f, double x, double y, double *c,
+                         double *gx, double *gy);
 /* Bilinear interpolation of the node field at byte offset `field`
  * (offsetof(fl_flow_node, ...)); `missing` where a node is missing. */
 double fl_flow_bilinear(const fl_flow *flow, double x, double y,
@@ -116,14 +150,20 @@ fl_status fl_flow_grid_build(fl_flow *flow, int n_threads, fl_error *err);
 /* flow_cap.c: the blockage cap of the gradient line through (x, y). */
 double fl_flow_trace_cap(const fl_flow *flow, double x, double y);
 
-/* flow.c: the flow's displacement of (x, y), integrated (no repair). */
-void fl_flow_displace(const fl_flow *flow, double x, double y, double *dx,
-                      double *dy);
+/* flow.c: the flow's displacement of (x, y), integrated (no repair), with
+ * d_s from the grid or (exact) from fl_flow_sample_exact. */
+void fl_flow_displace(const fl_flow *flow, double x, double y, int exact,
+                      double *dx, double *dy);
 /* The map's displacement before the repair: integrated near the route
  * (level below 3 h), the nodes' displacements interpolated beyond 4 h,
  * blended smoothly in between. Equal to the node value at every node. */
 void fl_flow_base(const fl_flow *flow, double x, double y, double *dx,
                   double *dy);
+
+/* The share of the repair's reference displacement used at (x, y): 0 on
+ * the route, 1 from the level keep_level on (exact d_s), so that the
+ * repair never moves the route. */
+double fl_flow_keep(const fl_flow *flow, double x, double y);
 
 /* flow_repair.c: smooths the node displacements and grows the repair
  * window around folded cells until none is left (or the rounds run out). */

@@ -87,12 +87,13 @@ static void fade_at(const fl_flow *f, double x, double y, double c,
 /* The velocity at (x, y) and time t; *z is the warm start of the level
  * inverse and receives it. */
 static void velocity(const fl_flow *f, double x, double y, double t,
-                     double *z, double *vx, double *vy)
+                     int exact, double *z, double *vx, double *vy)
 {
     const fl_flow_params *p = &f->p;
     double c, gx, gy;
     *vx = *vy = 0.0;
-    if (!fl_flow_sample(f, x, y, &c, &gx, &gy))
+    if (!(exact ? fl_flow_sample_exact(f, x, y, &c, &gx, &gy)
+                : fl_flow_sample(f, x, y, &c, &gx, &gy)))
         return;
     double F, rho;
     fade_at(f, x, y, c, &F, &rho);
@@ -121,26 +122,29 @@ static void velocity(const fl_flow *f, double x, double y, double t,
     *vy = u * gy / g2;
 }
 
-void fl_flow_displace(const fl_flow *f, double x, double y, double *dx,
-                      double *dy)
+void fl_flow_displace(const fl_flow *f, double x, double y, int exact,
+                      double *dx, double *dy)
 {
     *dx = *dy = 0.0;
     double c, gx, gy;
     if (!fl_frame_contains_strictly(&f->frame, x, y) ||
-        !fl_flow_sample(f, x, y, &c, &gx, &gy) || c >= f->p.band)
+        !(exact ? fl_flow_sample_exact(f, x, y, &c, &gx, &gy)
+                : fl_flow_sample(f, x, y, &c, &gx, &gy)) ||
+        c >= f->p.band)
         return;
     const double dt = 1.0 / f->p.steps;
     double px = x, py = y, z = c;
     for (int k = 0; k < f->p.steps; k++) {
         const double t = k * dt;
         double k1x, k1y, k2x, k2y, k3x, k3y, k4x, k4y;
-        velocity(f, px, py, t, &z, &k1x, &k1y);
+        velocity(f, px, py, t, exact, &z, &k1x, &k1y);
         double z2 = z, z3 = z, z4 = z;
         velocity(f, px + 0.5 * dt * k1x, py + 0.5 * dt * k1y, t + 0.5 * dt,
-                 &z2, &k2x, &k2y);
+                 exact, &z2, &k2x, &k2y);
         velocity(f, px + 0.5 * dt * k2x, py + 0.5 * dt * k2y, t + 0.5 * dt,
-                 &z3, &k3x, &k3y);
-        velocity(f, px + dt * k3x, py + dt * k3y, t + dt, &z4, &k4x, &k4y);
+                 exact, &z3, &k3x, &k3y);
+        velocity(f, px + dt * k3x, py + dt * k3y, t + dt, exact, &z4, &k4x,
+                 &k4y);
         px += dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
         py += dt / 6.0 * (k1y + 2.0 * k2y + 2.0 * k3y + k4y);
     }
@@ -165,10 +169,19 @@ void fl_flow_base(const fl_flow *f, double x, double y, double *dx,
         *dy = iy;
         return;
     }
-    fl_flow_displace(f, x, y, &ex, &ey);
+    fl_flow_displace(f, x, y, 1, &ex, &ey);
     const double w = smoothstep((c - near) / (far - near));
     *dx = (1.0 - w) * ex + w * ix;
     *dy = (1.0 - w) * ey + w * iy;
+}
+
+double fl_flow_keep(const fl_flow *f, double x, double y)
+{
+    double c, gx, gy;
+    if (!fl_flow_sample(f, x, y, &c, &gx, &gy) || c >= 3.0 * f->p.h ||
+        !fl_flow_sample_exact(f, x, y, &c, &gx, &gy))
+        return 1.0;
+    return smoothstep(c / f->p.keep_level);
 }
 
 /* The route's map (flow plus repair), without the free foci. */
@@ -183,8 +196,9 @@ static void route_map(const fl_flow *f, double *x, double *y)
             fl_flow_bilinear(f, *x, *y, offsetof(fl_flow_node, sx), 0.0);
         const double sy =
             fl_flow_bilinear(f, *x, *y, offsetof(fl_flow_node, sy), 0.0);
-        dx = (1.0 - k) * dx + k * sx;
-        dy = (1.0 - k) * dy + k * sy;
+        const double keep = fl_flow_keep(f, *x, *y);
+        dx = (1.0 - k) * dx + k * keep * sx;
+        dy = (1.0 - k) * dy + k * keep * sy;
     }
     *x += dx;
     *y += dy;
@@ -224,6 +238,10 @@ static fl_flow_params params_for(double w0, double w1)
     p.r_win = 3.0 * h;
     p.r_in = 1.5 * h;
     p.repair_iterations = 8;
+    p.exact_level = 6.0 * h;
+    p.near_r1 = 2.0 * w1;
+    p.near_r2 = 3.0 * w1;
+    p.keep_level = 2.0 * h;
     return p;
 }
 
@@ -243,7 +261,11 @@ static void flow_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
     (void)i;
     (void)j;
     (void)arg;
-    fl_flow_displace(f, x, y, &n->dx, &n->dy);
+    /* nodes whose displacement the near points' blend reads are
+     * integrated on the exact d_s too */
+    fl_flow_displace(f, x, y, n->q < f->p.exact_level * f->p.exact_level,
+                     &n->dx, &n->dy);
+    n->keep = fl_flow_keep(f, x, y);
 }
 
 /* After every node's displacement is known: the base map at the cells'
@@ -255,6 +277,7 @@ static void centre_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
     (void)j;
     (void)arg;
     fl_flow_base(f, x + 0.5 * f->p.h, y + 0.5 * f->p.h, &n->cx, &n->cy);
+    n->ckeep = fl_flow_keep(f, x + 0.5 * f->p.h, y + 0.5 * f->p.h);
 }
 
 void fl_flow_free(fl_flow *f)
@@ -265,6 +288,10 @@ void fl_flow_free(fl_flow *f)
         for (long k = 0; k < f->ti * f->tj; k++)
             free(f->tiles[k]);
     free(f->tiles);
+    if (f->near)
+        for (long k = 0; k < f->ti * f->tj; k++)
+            fl_sdist_near_free(&f->near[k]);
+    free(f->near);
     free(f->free_foci);
     fl_sdist_free(&f->field);
     free(f);

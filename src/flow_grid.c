@@ -111,6 +111,29 @@ int fl_flow_interp_disp(const fl_flow *f, double x, double y, double *dx,
     return 1;
 }
 
+int fl_flow_sample_exact(const fl_flow *f, double x, double y, double *c,
+                         double *gx, double *gy)
+{
+    const double u = (x - f->x0) / f->p.h, v = (y - f->y0) / f->p.h;
+    if (!(u >= 0.0 && v >= 0.0 && u < (double)f->ni && v < (double)f->nj))
+        return 0;
+    const long t = ((long)v / FL_TILE) * f->ti + (long)u / FL_TILE;
+    if (!f->tiles[t])
+        return 0;
+    const fl_sdist_near *near = &f->near[t];
+    const double cc = fl_sdist_eval_near(&f->field, near, x, y);
+    *c = cc;
+    *gx = *gy = 0.0;
+    if (!(cc > 0.0))
+        return 1; /* on the route: no direction, and nothing moves */
+    /* forward differences: a relative step of 1e-7 of the level keeps the
+     * gradient's error near 1e-7 of it */
+    const double d = cc * 1e-7 > 1e-8 ? cc * 1e-7 : 1e-8;
+    *gx = (fl_sdist_eval_near(&f->field, near, x + d, y) - cc) / d;
+    *gy = (fl_sdist_eval_near(&f->field, near, x, y + d) - cc) / d;
+    return 1;
+}
+
 typedef struct tiles_job {
     fl_flow *flow;
     const size_t *tiles;
@@ -185,7 +208,7 @@ static double route_distance(const fl_sdist *field, double x, double y)
 {
     double best = INFINITY;
     for (size_t k = 0; k < field->n_seg; k++) {
-        const double *s = field->seg + 4 * k;
+        const double *s = field->seg + FL_SEG * k;
         const double abx = s[2] - s[0], aby = s[3] - s[1];
         double t = ((x - s[0]) * abx + (y - s[1]) * aby) /
                    (abx * abx + aby * aby);
@@ -293,6 +316,23 @@ fl_status fl_flow_grid_build(fl_flow *f, int n_threads, fl_error *err)
                         }
                     }
             }
+    }
+    /* the terms near every tile, for the exact d_s near the route */
+    if (st == FL_OK) {
+        f->near = calloc(nt, sizeof *f->near);
+        if (!f->near)
+            st = fl_set_error(err, FL_ERR_NO_MEMORY,
+                              "out of memory for the flow model's grid");
+        for (size_t k = 0; st == FL_OK && k < nt; k++) {
+            if (!f->tiles[k])
+                continue;
+            const long a = (long)(k % (size_t)f->ti), b = (long)(k / (size_t)f->ti);
+            st = fl_sdist_near_init(&f->near[k], &f->field,
+                                    f->x0 + ((double)a + 0.5) * side,
+                                    f->y0 + ((double)b + 0.5) * side,
+                                    side * 0.7071067811865476, f->p.near_r1,
+                                    f->p.near_r2, err);
+        }
     }
 done:
     free(list);

@@ -6,10 +6,11 @@
  * of an acute turn, cells astride a sharp route vertex) a grid cell's
  * straight-edged image can still flip. Around every such cell the flow's
  * displacement is blended with a Gaussian-smoothed copy of itself:
- *     P' = P + (1 - k(P)) Delta(P) + k(P) S(P),
+ *     P' = P + (1 - k(P)) Delta(P) + k(P) keep(P) S(P),
  * k = 1 within r_in of a folded cell, falling smoothly to 0 at R. The
  * folds are looked for on the node grid and on the grid of cell centres;
  * each round adds the cells still folded with a radius 1.5 times larger.
+ * keep (fl_flow_keep) fades S out towards the route, which never moves.
  * k and S live on the nodes and are read bilinearly, so the map checked
  * here is the map applied.
  */
@@ -66,8 +67,8 @@ static void node_disp(const fl_flow *f, long i, long j, double *dx,
         return;
     }
     *ok = 1;
-    *dx = (1.0 - n->k) * n->dx + n->k * n->sx;
-    *dy = (1.0 - n->k) * n->dy + n->k * n->sy;
+    *dx = (1.0 - n->k) * n->dx + n->k * n->keep * n->sx;
+    *dy = (1.0 - n->k) * n->dy + n->k * n->keep * n->sy;
 }
 
 /* The repaired displacement of the centre of cell (i, j). */
@@ -88,8 +89,8 @@ static void centre_disp(const fl_flow *f, long i, long j, double *dx,
         sx += 0.25 * n[q]->sx;
         sy += 0.25 * n[q]->sy;
     }
-    *dx = (1.0 - k) * n[0]->cx + k * sx;
-    *dy = (1.0 - k) * n[0]->cy + k * sy;
+    *dx = (1.0 - k) * n[0]->cx + k * n[0]->ckeep * sx;
+    *dy = (1.0 - k) * n[0]->cy + k * n[0]->ckeep * sy;
 }
 
 static double cross(const double *a, const double *b, const double *c)

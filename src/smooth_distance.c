@@ -25,32 +25,42 @@ static double tail(double rho, double lam, double r2)
     return (3.0 * q * q - r2 * q * q * q) / 3.0;
 }
 
-static double segment_phi(const double *s, double px, double py)
+/* One segment's integral at P; *dist receives |P - segment|. The segment
+ * is stored as ax, ay, bx, by, ux, uy (unit direction), length. */
+static double segment_term(const double *s, double px, double py,
+                           double *dist)
 {
-    const double abx = s[2] - s[0], aby = s[3] - s[1];
-    const double len = hypot(abx, aby);
-    const double ux = abx / len, uy = aby / len;
+    const double ux = s[4], uy = s[5], len = s[6];
     const double dx = px - s[0], dy = py - s[1];
     const double lam = dx * ux + dy * uy;
     const double perp = dy * ux - dx * uy;
     const double r2 = perp * perp;
-    const double rho_a = hypot(dx, dy);
-    const double rho_b = hypot(px - s[2], py - s[3]);
+    const double ex = px - s[2], ey = py - s[3];
+    const double rho_a = sqrt(dx * dx + dy * dy);
+    const double rho_b = sqrt(ex * ex + ey * ey);
     const double lb = lam - len;
     if (lam > 0.0 && lb < 0.0) {
+        *dist = fabs(perp);
         if (r2 == 0.0)
             return INFINITY;
         return 4.0 / (3.0 * r2 * r2) - tail(rho_a, lam, r2) -
                tail(rho_b, lb, r2);
     }
+    *dist = lam <= 0.0 ? rho_a : rho_b;
     return fabs(tail(rho_a, lam, r2) - tail(rho_b, lb, r2));
+}
+
+static double segment_phi(const double *s, double px, double py)
+{
+    double d;
+    return segment_term(s, px, py, &d);
 }
 
 static double segments_phi(const fl_sdist *f, double px, double py)
 {
     double phi = 0.0;
     for (size_t i = 0; i < f->n_seg; i++)
-        phi += segment_phi(f->seg + 4 * i, px, py);
+        phi += segment_phi(f->seg + FL_SEG * i, px, py);
     return phi;
 }
 
@@ -67,6 +77,86 @@ double fl_sdist_eval(const fl_sdist *f, double x, double y)
     if (!(phi > 0.0))
         return INFINITY;
     return pow(0.75 * phi, -0.25);
+}
+
+/* 1 below r1, 0 beyond r2, smooth in between. */
+static double window(double d, double r1, double r2)
+{
+    if (d <= r1)
+        return 1.0;
+    if (d >= r2)
+        return 0.0;
+    const double t = (r2 - d) / (r2 - r1);
+    return t * t * (3.0 - 2.0 * t);
+}
+
+static double segment_distance(const double *s, double x, double y)
+{
+    double d;
+    segment_term(s, x, y, &d);
+    return d;
+}
+
+double fl_sdist_eval_near(const fl_sdist *f, const fl_sdist_near *near,
+                          double x, double y)
+{
+    double phi = 0.0;
+    for (size_t k = 0; k < near->n_seg; k++) {
+        double d;
+        const double term = segment_term(f->seg + FL_SEG * near->seg[k], x, y, &d);
+        const double w = window(d, near->r1, near->r2);
+        if (w > 0.0)
+            phi += w * term;
+    }
+    for (size_t k = 0; k < near->n_vert; k++) {
+        const double *v = f->vert + 3 * near->vert[k];
+        const double r2 = (x - v[0]) * (x - v[0]) + (y - v[1]) * (y - v[1]);
+        const double w = r2 <= near->r1 * near->r1 ? 1.0
+                                                   : window(sqrt(r2), near->r1, near->r2);
+        if (w > 0.0)
+            phi += r2 > 0.0 ? w * v[2] / (r2 * r2) : INFINITY;
+    }
+    if (isinf(phi))
+        return 0.0;
+    if (!(phi > 0.0))
+        return INFINITY;
+    return pow(0.75 * phi, -0.25);
+}
+
+fl_status fl_sdist_near_init(fl_sdist_near *near, const fl_sdist *f,
+                             double cx, double cy, double reach, double r1,
+                             double r2, fl_error *err)
+{
+    *near = (fl_sdist_near){.r1 = r1, .r2 = r2};
+    size_t ns = 0, nv = 0;
+    for (size_t k = 0; k < f->n_seg; k++)
+        ns += segment_distance(f->seg + FL_SEG * k, cx, cy) < reach + r2;
+    for (size_t k = 0; k < f->n_vert; k++)
+        nv += hypot(f->vert[3 * k] - cx, f->vert[3 * k + 1] - cy) < reach + r2;
+    near->seg = malloc((ns ? ns : 1) * sizeof *near->seg);
+    near->vert = malloc((nv ? nv : 1) * sizeof *near->vert);
+    if (!near->seg || !near->vert) {
+        fl_sdist_near_free(near);
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the smooth route distance");
+    }
+    for (size_t k = 0; k < f->n_seg; k++)
+        if (segment_distance(f->seg + FL_SEG * k, cx, cy) < reach + r2)
+            near->seg[near->n_seg++] = k;
+    for (size_t k = 0; k < f->n_vert; k++)
+        if (hypot(f->vert[3 * k] - cx, f->vert[3 * k + 1] - cy) < reach + r2)
+            near->vert[near->n_vert++] = k;
+    return FL_OK;
+}
+
+void fl_sdist_near_free(fl_sdist_near *near)
+{
+    if (!near)
+        return;
+    free(near->seg);
+    free(near->vert);
+    near->seg = near->vert = NULL;
+    near->n_seg = near->n_vert = 0;
 }
 
 void fl_sdist_free(fl_sdist *f)
@@ -113,7 +203,7 @@ fl_status fl_sdist_init(fl_sdist *f, const fl_model *model, double w0,
         n += model->foci[i].kind == FL_FOCUS_ROUTE;
     if (n == 0)
         return FL_OK;
-    f->seg = malloc(4 * n * sizeof *f->seg);
+    f->seg = malloc(FL_SEG * n * sizeof *f->seg);
     /* at most two vertex terms per segment (both ends of a lone segment) */
     f->vert = malloc(6 * n * sizeof *f->vert);
     if (!f->seg || !f->vert) {
@@ -132,11 +222,14 @@ fl_status fl_sdist_init(fl_sdist *f, const fl_model *model, double w0,
         if (s->kind != FL_FOCUS_ROUTE)
             continue;
         route[k] = s;
-        double *d = f->seg + 4 * k++;
+        double *d = f->seg + FL_SEG * k++;
         d[0] = s->ax;
         d[1] = s->ay;
         d[2] = s->bx;
         d[3] = s->by;
+        d[4] = s->ux;
+        d[5] = s->uy;
+        d[6] = s->length;
     }
     f->n_seg = n;
 

@@ -172,6 +172,40 @@ static void test_parallel_legs_keep_their_order(void **state)
     fl_model_free(m);
 }
 
+/* A route along a quarter of a 15 m roundabout between two straight arms:
+ * the route's own points, vertices and between them, stay exactly where
+ * they are (d_s is evaluated exactly near the route, and the repair fades
+ * out towards it), and nothing folds. */
+static void test_curved_route_stays_put(void **state)
+{
+    (void)state;
+    double x[12], y[12];
+    size_t n = 0;
+    const double quarter = 2.0 * atan(1.0); /* pi / 2 */
+    x[n] = 0.0;
+    y[n++] = -200.0;
+    for (int k = 0; k <= 8; k++) { /* (0, -15) to (15, 0) around (0, 0) */
+        const double a = -quarter + quarter * k / 8.0;
+        x[n] = 15.0 * cos(a);
+        y[n++] = 15.0 * sin(a);
+    }
+    x[n] = 200.0;
+    y[n++] = 0.0;
+    fl_model *m = flow_model(x, y, n, 1000.0, 1);
+    for (size_t k = 0; k + 1 < n; k++)
+        for (int q = 0; q <= 4; q++) {
+            const double t = q / 4.0;
+            const double px = x[k] + t * (x[k + 1] - x[k]);
+            const double py = y[k] + t * (y[k + 1] - y[k]);
+            FL_ASSERT_WARP(m, px, py, px, py, 1e-9);
+        }
+    long left = -1;
+    fl_model_flow_stats(m, &left, NULL);
+    assert_int_equal(left, 0);
+    assert_int_equal(folded_triangles(m, -80.0, -120.0, 120.5, 80.5, 1.5), 0);
+    fl_model_free(m);
+}
+
 /* The model is prepared after the last change and before warping. */
 static void test_prepare_is_required(void **state)
 {
@@ -277,6 +311,7 @@ int main(void)
         cmocka_unit_test(test_what_does_not_move),
         cmocka_unit_test(test_hairpin_does_not_fold),
         cmocka_unit_test(test_parallel_legs_keep_their_order),
+        cmocka_unit_test(test_curved_route_stays_put),
         cmocka_unit_test(test_prepare_is_required),
         cmocka_unit_test(test_free_foci_after_the_route),
         cmocka_unit_test(test_threads_build_the_same_model),

@@ -1,0 +1,63 @@
+#!/usr/bin/python3
+"""Draws the pictures of docs/quality.md: the demo town before the warp,
+with the paper's model and with the flow model, zoomed on a turn, on the
+roundabout and on the parallel legs. Runs ogrfocusline from a build tree.
+
+    quality_pictures.py <ogrfocusline> <town.gpkg> <work folder> <images folder>
+
+Needs Debian's python3-gdal and python3-matplotlib (/usr/bin/python3).
+"""
+import os
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from before_after import draw  # noqa: E402
+
+# name, route layer, zoom box (EPSG:25833), what it shows
+VIEWS = [
+    ("turn", "route", (500230, 5800240, 500470, 5800450), "a turn of the route"),
+    ("roundabout", "route", (500590, 5800390, 500810, 5800610), "the roundabout on the route"),
+    ("parallel_legs", "route_parallel", (500800, 5800250, 501040, 5800450),
+     "parallel legs 35 m apart"),
+]
+
+
+def warp(exe, town, out, route_layer, blend):
+    subprocess.run([exe, "-q", "-overwrite", "-route_layer", route_layer, "-blend", blend,
+                    "-grid", "10", out, town], check=True)
+
+
+def main(argv):
+    if len(argv) != 5:
+        print(__doc__, file=sys.stderr)
+        return 1
+    exe, town, work, images = argv[1:]
+    os.makedirs(work, exist_ok=True)
+    for name, layer, box, what in VIEWS:
+        outs = {}
+        for blend in ("paper", "flow"):
+            outs[blend] = os.path.join(work, f"town_{layer}_{blend}.gpkg")
+            if not os.path.exists(outs[blend]):
+                warp(exe, town, outs[blend], layer, blend)
+        fig, axes = plt.subplots(1, 3, figsize=(13.5, 4.8))
+        draw(axes[0], town, "before", False)
+        draw(axes[1], outs["paper"], "-blend paper", True)
+        draw(axes[2], outs["flow"], "-blend flow (default)", True)
+        for ax in axes:
+            ax.set_xlim(box[0], box[2])
+            ax.set_ylim(box[1], box[3])
+        fig.suptitle(f"Demo town, {what}: W0 8 m, W1 40 m")
+        fig.tight_layout()
+        fig.savefig(os.path.join(images, f"quality_{name}.png"), dpi=90)
+        plt.close(fig)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
