@@ -25,8 +25,8 @@ def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
     assert r["blend"] == "flow" and r["route_segments"] == 16
     c = r["corridor_intrusions"]
     # the paper's model: 81 intrusions, 783 of 864 moved out, 95 folds
-    assert c["samples"] == 14114 and c["count"] == 24
-    assert c["moved_out"] == 840 and c["samples_between_w_old_and_w_new"] == 864
+    assert c["samples"] == 14114 and c["count"] == 19
+    assert c["moved_out"] == 845 and c["samples_between_w_old_and_w_new"] == 864
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"]["count"] == 0
@@ -35,6 +35,15 @@ def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
     bands = r["shape"]["displacement_by_distance"]
     # nothing beyond the fade length (5 W1/2 = 100 m plus its soft end) moves
     assert [b["max"] for b in bands if b["from"] >= 200] == [0.0, 0.0]
+
+
+def test_parallel_legs_with_the_flow_model(tmp_path):
+    r = report(tmp_path, "-route_layer", "route_parallel", TOWN)
+    c = r["corridor_intrusions"]
+    # paper: 37 intrusions, 386 folds
+    assert c["count"] == 13 and c["moved_out"] == 229
+    assert r["folds"]["count"] == 0
+    assert r["new_crossings"]["count"] == 0
 
 
 def test_explicit_flow_equals_the_default(tmp_path):
@@ -55,11 +64,11 @@ def test_munich_with_the_flow_model(tmp_path):
     c = r["corridor_intrusions"]
     # paper: 5820 intrusions, 59.8 % moved out, 42 folds, 10 new crossings,
     # 2 polygons made invalid
-    assert c["count"] == 244 and c["moved_out"] == 14231
+    assert c["count"] == 69 and c["moved_out"] == 14406
     assert r["folds"]["count"] == 0
-    # the 9 pairs were 1 to 24 mm apart before the warp (lines that nearly
+    # the 8 pairs were at most 24 mm apart before the warp (lines that nearly
     # touch in the data): within the densify tolerance of 0.1 m
-    assert r["new_crossings"]["count"] == 9
+    assert r["new_crossings"]["count"] == 8
     assert r["polygons_made_invalid"]["count"] == 0
 
 
@@ -72,7 +81,7 @@ def test_helsinki_with_the_flow_model(tmp_path):
     c = r["corridor_intrusions"]
     # paper: 8432 intrusions, 43.7 % moved out, 83 folds, 848 new crossings,
     # 7 polygons made invalid
-    assert c["count"] == 2040 and c["moved_out"] == 12935
+    assert c["count"] == 1600 and c["moved_out"] == 13375
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 4
     assert r["polygons_made_invalid"]["count"] == 1
