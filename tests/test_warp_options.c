@@ -75,7 +75,7 @@ static void test_options_reject_bad_values_with_a_message(void **state)
     ASSERT_REJECTED("-frame 10 0 0 10", "-frame 10 0 0 10: empty or inverted");
     ASSERT_REJECTED("-frame 0 0 10 nan", "-frame: 'nan' is not a number");
     ASSERT_REJECTED("-densify 0", "-densify: the tolerance must be > 0 (or NONE)");
-    ASSERT_REJECTED("-blend smooth", "-blend: unknown blend 'smooth' (known: paper)");
+    ASSERT_REJECTED("-blend smooth", "-blend: unknown blend 'smooth' (known: flow, paper)");
     ASSERT_REJECTED("-grid -5", "-grid: the spacing must be > 0");
     ASSERT_REJECTED("-oo A=B", "-oo is only accepted by the program");
     ASSERT_REJECTED("out.gpkg", "Unexpected argument 'out.gpkg'");
