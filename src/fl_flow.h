@@ -32,11 +32,11 @@ typedef struct fl_sdist {
     size_t n_vert;
 } fl_sdist;
 
-/* Builds the field from the model's route foci (consecutive segments that
- * share an end form one polyline); w0, w1 are the route's half-widths.
- * Owns its arrays: release with fl_sdist_free. */
-fl_status fl_sdist_init(fl_sdist *field, const fl_model *model, double w0,
-                        double w1, fl_error *err);
+/* Builds the field from the route foci among foci[0..n) (consecutive
+ * segments that share an end form one polyline); w0, w1 are the route's
+ * half-widths. Owns its arrays: release with fl_sdist_free. */
+fl_status fl_sdist_init(fl_sdist *field, const fl_focus *foci, size_t n,
+                        double w0, double w1, fl_error *err);
 void fl_sdist_free(fl_sdist *field);
 /* d_s at (x, y): 0 on the route, +inf without segments. */
 double fl_sdist_eval(const fl_sdist *field, double x, double y);
@@ -105,7 +105,10 @@ typedef struct fl_flow {
     long ti, tj;           /* tiles per row and column */
     fl_flow_node **tiles;  /* ti * tj, NULL where no node matters */
     fl_sdist_near *near;   /* ti * tj: the terms near each allocated tile */
-    fl_focus *free_foci;   /* free foci, their geometry moved by the flow */
+    fl_focus *points;      /* focus points, applied before the route's map */
+    size_t n_points;
+    fl_focus *free_foci;   /* free focus lines, applied after it, their
+                            * geometry moved by the maps before them */
     size_t n_free;
     long folds_left;       /* grid cells still folded after the repair */
     int repair_rounds;     /* repair iterations used */

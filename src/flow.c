@@ -206,6 +206,8 @@ static void route_map(const fl_flow *f, double *x, double *y)
 
 void fl_flow_warp_point(const fl_flow *f, double *x, double *y)
 {
+    if (f->n_points)
+        fl_blend_foci(&f->frame, f->points, f->n_points, x, y);
     if (f->tiles)
         route_map(f, x, y);
     if (f->n_free)
@@ -293,50 +295,67 @@ void fl_flow_free(fl_flow *f)
             fl_sdist_near_free(&f->near[k]);
     free(f->near);
     free(f->free_foci);
+    free(f->points);
     fl_sdist_free(&f->field);
     free(f);
 }
 
-/* The free foci (designer's lines and points), their geometry carried
- * along by the route's map: they apply after it, where their features
- * went. */
-static fl_status move_free_foci(fl_flow *f, const fl_model *model,
-                                fl_error *err)
+/* Moves a copy of focus g (a line or a route segment) by the focus points'
+ * map and, with_route, the route's map; keeps it as it was if its ends
+ * meet. */
+static fl_focus moved_line(const fl_flow *f, const fl_focus *src,
+                           int with_route)
 {
-    size_t n = 0;
-    for (size_t i = 0; i < model->n_foci; i++)
-        n += model->foci[i].kind != FL_FOCUS_ROUTE;
-    if (n == 0)
-        return FL_OK;
-    f->free_foci = malloc(n * sizeof *f->free_foci);
-    if (!f->free_foci)
+    fl_focus g = *src;
+    double xy[4] = {g.ax, g.ay, g.bx, g.by};
+    for (int e = 0; e < 2; e++) {
+        if (f->n_points)
+            fl_blend_foci(&f->frame, f->points, f->n_points, &xy[2 * e],
+                          &xy[2 * e + 1]);
+        if (with_route && f->tiles)
+            route_map(f, &xy[2 * e], &xy[2 * e + 1]);
+    }
+    const double len = hypot(xy[2] - xy[0], xy[3] - xy[1]);
+    if (!(len > 0.0))
+        return g;
+    g.ax = xy[0];
+    g.ay = xy[1];
+    g.bx = xy[2];
+    g.by = xy[3];
+    g.length = len;
+    g.ux = (g.bx - g.ax) / len;
+    g.uy = (g.by - g.ay) / len;
+    return g;
+}
+
+/* The focus points (applied first, with the paper's blend among them: a
+ * roundabout enlarged by one stays round, and the route through it goes
+ * along) and the free focus lines (applied last, where the maps before
+ * them took their features). */
+static fl_status split_free_foci(fl_flow *f, const fl_model *model,
+                                 fl_error *err)
+{
+    size_t n_lines = 0, n_points = 0;
+    for (size_t i = 0; i < model->n_foci; i++) {
+        n_lines += model->foci[i].kind == FL_FOCUS_LINE;
+        n_points += model->foci[i].kind == FL_FOCUS_POINT;
+    }
+    f->points = malloc((n_points ? n_points : 1) * sizeof *f->points);
+    f->free_foci = malloc((n_lines ? n_lines : 1) * sizeof *f->free_foci);
+    if (!f->points || !f->free_foci)
         return fl_set_error(err, FL_ERR_NO_MEMORY,
                             "out of memory for the free foci");
-    for (size_t i = 0; i < model->n_foci; i++) {
-        const fl_focus *src = &model->foci[i];
-        if (src->kind == FL_FOCUS_ROUTE)
-            continue;
-        fl_focus g = *src;
-        if (f->tiles) {
-            route_map(f, &g.ax, &g.ay);
-            route_map(f, &g.bx, &g.by);
-        }
-        if (g.kind == FL_FOCUS_POINT) {
-            g.bx = g.ax;
-            g.by = g.ay;
-        } else {
-            const double len = hypot(g.bx - g.ax, g.by - g.ay);
-            if (len > 0.0) {
-                g.length = len;
-                g.ux = (g.bx - g.ax) / len;
-                g.uy = (g.by - g.ay) / len;
-            } else {
-                g = *src;
-            }
-        }
-        f->free_foci[f->n_free++] = g;
-    }
+    for (size_t i = 0; i < model->n_foci; i++)
+        if (model->foci[i].kind == FL_FOCUS_POINT)
+            f->points[f->n_points++] = model->foci[i];
     return FL_OK;
+}
+
+static void move_free_lines(fl_flow *f, const fl_model *model)
+{
+    for (size_t i = 0; i < model->n_foci; i++)
+        if (model->foci[i].kind == FL_FOCUS_LINE)
+            f->free_foci[f->n_free++] = moved_line(f, &model->foci[i], 1);
 }
 
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
@@ -344,27 +363,40 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
 {
     *out = NULL;
     fl_flow *f = calloc(1, sizeof *f);
+    fl_focus *route = NULL;
     if (!f)
         return fl_set_error(err, FL_ERR_NO_MEMORY,
                             "out of memory for the flow model");
     f->frame = model->frame;
-    const fl_focus *first = NULL;
+    fl_status st = split_free_foci(f, model, err);
+    if (st != FL_OK)
+        goto fail;
+    /* the route as the focus points left it */
+    size_t n_route = 0;
+    for (size_t i = 0; i < model->n_foci; i++)
+        n_route += model->foci[i].kind == FL_FOCUS_ROUTE;
+    route = malloc((n_route ? n_route : 1) * sizeof *route);
+    if (!route) {
+        st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the flow model");
+        goto fail;
+    }
+    n_route = 0;
+    for (size_t i = 0; i < model->n_foci; i++)
+        if (model->foci[i].kind == FL_FOCUS_ROUTE)
+            route[n_route++] = moved_line(f, &model->foci[i], 0);
+    const fl_focus *first = n_route ? &route[0] : NULL;
     double xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY;
-    for (size_t i = 0; i < model->n_foci; i++) {
-        const fl_focus *s = &model->foci[i];
-        if (s->kind != FL_FOCUS_ROUTE)
-            continue;
-        if (!first)
-            first = s;
+    for (size_t i = 0; i < n_route; i++) {
+        const fl_focus *s = &route[i];
         xmin = fmin(xmin, fmin(s->ax, s->bx));
         xmax = fmax(xmax, fmax(s->ax, s->bx));
         ymin = fmin(ymin, fmin(s->ay, s->by));
         ymax = fmax(ymax, fmax(s->ay, s->by));
     }
-    fl_status st = FL_OK;
     if (first && first->w1 > first->w0) {
         f->p = params_for(first->w0, first->w1);
-        st = fl_sdist_init(&f->field, model, first->w0, first->w1, err);
+        st = fl_sdist_init(&f->field, route, n_route, first->w0, first->w1,
+                           err);
         if (st != FL_OK)
             goto fail;
         const double h = f->p.h, m = f->p.band + 8.0 * h;
@@ -398,12 +430,12 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
                 goto fail;
         }
     }
-    st = move_free_foci(f, model, err);
-    if (st != FL_OK)
-        goto fail;
+    move_free_lines(f, model);
+    free(route);
     *out = f;
     return FL_OK;
 fail:
+    free(route);
     fl_flow_free(f);
     return st;
 }

@@ -186,8 +186,9 @@ typedef enum fl_blend {
     /* The flow model (docs/quality.md): the route's segments together push
      * the map along the gradient lines of a smooth route distance, so that
      * what was farther than W0/2 from the route ends farther than W1/2
-     * where there is room, without folding; the free foci (focus lines and
-     * points) then apply with the paper's blend, moved along with the map.
+     * where there is room, without folding. Focus points apply before it
+     * (paper blend among them; the route goes along), free focus lines
+     * after it (paper blend, their geometry moved along with the map).
      * All route segments use the widths of the first one. Needs
      * fl_model_prepare before warping. */
     FL_BLEND_FLOW = 1

@@ -194,13 +194,13 @@ static void unit(double *x, double *y)
     *y /= n;
 }
 
-fl_status fl_sdist_init(fl_sdist *f, const fl_model *model, double w0,
-                        double w1, fl_error *err)
+fl_status fl_sdist_init(fl_sdist *f, const fl_focus *foci, size_t n_foci,
+                        double w0, double w1, fl_error *err)
 {
     *f = (fl_sdist){0};
     size_t n = 0;
-    for (size_t i = 0; i < model->n_foci; i++)
-        n += model->foci[i].kind == FL_FOCUS_ROUTE;
+    for (size_t i = 0; i < n_foci; i++)
+        n += foci[i].kind == FL_FOCUS_ROUTE;
     if (n == 0)
         return FL_OK;
     f->seg = malloc(FL_SEG * n * sizeof *f->seg);
@@ -217,8 +217,8 @@ fl_status fl_sdist_init(fl_sdist *f, const fl_model *model, double w0,
         return fl_set_error(err, FL_ERR_NO_MEMORY,
                             "out of memory for the smooth route distance");
     }
-    for (size_t i = 0, k = 0; i < model->n_foci; i++) {
-        const fl_focus *s = &model->foci[i];
+    for (size_t i = 0, k = 0; i < n_foci; i++) {
+        const fl_focus *s = &foci[i];
         if (s->kind != FL_FOCUS_ROUTE)
             continue;
         route[k] = s;

@@ -238,10 +238,10 @@ static void test_prepare_is_required(void **state)
     fl_model_free(m);
 }
 
-/* Free foci apply after the route's map, with the paper's blend: far from
- * the route (where the flow moves nothing) a focus point acts exactly as
- * in a paper model of its own; without a route, the flow blend is the
- * paper blend of the free foci. */
+/* Free foci keep the paper's blend: far from the route (where the flow
+ * moves nothing) a focus point acts exactly as in a paper model of its
+ * own; without a route, the flow blend of a free focus line is its paper
+ * blend. */
 static void test_free_foci_after_the_route(void **state)
 {
     (void)state;
@@ -281,6 +281,38 @@ static void test_free_foci_after_the_route(void **state)
     fl_model_free(paper_line);
 }
 
+/* Focus points apply before the route's map, the route going along (a
+ * roundabout enlarged by one carries the route's arc with it): the map is
+ * the flow of the route as the point left it, after the point's own map. */
+static void test_focus_points_before_the_route(void **state)
+{
+    (void)state;
+    fl_error err;
+    double x[4] = {-300.0, -20.0, 20.0, 300.0}, y[4] = {0.0, 0.0, 0.0, 0.0};
+    fl_model *m = flow_model(x, y, 4, 1000.0, 0);
+    assert_int_equal(fl_model_add_focus_point(m, 0.0, 10.0, 20.0, 40.0, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    fl_model *point = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
+    assert_int_equal(fl_model_add_focus_point(point, 0.0, 10.0, 20.0, 40.0, &err), FL_OK);
+    /* the route as the focus point moves it, in a flow model of its own */
+    assert_int_equal(fl_warp_xy(point, x, sizeof x[0], y, sizeof y[0], 4, NULL, &err),
+                     FL_OK);
+    assert_true(fabs(x[1] + 20.0) > 1.0); /* the point did move the route */
+    fl_model *moved = flow_model(x, y, 4, 1000.0, 1);
+    for (double px = -60.0; px <= 60.0; px += 7.7)
+        for (double py = -50.0; py <= 60.0; py += 7.7) {
+            double ax = px, ay = py, bx = px, by = py;
+            fl_warp_xy(m, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+            fl_warp_xy(point, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+            fl_warp_xy(moved, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+            FL_ASSERT_NEAR(ax, bx, 1e-12);
+            FL_ASSERT_NEAR(ay, by, 1e-12);
+        }
+    fl_model_free(m);
+    fl_model_free(point);
+    fl_model_free(moved);
+}
+
 /* One thread or two build the same model, bit for bit. */
 static void test_threads_build_the_same_model(void **state)
 {
@@ -314,6 +346,7 @@ int main(void)
         cmocka_unit_test(test_curved_route_stays_put),
         cmocka_unit_test(test_prepare_is_required),
         cmocka_unit_test(test_free_foci_after_the_route),
+        cmocka_unit_test(test_focus_points_before_the_route),
         cmocka_unit_test(test_threads_build_the_same_model),
     };
     /* the group's state, the straight route, is every test's initial state */
