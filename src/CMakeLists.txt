@@ -12,6 +12,7 @@ add_library(focusline SHARED
   flow_cap.c
   flow.c
   flow_repair.c
+  flow_legs.c
   parallel.c
   densify.c
   options.c

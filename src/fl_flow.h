@@ -43,8 +43,8 @@ double fl_sdist_eval(const fl_sdist *field, double x, double y);
 
 /* The segments and vertex terms within reach of one tile, for evaluating
  * d_s exactly near the route: each term is weighted by a smooth window of
- * its distance (1 below r1, 0 beyond r2); beyond r1 a segment changes d_s
- * near the route by less than (3 h / r1)^4 of it. */
+ * its distance (1 below r1, 0 beyond r2), r1 well beyond the levels an
+ * integrated point passes (up to about w1). */
 typedef struct fl_sdist_near {
     size_t *seg, n_seg;
     size_t *vert, n_vert;
@@ -107,6 +107,9 @@ typedef struct fl_flow {
     fl_sdist_near *near;   /* ti * tj: the terms near each allocated tile */
     fl_focus *points;      /* focus points, applied before the route's map */
     size_t n_points;
+    fl_focus *legs;        /* focus lines between close legs, applied after
+                            * the points and before the route's map */
+    size_t n_legs;
     fl_focus *free_foci;   /* free focus lines, applied after it, their
                             * geometry moved by the maps before them */
     size_t n_free;
@@ -152,6 +155,14 @@ fl_status fl_flow_grid_build(fl_flow *flow, int n_threads, fl_error *err);
 
 /* flow_cap.c: the blockage cap of the gradient line through (x, y). */
 double fl_flow_trace_cap(const fl_flow *flow, double x, double y);
+
+/* flow_legs.c: focus lines (the paper's, kind FL_FOCUS_LINE) along the
+ * ridges between route legs closer than 2 w1, which move the legs 1.4 w1
+ * to each side of the ridge. *out is the caller's (free); NULL, 0 when
+ * there are none. */
+fl_status fl_flow_leg_foci(const fl_focus *route, size_t n, double w0,
+                           double w1, fl_focus **out, size_t *n_out,
+                           fl_error *err);
 
 /* flow.c: the flow's displacement of (x, y), integrated (no repair), with
  * d_s from the grid or (exact) from fl_flow_sample_exact. */

@@ -34,6 +34,7 @@ struct fl_model {
     size_t n_foci;
     size_t capacity;
     fl_blend blend;
+    int separate_legs;    /* FL_BLEND_FLOW: move close legs apart first */
     struct fl_flow *flow; /* FL_BLEND_FLOW: built by fl_model_prepare,
                            * dropped by every change of the model */
 };

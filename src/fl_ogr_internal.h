@@ -75,6 +75,7 @@ struct fl_warp_options {
     int has_grid;           /* -grid given */
     fl_length grid;         /* -grid spacing */
     int blend;              /* -blend: an fl_blend */
+    int separate_legs;      /* -separate_legs (flow blend) */
     char *report;           /* -report: the quality report's JSON file */
     int conflicts;          /* -conflicts: layers conflicts and folds */
     int corridor;           /* -corridor: layer corridor */

@@ -208,6 +208,8 @@ void fl_flow_warp_point(const fl_flow *f, double *x, double *y)
 {
     if (f->n_points)
         fl_blend_foci(&f->frame, f->points, f->n_points, x, y);
+    if (f->n_legs)
+        fl_blend_foci(&f->frame, f->legs, f->n_legs, x, y);
     if (f->tiles)
         route_map(f, x, y);
     if (f->n_free)
@@ -296,6 +298,7 @@ void fl_flow_free(fl_flow *f)
     free(f->near);
     free(f->free_foci);
     free(f->points);
+    free(f->legs);
     fl_sdist_free(&f->field);
     free(f);
 }
@@ -312,6 +315,9 @@ static fl_focus moved_line(const fl_flow *f, const fl_focus *src,
         if (f->n_points)
             fl_blend_foci(&f->frame, f->points, f->n_points, &xy[2 * e],
                           &xy[2 * e + 1]);
+        if (f->n_legs)
+            fl_blend_foci(&f->frame, f->legs, f->n_legs, &xy[2 * e],
+                          &xy[2 * e + 1]);
         if (with_route && f->tiles)
             route_map(f, &xy[2 * e], &xy[2 * e + 1]);
     }
@@ -326,6 +332,92 @@ static fl_focus moved_line(const fl_flow *f, const fl_focus *src,
     g.ux = (g.bx - g.ax) / len;
     g.uy = (g.by - g.ay) / len;
     return g;
+}
+
+typedef struct pieces {
+    fl_focus *seg;
+    size_t n, cap;
+} pieces;
+
+static int push_piece(pieces *p, const fl_focus *like, double ax, double ay,
+                      double bx, double by)
+{
+    const double len = hypot(bx - ax, by - ay);
+    if (!(len > 0.0))
+        return 1; /* collapsed: the neighbours still meet */
+    if (p->n == p->cap) {
+        const size_t want = p->cap ? 2 * p->cap : 64;
+        fl_focus *g = realloc(p->seg, want * sizeof *g);
+        if (!g)
+            return 0;
+        p->seg = g;
+        p->cap = want;
+    }
+    fl_focus g = *like;
+    g.ax = ax;
+    g.ay = ay;
+    g.bx = bx;
+    g.by = by;
+    g.length = len;
+    g.ux = (bx - ax) / len;
+    g.uy = (by - ay) / len;
+    p->seg[p->n++] = g;
+    return 1;
+}
+
+/* Maps the piece t0..t1 of segment g (ends already mapped: a, b) by the
+ * paper blend of foci, split until the images of its quarter points lie
+ * within tol of the chord (at most 12 halvings), so that the moved route
+ * follows the image of the route. */
+static int move_piece(const fl_flow *f, const fl_focus *g, const fl_focus *foci,
+                      size_t n, double t0, double t1, const double a[2],
+                      const double b[2], double tol, int depth, pieces *out)
+{
+    double worst = 0.0, mid[2] = {0.0, 0.0};
+    const double cx = b[0] - a[0], cy = b[1] - a[1];
+    const double clen = hypot(cx, cy);
+    for (int q = 1; q <= 3; q++) {
+        const double t = t0 + (t1 - t0) * q / 4.0;
+        double p[2] = {g->ax + t * (g->bx - g->ax), g->ay + t * (g->by - g->ay)};
+        fl_blend_foci(&f->frame, foci, n, &p[0], &p[1]);
+        if (q == 2) {
+            mid[0] = p[0];
+            mid[1] = p[1];
+        }
+        const double d = clen > 0.0
+                             ? fabs((p[0] - a[0]) * cy - (p[1] - a[1]) * cx) / clen
+                             : hypot(p[0] - a[0], p[1] - a[1]);
+        if (d > worst)
+            worst = d;
+    }
+    if (worst <= tol || depth >= 12)
+        return push_piece(out, g, a[0], a[1], b[0], b[1]);
+    const double tm = 0.5 * (t0 + t1);
+    return move_piece(f, g, foci, n, t0, tm, a, mid, tol, depth + 1, out) &&
+           move_piece(f, g, foci, n, tm, t1, mid, b, tol, depth + 1, out);
+}
+
+/* The route segments moved by the paper blend of foci[0..n), densified
+ * where the map bends them; replaces *route (owned) on success. */
+static fl_status move_route(const fl_flow *f, fl_focus **route, size_t *n_route,
+                            const fl_focus *foci, size_t n, fl_error *err)
+{
+    pieces out = {0};
+    for (size_t k = 0; k < *n_route; k++) {
+        const fl_focus *g = &(*route)[k];
+        double a[2] = {g->ax, g->ay}, b[2] = {g->bx, g->by};
+        fl_blend_foci(&f->frame, foci, n, &a[0], &a[1]);
+        fl_blend_foci(&f->frame, foci, n, &b[0], &b[1]);
+        if (!move_piece(f, g, foci, n, 0.0, 1.0, a, b, g->w0 / 800.0, 0, &out)) {
+            free(out.seg);
+            return fl_set_error(err, FL_ERR_NO_MEMORY,
+                                "out of memory for the moved route");
+        }
+    }
+    free(*route);
+    *route = out.seg;
+    *n_route = out.n;
+    return FL_OK;
 }
 
 /* The focus points (applied first, with the paper's blend among them: a
@@ -383,7 +475,20 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
     n_route = 0;
     for (size_t i = 0; i < model->n_foci; i++)
         if (model->foci[i].kind == FL_FOCUS_ROUTE)
-            route[n_route++] = moved_line(f, &model->foci[i], 0);
+            route[n_route++] = model->foci[i];
+    if (f->n_points)
+        st = move_route(f, &route, &n_route, f->points, f->n_points, err);
+    /* legs too close: moved apart next (found on the route as the points
+     * left it) */
+    if (st == FL_OK && model->separate_legs && n_route &&
+        route[0].w1 > route[0].w0) {
+        st = fl_flow_leg_foci(route, n_route, route[0].w0, route[0].w1,
+                              &f->legs, &f->n_legs, err);
+        if (st == FL_OK && f->n_legs)
+            st = move_route(f, &route, &n_route, f->legs, f->n_legs, err);
+    }
+    if (st != FL_OK)
+        goto fail;
     const fl_focus *first = n_route ? &route[0] : NULL;
     double xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY;
     for (size_t i = 0; i < n_route; i++) {

@@ -202,6 +202,18 @@ typedef enum fl_blend {
 FL_API fl_status fl_model_set_blend(fl_model *model, fl_blend blend,
                                     fl_error *err);
 
+/**
+ * For FL_BLEND_FLOW: when on, route legs that run side by side closer than
+ * the new width W1 (U-turns, out-and-back stretches, hairpins) are first
+ * moved apart to 1.4 W1 by focus lines of the paper's model along the
+ * ridge between them, so that both corridors fit; the route moves with
+ * them. Off by default: on routes of many pieces side by side the set-up
+ * can take minutes (docs/quality.md). Drops what fl_model_prepare built.
+ * Fails with FL_ERR_INVALID_ARGUMENT on a NULL model.
+ */
+FL_API fl_status fl_model_set_separate_legs(fl_model *model, int on,
+                                            fl_error *err);
+
 /** The model's blend (FL_BLEND_PAPER for NULL). */
 FL_API fl_blend fl_model_get_blend(const fl_model *model);
 

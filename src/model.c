@@ -80,6 +80,17 @@ fl_status fl_model_set_blend(fl_model *model, fl_blend blend, fl_error *err)
     return FL_OK;
 }
 
+fl_status fl_model_set_separate_legs(fl_model *model, int on, fl_error *err)
+{
+    if (!model)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "fl_model_set_separate_legs: NULL model");
+    if ((on != 0) != model->separate_legs)
+        unprepare(model);
+    model->separate_legs = on != 0;
+    return FL_OK;
+}
+
 fl_blend fl_model_get_blend(const fl_model *model)
 {
     return model ? model->blend : FL_BLEND_PAPER;

@@ -148,7 +148,7 @@ static int option_arity(const char *arg)
         {"-work_srs", 1},   {"-s_srs", 1},       {"-t_srs", 1},
         {"-frame", 4},      {"-coord_srs", 1},   {"-densify", 1},
         {"-blend", 1},      {"-grid", 1},        {"-report", 1},
-        {"-conflicts", 0},  {"-corridor", 0},
+        {"-conflicts", 0},  {"-corridor", 0},    {"-separate_legs", 0},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
         if (EQUAL(arg, table[i].name))
@@ -271,6 +271,8 @@ static int apply(fl_warp_options *o, fl_warp_options_for_binary *b,
         }
     } else if (EQUAL(opt, "-report")) {
         set_string(&o->report, a[0]);
+    } else if (EQUAL(opt, "-separate_legs")) {
+        o->separate_legs = 1;
     } else if (EQUAL(opt, "-conflicts")) {
         o->conflicts = 1;
     } else if (EQUAL(opt, "-corridor")) {
@@ -369,6 +371,12 @@ fl_warp_options *fl_warp_options_new(char **argv,
     }
     if (!check_units(o))
         goto fail;
+    if (o->separate_legs && o->blend != FL_BLEND_FLOW) {
+        CPLError(CE_Failure, CPLE_IllegalArg,
+                 "-separate_legs: only the flow blend moves route legs "
+                 "(not -blend paper)");
+        goto fail;
+    }
     if (b && (!b->dest || !b->sources)) {
         CPLError(CE_Failure, CPLE_IllegalArg,
                  "%s", !b->dest ? "No destination and no source datasource "

@@ -101,9 +101,15 @@ double fl_sdist_eval_near(const fl_sdist *f, const fl_sdist_near *near,
                           double x, double y)
 {
     double phi = 0.0;
+    const double r2w = near->r2;
     for (size_t k = 0; k < near->n_seg; k++) {
+        const double *sg = f->seg + FL_SEG * near->seg[k];
+        /* beyond the window's reach of the segment's box: nothing */
+        if (x < fmin(sg[0], sg[2]) - r2w || x > fmax(sg[0], sg[2]) + r2w ||
+            y < fmin(sg[1], sg[3]) - r2w || y > fmax(sg[1], sg[3]) + r2w)
+            continue;
         double d;
-        const double term = segment_term(f->seg + FL_SEG * near->seg[k], x, y, &d);
+        const double term = segment_term(sg, x, y, &d);
         const double w = window(d, near->r1, near->r2);
         if (w > 0.0)
             phi += w * term;
@@ -111,6 +117,8 @@ double fl_sdist_eval_near(const fl_sdist *f, const fl_sdist_near *near,
     for (size_t k = 0; k < near->n_vert; k++) {
         const double *v = f->vert + 3 * near->vert[k];
         const double r2 = (x - v[0]) * (x - v[0]) + (y - v[1]) * (y - v[1]);
+        if (r2 >= r2w * r2w)
+            continue;
         const double w = r2 <= near->r1 * near->r1 ? 1.0
                                                    : window(sqrt(r2), near->r1, near->r2);
         if (w > 0.0)

@@ -153,9 +153,9 @@ static void test_hairpin_does_not_fold(void **state)
     fl_model_free(m);
 }
 
-/* Two legs 15 m apart: what lies between them stays between them (the
- * route does not move), the ridge line in the middle stays put, and
- * nothing folds. */
+/* Two legs 15 m apart: by default what lies between them stays between
+ * them (the route does not move), the ridge line in the middle stays put,
+ * and nothing folds. */
 static void test_parallel_legs_keep_their_order(void **state)
 {
     (void)state;
@@ -168,7 +168,45 @@ static void test_parallel_legs_keep_their_order(void **state)
             assert_true(wy > 0.0 && wy < 15.0);
         }
     FL_ASSERT_WARP(m, 200.0, 7.5, 200.0, 7.5, 1e-6);
+    FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 15.0, 1e-9);
     assert_int_equal(folded_triangles(m, -150.0, -150.0, 550.5, 170.5, 1.5), 0);
+    fl_model_free(m);
+}
+
+/* With fl_model_set_separate_legs the two legs move apart to 2.8 w1 =
+ * 56 m along their length (room for both corridors and the fade between
+ * them), the ridge itself stays, what lay between them stays between them
+ * in its order, and the report's grid (W0/2) sees no fold. (A 1.5 m grid
+ * still shows one flat cell at the inner corner of the short leg.) */
+static void test_separate_legs_move_apart(void **state)
+{
+    (void)state;
+    fl_error err;
+    const double x[4] = {0.0, 400.0, 400.0, 0.0}, y[4] = {0.0, 0.0, 15.0, 15.0};
+    fl_model *m = flow_model(x, y, 4, 1000.0, 0);
+    assert_int_equal(fl_model_set_separate_legs(m, 1, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    for (double px = 0.0; px <= 350.0; px += 25.0) {
+        FL_ASSERT_WARP(m, px, 0.0, px, -20.5, 1e-6);
+        FL_ASSERT_WARP(m, px, 15.0, px, 35.5, 1e-6);
+        double last = -20.5;
+        for (double py = 0.5; py < 15.0; py += 0.5) {
+            double wx = px, wy = py;
+            fl_warp_xy(m, &wx, sizeof wx, &wy, sizeof wy, 1, NULL, NULL);
+            assert_true(wy > last && wy < 35.5);
+            last = wy;
+        }
+    }
+    FL_ASSERT_WARP(m, 200.0, 7.5, 200.0, 7.5, 1e-6);
+    /* the connecting leg is short: the legs fade back towards 15 m there */
+    double ax = 400.0, ay = 0.0, bx = 400.0, by = 15.0;
+    fl_warp_xy(m, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+    fl_warp_xy(m, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+    assert_true(by - ay > 15.0 && by - ay < 56.0);
+    long left = -1;
+    fl_model_flow_stats(m, &left, NULL);
+    assert_int_equal(left, 0);
+    assert_int_equal(folded_triangles(m, -150.0, -150.0, 550.0, 170.0, 4.0), 0);
     fl_model_free(m);
 }
 
@@ -281,36 +319,47 @@ static void test_free_foci_after_the_route(void **state)
     fl_model_free(paper_line);
 }
 
-/* Focus points apply before the route's map, the route going along (a
- * roundabout enlarged by one carries the route's arc with it): the map is
- * the flow of the route as the point left it, after the point's own map. */
+/* Focus points apply before the route's map, and the route goes along: its
+ * points end where the focus point alone takes them (vertices exactly, the
+ * rest within 5 cm: the moved route is densified to 5 mm), and the
+ * corridor opens around the route so moved. */
 static void test_focus_points_before_the_route(void **state)
 {
     (void)state;
     fl_error err;
-    double x[4] = {-300.0, -20.0, 20.0, 300.0}, y[4] = {0.0, 0.0, 0.0, 0.0};
-    fl_model *m = flow_model(x, y, 4, 1000.0, 0);
+    const double x[2] = {-300.0, 300.0}, y[2] = {0.0, 0.0};
+    fl_model *m = flow_model(x, y, 2, 1000.0, 0);
     assert_int_equal(fl_model_add_focus_point(m, 0.0, 10.0, 20.0, 40.0, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     fl_model *point = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
     assert_int_equal(fl_model_add_focus_point(point, 0.0, 10.0, 20.0, 40.0, &err), FL_OK);
-    /* the route as the focus point moves it, in a flow model of its own */
-    assert_int_equal(fl_warp_xy(point, x, sizeof x[0], y, sizeof y[0], 4, NULL, &err),
+    double route_x[601], route_y[601];
+    for (int k = 0; k <= 600; k++) {
+        route_x[k] = -300.0 + k;
+        route_y[k] = 0.0;
+    }
+    assert_int_equal(fl_warp_xy(point, route_x, sizeof route_x[0], route_y,
+                                sizeof route_y[0], 601, NULL, &err),
                      FL_OK);
-    assert_true(fabs(x[1] + 20.0) > 1.0); /* the point did move the route */
-    fl_model *moved = flow_model(x, y, 4, 1000.0, 1);
-    for (double px = -60.0; px <= 60.0; px += 7.7)
-        for (double py = -50.0; py <= 60.0; py += 7.7) {
-            double ax = px, ay = py, bx = px, by = py;
-            fl_warp_xy(m, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
-            fl_warp_xy(point, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
-            fl_warp_xy(moved, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
-            FL_ASSERT_NEAR(ax, bx, 1e-12);
-            FL_ASSERT_NEAR(ay, by, 1e-12);
+    assert_true(route_y[300] < -1.0); /* the point moves the route */
+    for (int k = 0; k <= 600; k++) {
+        const double ex = route_x[k], ey = route_y[k];
+        FL_ASSERT_WARP(m, -300.0 + k, 0.0, ex, ey, k == 0 || k == 600 ? 1e-9 : 0.05);
+    }
+    /* what was more than w0 = 4 m away ends at least w1 = 20 m from it */
+    for (double px = -25.0; px <= 25.0; px += 5.0)
+        for (double py = -30.0; py <= 30.0; py += 60.0) {
+            double wx = px, wy = py * 0.25;
+            fl_warp_xy(m, &wx, sizeof wx, &wy, sizeof wy, 1, NULL, NULL);
+            double best = INFINITY;
+            for (int k = 0; k < 600; k++) {
+                const double d = hypot(wx - route_x[k], wy - route_y[k]);
+                best = d < best ? d : best;
+            }
+            assert_true(best > 19.0);
         }
     fl_model_free(m);
     fl_model_free(point);
-    fl_model_free(moved);
 }
 
 /* One thread or two build the same model, bit for bit. */
@@ -343,6 +392,7 @@ int main(void)
         cmocka_unit_test(test_what_does_not_move),
         cmocka_unit_test(test_hairpin_does_not_fold),
         cmocka_unit_test(test_parallel_legs_keep_their_order),
+        cmocka_unit_test(test_separate_legs_move_apart),
         cmocka_unit_test(test_curved_route_stays_put),
         cmocka_unit_test(test_prepare_is_required),
         cmocka_unit_test(test_free_foci_after_the_route),

@@ -3,10 +3,11 @@ against the paper's model on the demo town and on real routes of Munich
 and Helsinki (docs/quality.md gives the same numbers). The paper model's
 numbers are asserted in test_quality.py."""
 import json
+import math
 
 import pytest
 
-from conftest import HELSINKI, MUNICH, TOWN, TRAUMPFAD, run_ok
+from conftest import HELSINKI, MUNICH, TOWN, TRAUMPFAD, run, run_ok
 
 UNIONINKATU = ("name = 'Unioninkatu' AND highway NOT IN "
                "('footway', 'cycleway', 'steps', 'path')")
@@ -86,3 +87,30 @@ def test_helsinki_with_the_flow_model(tmp_path):
     assert r["new_crossings"]["count"] == 4
     assert r["polygons_made_invalid"]["count"] == 1
     assert r["features_geos_cannot_read"] == 11
+
+
+def test_separate_legs_moves_close_legs_apart(tmp_path):
+    from osgeo import ogr
+    r = report(tmp_path, "-route_layer", "route_parallel", "-separate_legs", TOWN)
+    c = r["corridor_intrusions"]
+    # without -separate_legs: 13 intrusions, legs 35 m apart
+    assert c["count"] == 6
+    assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
+    ds = ogr.Open(str(tmp_path / "out.gpkg"))
+    feature = ds.GetLayerByName("route_parallel").GetNextFeature()
+    pts = feature.GetGeometryRef().GetPoints()
+    # the legs (x = 900 and 935 before) above the short connecting leg
+    left = [p for p in pts if p[0] < 500917.5 and p[1] > 5800340]
+    right = [p for p in pts if p[0] > 500917.5 and p[1] > 5800340]
+    assert left and right
+    gap = min(math.hypot(a[0] - b[0], a[1] - b[1]) for a in left for b in right)
+    assert gap >= 40.0  # the new width W1
+    assert abs(min(p[0] for p in left) - 500889.5) < 1e-6  # 1.4 w1 from the ridge
+
+
+def test_separate_legs_needs_the_flow_blend(tmp_path):
+    rc, _, err = run("-route_layer", "route_parallel", "-separate_legs", "-blend", "paper",
+                     tmp_path / "out.gpkg", TOWN)
+    assert rc == 1
+    assert "-separate_legs: only the flow blend moves route legs" in err
+    assert not (tmp_path / "out.gpkg").exists()

@@ -1,0 +1,215 @@
+/*
+ * flow_legs.c: route legs closer than the new width, moved apart before
+ * the flow.
+ *
+ * The flow keeps the route where it is, so two legs of the route that run
+ * side by side closer than W1 (a U-turn, an out-and-back stretch, the two
+ * carriageways of one street) would leave no room for two corridors. Here
+ * the route is sampled every w1/4; a sample whose nearest route point
+ * farther along the route (by more than 2 d + w0 in arc length, d the
+ * distance: another leg, not the same one round a bend; hairpins count)
+ * lies within 2 w1 but not within 2 w0, on a leg running within 45 degrees
+ * of the same or the opposite way, pairs with it. The midpoints of a run of
+ * pairs form the ridge between the two legs, simplified (Douglas-Peucker,
+ * w0/2) so that straight legs give one line; each piece becomes a focus
+ * line of the paper's model (eqs. 1-4) whose old width is the largest gap
+ * along it and whose new width 2.8 w1, so that, applied before the flow
+ * (after the focus points, paper blend), it moves the two legs 1.4 w1 to
+ * each side of the ridge and spreads what lies between them: room for both
+ * corridors and for the flow's fade between them (it needs 1.3 w1).
+ */
+#include "fl_flow.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+typedef struct sample {
+    double x, y;   /* on the route */
+    double s;      /* arc length (polylines 1e12 apart) */
+    double gap;    /* distance to the partner on the other leg, 0: none */
+    double mx, my; /* midpoint between the sample and its partner */
+    size_t seg;    /* route segment of the sample */
+} sample;
+
+static double closest(const fl_focus *g, double x, double y, double *t)
+{
+    double u = (x - g->ax) * g->ux + (y - g->ay) * g->uy;
+    u = u < 0.0 ? 0.0 : (u > g->length ? g->length : u);
+    *t = u;
+    const double qx = g->ax + u * g->ux - x, qy = g->ay + u * g->uy - y;
+    return sqrt(qx * qx + qy * qy);
+}
+
+/* Pairs sample a with the nearest route point of another leg. */
+static void pair(sample *a, const fl_focus *route, const double *start,
+                 size_t n, double w0, double w1)
+{
+    double best = INFINITY, bx = 0.0, by = 0.0;
+    const fl_focus *own = &route[a->seg];
+    for (size_t j = 0; j < n; j++) {
+        double t;
+        const double d = closest(&route[j], a->x, a->y, &t);
+        if (!(d < best) || !(d < 2.0 * w1))
+            continue;
+        if (start[j] + t < a->s)
+            continue; /* the pair is found from the earlier leg only */
+        if (start[j] + t - a->s <= 2.0 * d + w0)
+            continue; /* the same leg, round a bend */
+        const double cosine = own->ux * route[j].ux + own->uy * route[j].uy;
+        if (fabs(cosine) < 0.7)
+            continue; /* crossing, not running alongside */
+        best = d;
+        bx = route[j].ax + t * route[j].ux;
+        by = route[j].ay + t * route[j].uy;
+    }
+    a->gap = 0.0;
+    if (best < 2.0 * w1 && best >= 2.0 * w0) {
+        a->gap = best;
+        a->mx = 0.5 * (a->x + bx);
+        a->my = 0.5 * (a->y + by);
+    }
+}
+
+static fl_status push_line(fl_focus **out, size_t *n, size_t *cap,
+                           double ax, double ay, double bx, double by,
+                           double gap, double w1, fl_error *err)
+{
+    const double len = hypot(bx - ax, by - ay);
+    if (!(len > 0.0))
+        return FL_OK;
+    if (*n == *cap) {
+        const size_t want = *cap ? 2 * *cap : 16;
+        fl_focus *g = realloc(*out, want * sizeof *g);
+        if (!g)
+            return fl_set_error(err, FL_ERR_NO_MEMORY,
+                                "out of memory for the legs' focus lines");
+        *out = g;
+        *cap = want;
+    }
+    (*out)[(*n)++] = (fl_focus){.kind = FL_FOCUS_LINE,
+                                .ax = ax, .ay = ay, .bx = bx, .by = by,
+                                .ux = (bx - ax) / len, .uy = (by - ay) / len,
+                                .length = len,
+                                .w0 = 0.5 * gap, .w1 = 1.4 * w1,
+                                .damping = 6.0 * w1};
+    return FL_OK;
+}
+
+/* Douglas-Peucker over the midpoints sm[a..b]: marks the kept ones. */
+static void simplify(const sample *sm, size_t a, size_t b, double tol,
+                     unsigned char *keep)
+{
+    keep[a] = keep[b] = 1;
+    if (b <= a + 1)
+        return;
+    const double cx = sm[b].mx - sm[a].mx, cy = sm[b].my - sm[a].my;
+    const double len = hypot(cx, cy);
+    double worst = -1.0;
+    size_t at = a;
+    for (size_t q = a + 1; q < b; q++) {
+        const double dx = sm[q].mx - sm[a].mx, dy = sm[q].my - sm[a].my;
+        const double d = len > 0.0 ? fabs(dx * cy - dy * cx) / len : hypot(dx, dy);
+        if (d > worst) {
+            worst = d;
+            at = q;
+        }
+    }
+    if (worst > tol) {
+        simplify(sm, a, at, tol, keep);
+        simplify(sm, at, b, tol, keep);
+    }
+}
+
+static fl_status ridge_lines(const sample *sm, size_t i, size_t end, double w0,
+                             double w1, fl_focus **out, size_t *n_out,
+                             size_t *cap, fl_error *err)
+{
+    if (end == i)
+        return FL_OK; /* one pair makes no line */
+    unsigned char *keep = calloc(end - i + 1, 1);
+    if (!keep)
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the legs' focus lines");
+    simplify(sm + i, 0, end - i, 0.5 * w0, keep);
+    fl_status st = FL_OK;
+    size_t a = i;
+    for (size_t b = i + 1; b <= end && st == FL_OK; b++) {
+        if (!keep[b - i])
+            continue;
+        double gap = 0.0;
+        for (size_t q = a; q <= b; q++)
+            gap = sm[q].gap > gap ? sm[q].gap : gap;
+        st = push_line(out, n_out, cap, sm[a].mx, sm[a].my, sm[b].mx, sm[b].my,
+                       gap, w1, err);
+        a = b;
+    }
+    free(keep);
+    return st;
+}
+
+fl_status fl_flow_leg_foci(const fl_focus *route, size_t n, double w0,
+                           double w1, fl_focus **out, size_t *n_out,
+                           fl_error *err)
+{
+    *out = NULL;
+    *n_out = 0;
+    if (n < 2)
+        return FL_OK;
+    double *start = malloc(n * sizeof *start);
+    const double step = 0.25 * w1;
+    size_t n_samples = 0;
+    for (size_t k = 0; k < n; k++)
+        n_samples += (size_t)(route[k].length / step) + 1;
+    sample *sm = malloc(n_samples * sizeof *sm);
+    if (!start || !sm) {
+        free(start);
+        free(sm);
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the route's legs");
+    }
+    /* arc lengths; a new polyline starts far along */
+    double s = 0.0;
+    size_t m = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (k > 0 && (route[k - 1].bx != route[k].ax ||
+                      route[k - 1].by != route[k].ay))
+            s += 1e12;
+        start[k] = s;
+        const size_t pieces = (size_t)(route[k].length / step) + 1;
+        for (size_t q = 0; q < pieces; q++) {
+            const double t = route[k].length * (double)q / (double)pieces;
+            sm[m++] = (sample){.x = route[k].ax + t * route[k].ux,
+                               .y = route[k].ay + t * route[k].uy,
+                               .s = s + t, .seg = k};
+        }
+        s += route[k].length;
+    }
+    for (size_t i = 0; i < m; i++)
+        pair(&sm[i], route, start, n, w0, w1);
+
+    /* runs of paired samples give ridge lines */
+    size_t cap = 0;
+    fl_status st = FL_OK;
+    for (size_t i = 0; i < m && st == FL_OK;) {
+        if (sm[i].gap == 0.0) {
+            i++;
+            continue;
+        }
+        size_t end = i;
+        while (end + 1 < m && sm[end + 1].gap > 0.0 &&
+               sm[end + 1].s - sm[end].s < 2.0 * step &&
+               hypot(sm[end + 1].mx - sm[end].mx, sm[end + 1].my - sm[end].my) <
+                   2.0 * step)
+            end++;
+        st = ridge_lines(sm, i, end, w0, w1, out, n_out, &cap, err);
+        i = end + 1;
+    }
+    free(start);
+    free(sm);
+    if (st != FL_OK) {
+        free(*out);
+        *out = NULL;
+        *n_out = 0;
+    }
+    return st;
+}
