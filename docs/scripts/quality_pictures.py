@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Draws the pictures of docs/quality.md: the demo town before the warp,
-with the paper's model and with the flow model, zoomed on a turn, on the
-roundabout and on the parallel legs. Runs ogrfocusline from a build tree.
+with the paper's model and with the flow model (and -separate_legs for the
+parallel legs), zoomed on a route end, on the roundabout and on the
+parallel legs. Runs ogrfocusline from a build tree.
 
     quality_pictures.py <ogrfocusline> <town.gpkg> <work folder> <images folder>
 
@@ -28,8 +29,14 @@ VIEWS = [
 ]
 
 
-def warp(exe, town, out, route_layer, blend):
-    subprocess.run([exe, "-q", "-overwrite", "-route_layer", route_layer, "-blend", blend,
+# the panels after "before": label and the options that make them
+PANELS = [("-blend paper", ["-blend", "paper"]),
+          ("-blend flow (default)", ["-blend", "flow"])]
+LEGS_PANEL = ("-blend flow -separate_legs", ["-blend", "flow", "-separate_legs"])
+
+
+def warp(exe, town, out, route_layer, options):
+    subprocess.run([exe, "-q", "-overwrite", "-route_layer", route_layer, *options,
                     "-grid", "10", out, town], check=True)
 
 
@@ -40,15 +47,13 @@ def main(argv):
     exe, town, work, images = argv[1:]
     os.makedirs(work, exist_ok=True)
     for name, layer, box, what in VIEWS:
-        outs = {}
-        for blend in ("paper", "flow"):
-            outs[blend] = os.path.join(work, f"town_{layer}_{blend}.gpkg")
-            if not os.path.exists(outs[blend]):
-                warp(exe, town, outs[blend], layer, blend)
-        fig, axes = plt.subplots(1, 3, figsize=(13.5, 4.8))
+        panels = PANELS + ([LEGS_PANEL] if name == "parallel_legs" else [])
+        fig, axes = plt.subplots(1, 1 + len(panels), figsize=(4.5 * (1 + len(panels)), 4.8))
         draw(axes[0], town, "before", False)
-        draw(axes[1], outs["paper"], "-blend paper", True)
-        draw(axes[2], outs["flow"], "-blend flow (default)", True)
+        for k, (label, options) in enumerate(panels):
+            out = os.path.join(work, f"town_{layer}_{k}.gpkg")
+            warp(exe, town, out, layer, options)
+            draw(axes[k + 1], out, label, True)
         for ax in axes:
             ax.set_xlim(box[0], box[2])
             ax.set_ylim(box[1], box[3])
