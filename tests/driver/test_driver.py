@@ -199,3 +199,98 @@ def test_cmake_install_puts_the_plugin_where_gdal_driver_path_finds_it(tmp_path)
     p = subprocess.run(["ogrinfo", "--formats"], env=env, capture_output=True, text=True,
                        timeout=120)
     assert "FocusLine -vector- (rov)" in p.stdout
+
+
+# ---------------------------------------------------------------------------
+# <Blend> (-blend): the flow model by default, or the paper's
+# ---------------------------------------------------------------------------
+
+TOWN_ARGS = ("-route_layer", "route", "-width", "8m", "40m", "-grid", "50")
+
+
+def assert_same_map(a, b, tol=1e-9):
+    """Every layer of LAYERS: the same FIDs, attributes and vertex counts,
+    coordinates within tol."""
+    for layer in LAYERS:
+        fa, fb = features(a, layer), features(b, layer)
+        assert len(fa) == len(fb) > 0, layer
+        for fid, (attrs, pts) in fb.items():
+            got_attrs, got_pts = fa[fid]
+            assert got_attrs == attrs, (layer, fid)
+            assert len(got_pts) == len(pts), (layer, fid)
+            assert max([0.0] + [max(abs(p[0] - q[0]), abs(p[1] - q[1]))
+                                for p, q in zip(got_pts, pts)]) <= tol, (layer, fid)
+
+
+def largest_move(a, b, layer="pois"):
+    fa, fb = features(a, layer), features(b, layer)
+    return max(max(abs(p[0] - q[0]), abs(p[1] - q[1]))
+               for fid in fb for p, q in zip(fa[fid][1], fb[fid][1]))
+
+
+def blend_map(tmp_path, blend):
+    rel = os.path.relpath(TOWN, tmp_path)
+    return write_description(tmp_path / ("town_%s.flmap" % blend), """
+  <Source>%s</Source>
+  <Route layer="route"/>
+  <Width old="8m" new="40m"/>
+  <Grid>50</Grid>
+  <Blend>%s</Blend>""" % (rel, blend))
+
+
+def test_blend_flow_equals_ogrfocusline_blend_flow(tmp_path):
+    desc = blend_map(tmp_path, "flow")
+    out = tmp_path / "via_driver.gpkg"
+    code, _, err = gdal_program("ogr2ogr", out, desc)
+    assert code == 0, err
+    ref = tmp_path / "cli.gpkg"
+    ogrfocusline(*TOWN_ARGS, "-blend", "flow", ref, TOWN)
+    assert_same_map(out, ref)
+
+
+def test_without_blend_the_driver_uses_the_flow_model(tmp_path, town_map):
+    out = tmp_path / "via_driver.gpkg"
+    code, _, err = gdal_program("ogr2ogr", out, town_map)
+    assert code == 0, err
+    flow, paper = tmp_path / "flow.gpkg", tmp_path / "paper.gpkg"
+    ogrfocusline(*TOWN_ARGS, "-blend", "flow", flow, TOWN)
+    ogrfocusline(*TOWN_ARGS, "-blend", "paper", paper, TOWN)
+    assert_same_map(out, flow)
+    assert largest_move(out, paper) > 1e-3  # and not the paper's model
+
+
+def test_blend_paper_equals_ogrfocusline_blend_paper(tmp_path):
+    desc = blend_map(tmp_path, "paper")
+    out = tmp_path / "via_driver.gpkg"
+    code, _, err = gdal_program("ogr2ogr", out, desc)
+    assert code == 0, err
+    ref = tmp_path / "cli.gpkg"
+    ogrfocusline(*TOWN_ARGS, "-blend", "paper", ref, TOWN)
+    assert_same_map(out, ref)
+
+
+@pytest.mark.parametrize("blend", ["flow", "paper"])
+def test_connection_string_takes_the_blend(tmp_path, blend):
+    out = tmp_path / "via_driver.gpkg"
+    code, _, err = gdal_program("ogr2ogr", out, "FOCUSLINE:%s -blend %s %s"
+                                % (" ".join(TOWN_ARGS), blend, TOWN))
+    assert code == 0, err
+    ref = tmp_path / "cli.gpkg"
+    ogrfocusline(*TOWN_ARGS, "-blend", blend, ref, TOWN)
+    assert_same_map(out, ref)
+
+
+def test_a_description_with_blend_flow_validates_against_the_schema(tmp_path):
+    from conftest import ROOT
+    schema = ROOT / "docs" / "driver.xsd"
+    for blend in ("flow", "paper"):
+        code, _, err = gdal_program("xmllint", "--noout", "--schema", schema,
+                                    blend_map(tmp_path, blend))
+        assert code == 0, err
+
+
+def test_an_unknown_blend_fails_to_open_with_the_message(tmp_path):
+    desc = blend_map(tmp_path, "smooth")
+    code, _, err = gdal_program("ogrinfo", "-ro", "-so", desc)
+    assert code != 0
+    assert "-blend: unknown blend 'smooth' (known: flow, paper)" in err, err

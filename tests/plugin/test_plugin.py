@@ -37,13 +37,14 @@ def test_warp_map_equals_ogrfocusline(qgis_app, town_layer, tmp_path):
     result = run("focusline:warpmap", {
         "INPUTS": [town_layer(n) for n in names], "ROUTE": town_layer("route"),
         "WIDTH_OLD": 3, "WIDTH_NEW": 15, "UNITS": 2, "SCALE": 2500, "DAMPING": 12,
-        "GRID": 100, "OUTPUT": out})
+        "GRID": 100, "BLEND": "paper", "OUTPUT": out})
     assert result["OUTPUT"] == out
     assert len(result["OUTPUT_LAYERS"]) == len(names) + 3  # route, focus_lines, grid
     ref = str(tmp_path / "cli.gpkg")
     code, err = ogrfocusline("-width", "3.0mm", "15.0mm", "-scale", "2500.0", "-damping",
                              "12.0mm", "-route", TOWN, "-route_layer", "route",
-                             "-densify", "0.1m", "-grid", "100.0m", ref, TOWN)
+                             "-densify", "0.1m", "-grid", "100.0m", "-blend", "paper", ref,
+                             TOWN)
     assert code == 0, err
     counts = {n: assert_same_layer(out, n, ref, n) for n in names + ["focus_lines", "grid"]}
     assert counts["streets"] == 77 and counts["pois"] == 40 and counts["buildings"] == 35
@@ -237,12 +238,146 @@ def test_warp_map_writes_the_quality_report_and_layers(qgis_app, town_layer, tmp
         "INPUTS": [town_layer(n) for n in ("streets", "pois", "buildings", "route_parallel",
                                            "frame")],
         "ROUTE": town_layer("route"), "REPORT": rep, "CONFLICTS": True, "CORRIDOR": True,
-        "OUTPUT": out}, feedback=log)
+        "BLEND": "paper", "OUTPUT": out}, feedback=log)
     assert result["REPORT"] == rep
     with open(rep, encoding="utf-8") as fh:
         r = json.load(fh)
-    # the same numbers as ogrfocusline -report on the demo town
+    # the same numbers as ogrfocusline -blend paper -report on the demo town
+    assert r["blend"] == "paper"
     assert r["corridor_intrusions"]["count"] == 81 and r["folds"]["count"] == 95
     assert any("Quality: 81 corridor intrusions" in line for line in log.lines)
     assert len(features(out, "conflicts")) == 81
     assert len(features(out, "corridor")) == 1
+
+
+# ---------------------------------------------------------------------------
+# The blend (BLEND, ogrfocusline's -blend): flow by default, or the paper's
+# ---------------------------------------------------------------------------
+
+TOWN_CLI = ["-width", "8.0m", "40.0m", "-route", TOWN, "-route_layer", "route",
+            "-densify", "0.1m"]
+
+
+def cli_reference(tmp_path, name, *args):
+    """ogrfocusline with the plugin's default parameters (plus args) on the
+    demo town."""
+    ref = str(tmp_path / name)
+    code, err = ogrfocusline(*TOWN_CLI, *args, ref, TOWN)
+    assert code == 0, err
+    return ref
+
+
+def worst_difference(got, want):
+    """got, want: {key: list of (x, y)}, the same keys and vertex counts."""
+    assert set(got) == set(want) and len(got) > 0
+    worst = 0.0
+    for key, pts in want.items():
+        assert len(got[key]) == len(pts), key
+        worst = max([worst] + [max(abs(a[0] - b[0]), abs(a[1] - b[1]))
+                               for a, b in zip(got[key], pts)])
+    return worst
+
+
+def test_every_algorithm_has_the_blend_parameter_and_its_help(qgis_app):
+    from qgis.core import QgsApplication
+    provider = QgsApplication.processingRegistry().providerById("focusline")
+    algs = provider.algorithms()
+    assert len(algs) == 3
+    for alg in algs:
+        param = alg.parameterDefinition("BLEND")
+        assert param is not None, alg.id()
+        assert param.options() == ["flow", "paper"], alg.id()
+        assert param.defaultValue() == "flow", alg.id()
+        assert param.usesStaticStrings(), alg.id()
+        text = alg.shortHelpString()
+        assert "<b>Blend</b>" in text and "-blend" in text, alg.id()
+        assert "<i>flow</i> (the default)" in text and "<i>paper</i>" in text, alg.id()
+
+
+def test_a_blend_that_is_not_known_is_refused(qgis_app, town_layer, tmp_path):
+    from qgis.core import QgsProcessingException
+    with pytest.raises(QgsProcessingException, match="BLEND"):
+        run("focusline:warpmap", {"INPUTS": [town_layer("pois")], "ROUTE": town_layer("route"),
+                                  "BLEND": "smooth", "OUTPUT": str(tmp_path / "bad.gpkg")})
+    assert not (tmp_path / "bad.gpkg").exists()
+
+
+WARP_MAP_LAYERS = ["streets", "pois", "buildings", "route_parallel"]
+
+
+def test_warp_map_default_blend_is_the_flow_model_of_ogrfocusline(qgis_app, town_layer,
+                                                                  tmp_path):
+    out = str(tmp_path / "plugin.gpkg")
+    run("focusline:warpmap", {
+        "INPUTS": [town_layer(n) for n in WARP_MAP_LAYERS], "ROUTE": town_layer("route"),
+        "GRID": 100, "OUTPUT": out})
+    default = cli_reference(tmp_path, "default.gpkg", "-grid", "100.0m")
+    flow = cli_reference(tmp_path, "flow.gpkg", "-grid", "100.0m", "-blend", "flow")
+    for ref in (default, flow):
+        for n in WARP_MAP_LAYERS + ["route", "focus_lines", "grid"]:
+            assert assert_same_layer(out, n, ref, n) > 0, n
+
+
+def test_warp_map_blend_paper_equals_ogrfocusline_blend_paper(qgis_app, town_layer, tmp_path):
+    out = str(tmp_path / "plugin.gpkg")
+    run("focusline:warpmap", {
+        "INPUTS": [town_layer(n) for n in WARP_MAP_LAYERS], "ROUTE": town_layer("route"),
+        "GRID": 100, "BLEND": "paper", "OUTPUT": out})
+    paper = cli_reference(tmp_path, "paper.gpkg", "-grid", "100.0m", "-blend", "paper")
+    counts = {n: assert_same_layer(out, n, paper, n)
+              for n in WARP_MAP_LAYERS + ["route", "focus_lines", "grid"]}
+    assert counts["pois"] == 40 and counts["focus_lines"] == 16
+    # and the paper's model is not the default's map
+    flow = cli_reference(tmp_path, "flow.gpkg", "-grid", "100.0m")
+    got, other = features(out, "pois"), features(flow, "pois")
+    assert worst_difference({k: v[1] for k, v in got.items()},
+                            {k: v[1] for k, v in other.items()}) > 1e-3
+
+
+def warped_buildings(layer):
+    return {f["fid"]: [(v.x(), v.y()) for v in f.geometry().vertices()]
+            for f in layer.getFeatures()}
+
+
+@pytest.mark.parametrize("blend", [None, "flow", "paper"])
+def test_warp_layer_blend_equals_ogrfocusline(qgis_app, town_layer, tmp_path, blend):
+    params = {"INPUT": town_layer("buildings"), "ROUTE": town_layer("route"),
+              "OUTPUT": "memory:"}
+    cli = []
+    if blend:
+        params["BLEND"] = blend
+        cli = ["-blend", blend]
+    layer = run("focusline:warplayer", params)["OUTPUT"]
+    assert layer.featureCount() == 35 and layer.crs().authid() == "EPSG:25833"
+    ref = cli_reference(tmp_path, "cli.gpkg", *cli)
+    want = {fid: pts for fid, (_, pts) in features(ref, "buildings").items()}
+    assert worst_difference(warped_buildings(layer), want) <= 1e-9
+
+
+def grid_lines(layer):
+    return {(f["axis"], f["value"]): [(v.x(), v.y()) for v in f.geometry().vertices()]
+            for f in layer.getFeatures()}
+
+
+@pytest.mark.parametrize("blend", [None, "flow", "paper"])
+def test_distortion_grid_blend_equals_the_grid_of_ogrfocusline(qgis_app, town_layer, tmp_path,
+                                                               blend):
+    params = {"ROUTE": town_layer("route"), "GRID": 100, "OUTPUT": "memory:"}
+    cli = ["-grid", "100.0m"]
+    if blend:
+        params["BLEND"] = blend
+        cli += ["-blend", blend]
+    layer = run("focusline:distortiongrid", params)["OUTPUT"]
+    ref = cli_reference(tmp_path, "cli.gpkg", *cli)
+    want = {(a["axis"], a["value"]): pts for a, pts in features(ref, "grid").values()}
+    assert len(want) == 26
+    assert worst_difference(grid_lines(layer), want) <= 1e-9
+
+
+def test_qgis_process_takes_the_blend_by_its_name(tmp_path):
+    out = str(tmp_path / "qp.gpkg")
+    qgis_process(os.path.join(ROOT, "plugin"), tmp_path / "profile", "focusline:warpmap", {
+        "INPUTS": "%s|layername=pois" % TOWN, "ROUTE": "%s|layername=route" % TOWN,
+        "BLEND": "paper", "OUTPUT": out})
+    ref = cli_reference(tmp_path, "cli.gpkg", "-blend", "paper")
+    assert assert_same_layer(out, "pois", ref, "pois") == 40

@@ -421,6 +421,9 @@ def town_model(w_old=8.0, w_new=40.0, damping=None, frame=None):
 SEGMENT = [(20.0, 32.0), (80.0, 32.0)]
 SEGMENT_FRAME = ("-frame", "0", "0", "100", "64")
 SEGMENT_WIDTH = ("-width", "32", "48")
+# The paper's model (eqs. 1-8), whose coordinates the reference model above and
+# the hand-computed values give; the default blend is the flow model.
+PAPER = ("-blend", "paper")
 # input point -> expected output
 SEGMENT_CASES = {(50.0, 40.0): (50.0, 46.0), (50.0, 54.0): (50.0, 60.0),
                  (30.0, 10.0): (30.0, 4.0), (50.0, 48.0): (50.0, 56.0),

@@ -158,7 +158,7 @@ def test_destination_without_source(tmp_path):
     (("-scale", "0"), ("-scale", "must be > 0")),
     (("-densify", "0"), ("-densify", "must be > 0 (or NONE)")),
     (("-grid", "-5"), ("-grid", "must be > 0")),
-    (("-blend", "smooth"), ("unknown blend 'smooth'",)),
+    (("-blend", "smooth"), ("-blend: unknown blend 'smooth' (known: flow, paper)",)),
     (("-route_where",), ("-route_where needs 1 argument",)),
     (("-frame", "10", "0", "5", "100"), ("-frame 10 0 5 100", "empty or inverted")),
     (("-focus_line", "1", "2", "1", "2", "3", "4"), ("-focus_line", "zero length")),

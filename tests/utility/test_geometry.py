@@ -6,7 +6,7 @@ import math
 import pytest
 from osgeo import ogr
 
-from conftest import (SEGMENT, SEGMENT_FRAME, SEGMENT_WIDTH, TOWN, TOWN_COUNTS, Model,
+from conftest import (PAPER, SEGMENT, SEGMENT_FRAME, SEGMENT_WIDTH, TOWN, TOWN_COUNTS, Model,
                       all_vertices, epsg_of, extract_layers, layer_srs, max_diff,
                       open_vector, read_features, run_ok, srs_of, summary, town_model,
                       town_route, transformer, vertices, write_layers, write_line, xy)
@@ -85,7 +85,7 @@ def test_geometry_types_are_kept_and_coordinates_follow_the_model(tmp_path):
     layers[-1]["features"].append({"wkt": "LINESTRING (30 40, 60 50)"})
     src = write_layers(tmp_path / "src.gpkg", layers)
     out = tmp_path / "out.gpkg"
-    run_ok(*ROUTE_ARGS, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-densify", "NONE", out, src)
+    run_ok(*ROUTE_ARGS, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-densify", "NONE", *PAPER, out, src)
     model = segment_model()
     ds_in, ds_out = open_vector(src), open_vector(out)
     for name, gtype, _ in TYPED:
@@ -112,7 +112,7 @@ def test_z_and_m_are_kept_and_interpolated_on_inserted_vertices(tmp_path):
         {"name": "pzm", "geom": ogr.wkbPointZM,
          "features": [{"wkt": "POINT ZM (50 40 -3.5 12.25)"}]}])
     out = tmp_path / "out.gpkg"
-    run_ok(*ROUTE_ARGS, *SEGMENT_FRAME, *SEGMENT_WIDTH, out, src)
+    run_ok(*ROUTE_ARGS, *SEGMENT_FRAME, *SEGMENT_WIDTH, *PAPER, out, src)
     pts = vertices(read_features(out, "zm")[0][2], zm=True)
     assert len(pts) > 4  # densified: the line became a curve
     model = segment_model()
@@ -141,7 +141,7 @@ def test_empty_and_null_geometries_are_kept(tmp_path):
                       {"fid": 6, "attrs": {"tag": "null"}},
                       {"fid": 7, "wkt": "POINT (50 40)", "attrs": {"tag": "point"}}]}])
     out = tmp_path / "out.gpkg"
-    _, err = run_ok(*ROUTE_ARGS, *SEGMENT_FRAME, *SEGMENT_WIDTH, out, src)
+    _, err = run_ok(*ROUTE_ARGS, *SEGMENT_FRAME, *SEGMENT_WIDTH, *PAPER, out, src)
     got = {fid: (a["tag"], g) for fid, a, g in read_features(out, "things")}
     assert sorted(got) == [3, 4, 5, 6, 7]
     for fid, wkt in ((3, "LINESTRING EMPTY"), (4, "POLYGON EMPTY"), (5, "MULTIPOINT EMPTY")):
@@ -167,7 +167,7 @@ def test_curves_are_linearised_then_warped(tmp_path, wkt, linear):
          "features": [{"wkt": "LINESTRING (20 32, 80 32)"}]},
         {"name": "curve", "geom": curve.GetGeometryType(), "features": [{"wkt": wkt}]}])
     out = tmp_path / "out.gpkg"
-    run_ok(*ROUTE_ARGS, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-densify", "NONE", out, src)
+    run_ok(*ROUTE_ARGS, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-densify", "NONE", *PAPER, out, src)
     ds = open_vector(out)
     assert ds.GetLayerByName("curve").GetGeomType() == linear
     g = read_features(out, "curve")[0][2]
@@ -201,7 +201,7 @@ def test_layers_without_geometry_are_copied(tmp_path):
 
 def test_densified_streets_follow_the_warped_curve_within_the_tolerance(tmp_path, town):
     out = tmp_path / "out.gpkg"
-    run_ok(*ROUTE_ARGS, out, town)
+    run_ok(*ROUTE_ARGS, *PAPER, out, town)
     model = town_model()
     src, dst = all_vertices(town, ["streets"])["streets"], \
         all_vertices(out, ["streets"])["streets"]
@@ -300,7 +300,8 @@ def test_invalid_polygon_and_non_finite_coordinates_do_not_stop_the_run(tmp_path
                       {"geometry": nan_point, "attrs": {"tag": "nan point"}},
                       {"wkt": "POINT (50 40)", "attrs": {"tag": "fine"}}]}])
     out = tmp_path / "out.gpkg"
-    _, err = run_ok(*ROUTE_ARGS, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-densify", "NONE", out, src)
+    _, err = run_ok(*ROUTE_ARGS, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-densify", "NONE", *PAPER,
+                    out, src)
     assert "Warning 1: 1 source polygons were invalid (written warped all the same)" in err
     assert "Warning 1: 1 vertices with NaN or infinite coordinates were left as they are" \
         in err
@@ -464,7 +465,7 @@ def test_a_curved_route_is_linearised_into_route_segments(tmp_path):
         {"name": "pts", "geom": ogr.wkbPoint,
          "features": [{"wkt": "POINT (50 50)"}, {"wkt": "POINT (30 20)"}]}])
     out = tmp_path / "out.gpkg"
-    _, err = run_ok(*ROUTE_ARGS, *SEGMENT_FRAME, "-width", 4, 8, out, src)
+    _, err = run_ok(*ROUTE_ARGS, *SEGMENT_FRAME, "-width", 4, 8, *PAPER, out, src)
     flat = vertices(ogr.CreateGeometryFromWkt(arc).GetLinearGeometry())
     assert summary(err)["route"] == len(flat) - 1 == 15
     lines = [vertices(g) for _, _, g in read_features(out, "focus_lines")]

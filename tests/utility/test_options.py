@@ -7,9 +7,9 @@ import math
 import pytest
 from osgeo import gdal, ogr
 
-from conftest import (LIBRARY, SANITIZED, epsg_of, layer_srs, SEGMENT, SEGMENT_CASES, SEGMENT_FRAME,
-                      SEGMENT_WIDTH, TOWN_COUNTS, TOWN_X0, TOWN_Y0, Model, all_vertices,
-                      listing, max_diff, read_features, run, run_ok, summary,
+from conftest import (LIBRARY, PAPER, SANITIZED, epsg_of, layer_srs, SEGMENT, SEGMENT_CASES,
+                      SEGMENT_FRAME, SEGMENT_WIDTH, TOWN_COUNTS, TOWN_X0, TOWN_Y0, Model,
+                      all_vertices, listing, max_diff, read_features, run, run_ok, summary,
                       temporaries, town_model, transformer, vertices, write_layers,
                       write_line, write_points, xy)
 
@@ -17,7 +17,7 @@ from conftest import (LIBRARY, SANITIZED, epsg_of, layer_srs, SEGMENT, SEGMENT_C
 def test_segment_points_move_to_the_hand_computed_positions(tmp_path, segment):
     route, pts = segment
     out = tmp_path / "out.geojson"
-    _, err = run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, out, pts)
+    _, err = run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, *PAPER, out, pts)
     got = xy(out)
     assert max_diff(got, list(SEGMENT_CASES.values())) < 1e-9
     s = summary(err)
@@ -28,7 +28,7 @@ def test_segment_points_move_to_the_hand_computed_positions(tmp_path, segment):
 def test_segment_hand_values_through_gpkg_output(tmp_path, segment):
     route, pts = segment
     out = tmp_path / "out.gpkg"
-    run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, out, pts)
+    run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, *PAPER, out, pts)
     assert max_diff(xy(out, "pts"), list(SEGMENT_CASES.values())) < 1e-9
 
 
@@ -38,7 +38,7 @@ def test_damping_moves_points_beyond_the_end_by_the_damped_amount(tmp_path):
     # and beyond A = (20, 32) by 17
     pts = write_points(tmp_path / "pts.gpkg", [(88, 40), (96, 40), (97, 40), (3, 40)])
     out = tmp_path / "out.gpkg"
-    run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-damping", "16", out, pts)
+    run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-damping", "16", *PAPER, out, pts)
     got = xy(out, "pts")
     assert got[0] == pytest.approx((88.0, 40.0 + 3.0 / math.sqrt(2.0)), abs=1e-9)
     assert got[1:] == [(96.0, 40.0), (97.0, 40.0), (3.0, 40.0)]
@@ -49,7 +49,7 @@ def test_zero_damping_leaves_points_beyond_the_ends_alone(tmp_path):
     pts = write_points(tmp_path / "pts.gpkg", [(88, 40), (80.5, 40), (79.5, 40)])
     out = tmp_path / "out.gpkg"
     _, err = run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-damping", "0",
-                    out, pts)
+                    *PAPER, out, pts)
     got = xy(out, "pts")
     assert got[:2] == [(88.0, 40.0), (80.5, 40.0)]
     assert got[2] == pytest.approx((79.5, 46.0), abs=1e-9)  # still in the core
@@ -60,7 +60,7 @@ def test_default_damping_is_the_new_width(tmp_path):
     route = write_line(tmp_path / "route.geojson", SEGMENT)
     pts = write_points(tmp_path / "pts.gpkg", [(88, 40), (12, 40)])
     out = tmp_path / "out.gpkg"
-    _, err = run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, out, pts)
+    _, err = run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, *PAPER, out, pts)
     assert summary(err)["damping"] == 48.0
     # a = 48: t = 8 gives DMP = 1 - (1/6)^2 (3 - 2/6) = 25/27, |sin tau| = 1/sqrt 2
     want = 6.0 * (25.0 / 27.0) / math.sqrt(2.0)
@@ -94,9 +94,10 @@ def test_default_densify_inserts_vertices_and_coarser_tolerance_fewer(tmp_path, 
 def test_plain_numbers_and_metres_agree_in_a_metre_crs(tmp_path, segment):
     route, pts = segment
     a, b = tmp_path / "a.gpkg", tmp_path / "b.gpkg"
-    run_ok("-route", route, *SEGMENT_FRAME, "-width", "32", "48", "-damping", "16", a, pts)
+    run_ok("-route", route, *SEGMENT_FRAME, "-width", "32", "48", "-damping", "16", *PAPER,
+           a, pts)
     run_ok("-route", route, *SEGMENT_FRAME, "-width", "32m", "48m", "-damping", "16m",
-           b, pts)
+           *PAPER, b, pts)
     assert xy(a, "pts") == xy(b, "pts")
     assert max_diff(xy(a, "pts"), list(SEGMENT_CASES.values())) < 1e-9
 
@@ -114,17 +115,17 @@ def test_plain_numbers_are_working_crs_units_in_a_foot_crs(tmp_path):
     frame = ("-frame", x0, y0, x0 + 100, y0 + 64)
     feet, metres = tmp_path / "feet.gpkg", tmp_path / "metres.gpkg"
     _, err = run_ok("-route", route, "-work_srs", "EPSG:2263", *frame, "-width", "32", "48",
-                    feet, pts)
+                    *PAPER, feet, pts)
     assert summary(err)["w1"] == 48.0
     want = [(x0 + p[0], y0 + p[1]) for p in SEGMENT_CASES.values()]
     assert max_diff(xy(feet, "pts"), want) < 1e-6
     run_ok("-route", route, "-work_srs", "EPSG:2263", *frame, "-width",
-           f"{32 * US_FOOT!r}m", f"{48 * US_FOOT!r}m", metres, pts)
+           f"{32 * US_FOOT!r}m", f"{48 * US_FOOT!r}m", *PAPER, metres, pts)
     assert max_diff(xy(metres, "pts"), want) < 1e-6
     # and 32 m are not 32 feet
     other = tmp_path / "other.gpkg"
     run_ok("-route", route, "-work_srs", "EPSG:2263", *frame, "-width", "4m", "6m",
-           other, pts)
+           *PAPER, other, pts)
     assert max_diff(xy(other, "pts"), want) > 1.0
 
 
@@ -156,7 +157,7 @@ def test_focus_line_on_the_command_line_equals_a_route_of_the_same_segment(tmp_p
                                                                            segment):
     route, pts = segment
     a, b = tmp_path / "a.gpkg", tmp_path / "b.gpkg"
-    run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-damping", "16", a, pts)
+    run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-damping", "16", *PAPER, a, pts)
     _, err = run_ok("-focus_line", "20", "32", "80", "32", "32", "48", "-damping", "16",
                     *SEGMENT_FRAME, b, pts)
     s = summary(err)
@@ -192,7 +193,7 @@ def test_foci_datasource_equals_the_same_foci_on_the_command_line(tmp_path, with
     foci = write_foci(tmp_path / "foci.gpkg", with_damping)
     frame = ("-frame", "0", "0", "100", "100")
     a, b = tmp_path / "a.gpkg", tmp_path / "b.gpkg"
-    _, err = run_ok("-foci", foci, *frame, a, pts)
+    _, err = run_ok("-foci", foci, *frame, *PAPER, a, pts)
     s = summary(err)
     assert (s["route"], s["lines"], s["points"]) == (0, 2, 2)
     cli = ["-focus_point", "30", "50", "5", "9", "-focus_point", "70", "75", "3", "4",
@@ -200,7 +201,7 @@ def test_foci_datasource_equals_the_same_foci_on_the_command_line(tmp_path, with
            "-focus_line", "60", "20", "60", "40", "4", "8"]
     if with_damping:
         cli += ["-damping", "6"]
-    run_ok(*cli, *frame, b, pts)
+    run_ok(*cli, *frame, *PAPER, b, pts)
     got_a, got_b = xy(a, "pts"), xy(b, "pts")
     assert max_diff(got_a, got_b) < 1e-9
     moved = sum(p != q for p, q in zip(got_a, grid_points()))
@@ -340,7 +341,7 @@ def test_route_running_out_of_the_frame_warns_and_still_runs(tmp_path):
     route = write_line(tmp_path / "route.geojson", [(20, 32), (150, 32)])
     pts = write_points(tmp_path / "pts.gpkg", [(50, 40)])
     out = tmp_path / "out.gpkg"
-    _, err = run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, out, pts)
+    _, err = run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, *PAPER, out, pts)
     assert "runs out of the frame" in err
     assert xy(out, "pts")[0] == pytest.approx((50.0, 46.0), abs=1e-9)
 
@@ -353,7 +354,7 @@ def test_route_where_selects_the_route_and_every_feature_is_still_copied(tmp_pat
         {"name": "pts", "geom": ogr.wkbPoint, "features": [{"wkt": "POINT (60 40)"}]}])
     out = tmp_path / "out.gpkg"
     _, err = run_ok("-route_layer", "lines", "-route_where", "name = 'a'", *SEGMENT_FRAME,
-                    *SEGMENT_WIDTH, out, src)
+                    *SEGMENT_WIDTH, *PAPER, out, src)
     assert summary(err)["route"] == 1
     assert [f[1]["name"] for f in read_features(out, "lines")] == ["a", "b"]
     assert xy(out, "pts")[0] == pytest.approx((60.0, 46.0), abs=1e-9)
@@ -425,13 +426,13 @@ def test_config_option_is_accepted(tmp_path, segment):
     route, pts = segment
     out = tmp_path / "out.gpkg"
     run_ok("--config", "OGR_SQLITE_SYNCHRONOUS", "OFF", "-route", route, *SEGMENT_FRAME,
-           *SEGMENT_WIDTH, out, pts)
+           *SEGMENT_WIDTH, *PAPER, out, pts)
     assert max_diff(xy(out, "pts"), list(SEGMENT_CASES.values())) < 1e-9
 
 
 def test_town_warp_agrees_with_the_reference_model(tmp_path, town):
     out = tmp_path / "out.gpkg"
-    run_ok("-route_layer", "route", "-densify", "NONE", out, town)
+    run_ok("-route_layer", "route", "-densify", "NONE", *PAPER, out, town)
     model = town_model()
     src, dst = all_vertices(town), all_vertices(out)
     moved = 0
@@ -619,10 +620,14 @@ def test_library_options_refuse_positional_datasets(lib):
     assert "out.gpkg" in msg and "Unexpected argument" in msg
 
 
-def test_blend_paper_is_the_default_and_changes_nothing(tmp_path, segment):
+def test_blend_flow_is_the_default_and_paper_changes_nothing(tmp_path, segment):
+    # the default is the flow model; -blend paper is the paper's model as before
     route, pts = segment
     a, b = tmp_path / "default.geojson", tmp_path / "paper.geojson"
+    c = tmp_path / "flow.geojson"
     run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, a, pts)
     run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-blend", "PAPER", b, pts)
-    assert xy(a) == xy(b)
+    run_ok("-route", route, *SEGMENT_FRAME, *SEGMENT_WIDTH, "-blend", "FLOW", c, pts)
+    assert xy(a) == xy(c)
+    assert xy(a) != xy(b)
     assert max_diff(xy(b), list(SEGMENT_CASES.values())) < 1e-9

@@ -8,7 +8,7 @@ import os
 import pytest
 from osgeo import ogr
 
-from conftest import (MUNICH, TOWN, TRAUMPFAD, listing, read_features, run, run_ok,
+from conftest import (MUNICH, PAPER, TOWN, TRAUMPFAD, listing, read_features, run, run_ok,
                       temporaries,
                       write_layers)
 
@@ -47,7 +47,7 @@ def test_a_parallel_street_inside_the_new_corridor_moves_out(tmp_path):
 def test_a_street_continuing_the_route_is_an_intrusion_on_the_axis(tmp_path):
     # beyond the route's end, on its axis, nothing moves: the samples at
     # 6, 8, ..., 18 m from the end are farther than w0 = 4 and nearer than w1 = 20
-    r, err, _ = report(tmp_path, straight(tmp_path, ["LINESTRING (150 100, 190 100)"]))
+    r, err, _ = report(tmp_path, straight(tmp_path, ["LINESTRING (150 100, 190 100)"]), *PAPER)
     c = r["corridor_intrusions"]
     assert c["count"] == 7
     assert sorted(round(p["d_after"], 6) for p in c["first"]) == [6, 8, 10, 12, 14, 16, 18]
@@ -69,7 +69,7 @@ def test_a_single_focus_line_folds_nothing(tmp_path):
 
 def test_conflicts_and_corridor_layers(tmp_path):
     r, _, out = report(tmp_path, straight(tmp_path, ["LINESTRING (150 100, 190 100)"]),
-                       "-conflicts", "-corridor")
+                       "-conflicts", "-corridor", *PAPER)
     conflicts = read_features(out, "conflicts")
     assert len(conflicts) == r["corridor_intrusions"]["count"] == 7
     _, attrs, geom = conflicts[0]
@@ -94,7 +94,7 @@ def test_no_report_is_left_by_a_failed_run(tmp_path):
 
 def test_the_demo_town_with_the_paper_model(tmp_path):
     out, rep = tmp_path / "town.gpkg", tmp_path / "town.json"
-    run_ok("-route_layer", "route", "-report", rep, out, TOWN)
+    run_ok("-route_layer", "route", "-report", rep, *PAPER, out, TOWN)
     with open(rep, encoding="utf-8") as fh:
         r = json.load(fh)
     assert r["blend"] == "paper" and r["route_segments"] == 16
@@ -120,7 +120,7 @@ def test_munich_with_the_paper_model_has_the_known_weaknesses(tmp_path):
         pytest.skip("no shared Munich data")
     out, rep = tmp_path / "munich.gpkg", tmp_path / "munich.json"
     run_ok("-route", pbf, "-route_layer", "multilinestrings", "-route_where", TRAUMPFAD,
-           "-report", rep, out, pbf, timeout=180)
+           "-report", rep, *PAPER, out, pbf, timeout=180)
     with open(rep, encoding="utf-8") as fh:
         r = json.load(fh)
     c = r["corridor_intrusions"]
@@ -143,7 +143,7 @@ def test_helsinki_with_the_paper_model_and_geometries_geos_rejects(tmp_path):
     _, err = run_ok("-route", HELSINKI, "-route_layer", "lines", "-route_where",
                     "name = 'Unioninkatu' AND highway NOT IN "
                     "('footway', 'cycleway', 'steps', 'path')",
-                    "-report", rep, out, HELSINKI, timeout=180)
+                    "-report", rep, *PAPER, out, HELSINKI, timeout=180)
     with open(rep, encoding="utf-8") as fh:
         r = json.load(fh)
     assert r["route_segments"] == 124

@@ -24,13 +24,17 @@ UNITS = [
     ("Centimetres on paper (needs the scale)", "cm"),
 ]
 
+# ogrfocusline's -blend values, the default (as in fl_warp_options_new) first;
+# the parameter's values are these words (BLEND=paper), not indices
+BLENDS = ["flow", "paper"]
+
 COMMON_HELP = """
 <p><b>Route</b>: a line layer; every segment becomes a focus line that pushes
 the map away from the route. <b>Old width</b> and <b>new width</b> are the
 full widths of the route symbol now and as it needs to be (W0, W1), in the
 <b>width units</b>; paper units need the <b>map scale</b> (1:scale).
 <b>Damping</b>: how far beyond each segment's end the distortion fades out
-(default: the new width).</p>
+(default: the new width; the paper's blend only).</p>
 <p><b>Focus points</b>: points with numeric fields <i>r_old</i>, <i>r_new</i>
 (the disc of radius r_old grows to r_new, e.g. a roundabout kept round).
 <b>Focus lines</b>: lines with <i>w_old</i>, <i>w_new</i> and optionally
@@ -40,6 +44,17 @@ bounding box grown by half its size, at least ten new widths).
 <b>Densify tolerance</b> (metres, 0 = none): lines follow the curved image
 of their straight edges within it. <b>Grid spacing</b> (metres, 0 = none):
 adds a warped grid layer.</p>
+<p><b>Blend</b>: how the foci make one map, as ogrfocusline's -blend.
+<i>flow</i> (the default), the flow model: the route's segments together
+push the map away from the route along the gradient lines of a smooth
+distance to it, so that what was farther than half the old width from the
+route ends farther than half the new width where there is room, without
+folding the map; the route itself stays in place. Focus points apply before
+it (moving the route with them), focus lines after it, both with the
+paper's blend; the damping length does not apply to the route. It takes a few
+seconds more. <i>paper</i>: the paper's model exactly, every focus weighted by the
+inverse square of its distance; it opens the corridor only partly around
+turns and can fold the map at sharp turns.</p>
 <p>The same library and options as the ogrfocusline utility; see its manual
 page for the model.</p>
 """
@@ -59,6 +74,7 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
     FRAME = "FRAME"
     DENSIFY = "DENSIFY"
     GRID = "GRID"
+    BLEND = "BLEND"
 
     def group(self):
         return ""
@@ -101,6 +117,8 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
         self.addParameter(QgsProcessingParameterNumber(
             self.GRID, "Grid spacing in metres (0: no grid)",
             QgsProcessingParameterNumber.Double, grid_default, minValue=0.0))
+        self.addParameter(QgsProcessingParameterEnum(
+            self.BLEND, "Blend", BLENDS, defaultValue=BLENDS[0], usesStaticStrings=True))
 
     # -- inputs ---------------------------------------------------------
 
@@ -168,6 +186,8 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
         grid = self.parameterAsDouble(parameters, self.GRID, context)
         if grid > 0:
             args += ["-grid", "%rm" % grid]
+        args += ["-blend", self.parameterAsEnumString(parameters, self.BLEND, context)
+                 or BLENDS[0]]
         return args
 
     # -- running --------------------------------------------------------
