@@ -93,6 +93,7 @@ typedef struct fl_flow_node {
     double sx, sy; /* the smoothed displacement (repair reference) */
     double k;      /* repair window weight in [0, 1] */
     double keep;   /* fl_flow_keep at the node */
+    double border; /* fl_flow_border at the node */
     double ckeep;  /* fl_flow_keep at the cell centre */
 } fl_flow_node;
 
@@ -170,13 +171,19 @@ void fl_flow_displace(const fl_flow *flow, double x, double y, int exact,
                       double *dx, double *dy);
 /* The map's displacement before the repair: integrated near the route
  * (level below 3 h), the nodes' displacements interpolated beyond 4 h,
- * blended smoothly in between. Equal to the node value at every node. */
+ * blended smoothly in between, times fl_flow_border. Equal to the node
+ * value times the node's border factor at every node. */
 void fl_flow_base(const fl_flow *flow, double x, double y, double *dx,
                   double *dy);
 
+/* 0 on and outside the frame's border, rising smoothly to 1 at keep_level
+ * inside it: the base map's displacement is multiplied by it, so that the
+ * frame stays where it is and nothing crosses it. */
+double fl_flow_border(const fl_flow *flow, double x, double y);
 /* The share of the repair's reference displacement used at (x, y): 0 on
- * the route, 1 from the level keep_level on (exact d_s), so that the
- * repair never moves the route. */
+ * the route and on the frame's border (and outside it), 1 from keep_level
+ * away from both (exact d_s near the route), so that the repair never
+ * moves the route or the frame. */
 double fl_flow_keep(const fl_flow *flow, double x, double y);
 
 /* flow_repair.c: smooths the node displacements and grows the repair

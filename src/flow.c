@@ -157,31 +157,41 @@ void fl_flow_base(const fl_flow *f, double x, double y, double *dx,
 {
     double c, gx, gy;
     *dx = *dy = 0.0;
-    if (!fl_frame_contains_strictly(&f->frame, x, y) ||
-        !fl_flow_sample(f, x, y, &c, &gx, &gy) || c >= f->p.band)
+    const double border = fl_flow_border(f, x, y);
+    if (border == 0.0 || !fl_flow_sample(f, x, y, &c, &gx, &gy) ||
+        c >= f->p.band)
         return;
     const double near = 3.0 * f->p.h, far = 4.0 * f->p.h;
     double ix = 0.0, iy = 0.0, ex = 0.0, ey = 0.0;
     if (c > near && !fl_flow_interp_disp(f, x, y, &ix, &iy))
         return;
     if (c >= far) {
-        *dx = ix;
-        *dy = iy;
+        *dx = border * ix;
+        *dy = border * iy;
         return;
     }
     fl_flow_displace(f, x, y, 1, &ex, &ey);
     const double w = smoothstep((c - near) / (far - near));
-    *dx = (1.0 - w) * ex + w * ix;
-    *dy = (1.0 - w) * ey + w * iy;
+    *dx = border * ((1.0 - w) * ex + w * ix);
+    *dy = border * ((1.0 - w) * ey + w * iy);
+}
+
+double fl_flow_border(const fl_flow *f, double x, double y)
+{
+    const fl_frame *fr = &f->frame;
+    const double b = fmin(fmin(x - fr->xmin, fr->xmax - x),
+                          fmin(y - fr->ymin, fr->ymax - y));
+    return b > 0.0 ? smoothstep(b / f->p.keep_level) : 0.0;
 }
 
 double fl_flow_keep(const fl_flow *f, double x, double y)
 {
+    double keep = fl_flow_border(f, x, y);
     double c, gx, gy;
-    if (!fl_flow_sample(f, x, y, &c, &gx, &gy) || c >= 3.0 * f->p.h ||
-        !fl_flow_sample_exact(f, x, y, &c, &gx, &gy))
-        return 1.0;
-    return smoothstep(c / f->p.keep_level);
+    if (keep > 0.0 && fl_flow_sample(f, x, y, &c, &gx, &gy) &&
+        c < 3.0 * f->p.h && fl_flow_sample_exact(f, x, y, &c, &gx, &gy))
+        keep *= smoothstep(c / f->p.keep_level);
+    return keep;
 }
 
 /* The route's map (flow plus repair), without the free foci. */
@@ -270,6 +280,7 @@ static void flow_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
     fl_flow_displace(f, x, y, n->q < f->p.exact_level * f->p.exact_level,
                      &n->dx, &n->dy);
     n->keep = fl_flow_keep(f, x, y);
+    n->border = fl_flow_border(f, x, y);
 }
 
 /* After every node's displacement is known: the base map at the cells'

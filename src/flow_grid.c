@@ -122,6 +122,8 @@ int fl_flow_sample_exact(const fl_flow *f, double x, double y, double *c,
         return 0;
     const fl_sdist_near *near = &f->near[t];
     const double cc = fl_sdist_eval_near(&f->field, near, x, y);
+    if (!(cc < INFINITY))
+        return 0; /* no term within reach: far from the route */
     *c = cc;
     *gx = *gy = 0.0;
     if (!(cc > 0.0))

@@ -10,7 +10,8 @@
  * k = 1 within r_in of a folded cell, falling smoothly to 0 at R. The
  * folds are looked for on the node grid and on the grid of cell centres;
  * each round adds the cells still folded with a radius 1.5 times larger.
- * keep (fl_flow_keep) fades S out towards the route, which never moves.
+ * keep (fl_flow_keep) fades S out towards the route and the frame's
+ * border, which never move.
  * k and S live on the nodes and are read bilinearly, so the map checked
  * here is the map applied.
  */
@@ -67,8 +68,8 @@ static void node_disp(const fl_flow *f, long i, long j, double *dx,
         return;
     }
     *ok = 1;
-    *dx = (1.0 - n->k) * n->dx + n->k * n->keep * n->sx;
-    *dy = (1.0 - n->k) * n->dy + n->k * n->keep * n->sy;
+    *dx = (1.0 - n->k) * n->border * n->dx + n->k * n->keep * n->sx;
+    *dy = (1.0 - n->k) * n->border * n->dy + n->k * n->keep * n->sy;
 }
 
 /* The repaired displacement of the centre of cell (i, j). */

@@ -39,15 +39,23 @@ static double segment_term(const double *s, double px, double py,
     const double rho_a = sqrt(dx * dx + dy * dy);
     const double rho_b = sqrt(ex * ex + ey * ey);
     const double lb = lam - len;
+    if (rho_a == 0.0 || rho_b == 0.0) {
+        *dist = 0.0;
+        return INFINITY; /* P at an end */
+    }
+    double v;
     if (lam > 0.0 && lb < 0.0) {
         *dist = fabs(perp);
-        if (r2 == 0.0)
-            return INFINITY;
-        return 4.0 / (3.0 * r2 * r2) - tail(rho_a, lam, r2) -
-               tail(rho_b, lb, r2);
+        v = r2 == 0.0 ? INFINITY
+                      : 4.0 / (3.0 * r2 * r2) - tail(rho_a, lam, r2) -
+                            tail(rho_b, lb, r2);
+    } else {
+        *dist = lam <= 0.0 ? rho_a : rho_b;
+        v = fabs(tail(rho_a, lam, r2) - tail(rho_b, lb, r2));
     }
-    *dist = lam <= 0.0 ? rho_a : rho_b;
-    return fabs(tail(rho_a, lam, r2) - tail(rho_b, lb, r2));
+    /* inf - inf or inf - finite with the wrong sign: P so close to the
+     * segment that the terms overflow; its distance is 0 */
+    return isnan(v) || v < 0.0 ? INFINITY : v;
 }
 
 static double segment_phi(const double *s, double px, double py)

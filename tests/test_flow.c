@@ -98,6 +98,37 @@ static void test_what_does_not_move(void **state)
     FL_ASSERT_WARP(m, 1500.0, 10.0, 1500.0, 10.0, 0.0);
 }
 
+/* A small frame close to the route, with widths that need all its room:
+ * the border and what lies outside stay exactly, and nothing inside
+ * crosses the border. */
+static void test_the_frame_stays_and_nothing_crosses_it(void **state)
+{
+    (void)state;
+    fl_error err;
+    fl_model *m = fl_model_new(0.0, 0.0, 100.0, 64.0, &err);
+    const double x[2] = {20.0, 80.0}, y[2] = {32.0, 32.0};
+    assert_int_equal(fl_model_add_polyline(m, FL_FOCUS_ROUTE, x, sizeof x[0], y,
+                                           sizeof y[0], 2, 32.0, 48.0, 16.0, NULL, &err),
+                     FL_OK);
+    assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    for (double t = 0.0; t <= 1.0; t += 1.0 / 64.0) {
+        FL_ASSERT_WARP(m, 100.0 * t, 0.0, 100.0 * t, 0.0, 0.0);
+        FL_ASSERT_WARP(m, 100.0 * t, 64.0, 100.0 * t, 64.0, 0.0);
+        FL_ASSERT_WARP(m, 0.0, 64.0 * t, 0.0, 64.0 * t, 0.0);
+        FL_ASSERT_WARP(m, 100.0, 64.0 * t, 100.0, 64.0 * t, 0.0);
+        FL_ASSERT_WARP(m, 101.0, 64.0 * t, 101.0, 64.0 * t, 0.0);
+        FL_ASSERT_WARP(m, 100.0 * t, 64.5, 100.0 * t, 64.5, 0.0);
+    }
+    for (double px = 0.05; px < 100.0; px += 0.5)
+        for (double py = 0.05; py < 64.0; py += 0.5) {
+            double wx = px, wy = py;
+            fl_warp_xy(m, &wx, sizeof wx, &wy, sizeof wy, 1, NULL, NULL);
+            assert_true(wx > 0.0 && wx < 100.0 && wy > 0.0 && wy < 64.0);
+        }
+    fl_model_free(m);
+}
+
 /* Counts the triangles of a grid (step `step` over [x0, x1] x [y0, y1])
  * that are flat or flipped after the warp. */
 static long folded_triangles(const fl_model *m, double x0, double y0, double x1,
@@ -241,6 +272,33 @@ static void test_curved_route_stays_put(void **state)
     fl_model_flow_stats(m, &left, NULL);
     assert_int_equal(left, 0);
     assert_int_equal(folded_triangles(m, -80.0, -120.0, 120.5, 80.5, 1.5), 0);
+    fl_model_free(m);
+}
+
+/* The demo town's route in a local transverse Mercator, coordinates as
+ * PROJ gives them: at a vertex the direction of the segment ending there
+ * can have a length of 1 - 1e-16, so the vertex is "inside" that segment
+ * with a zero distance to its end (d_s once gave inf - inf there and the
+ * vertex moved 3.3 m). Every vertex and every point of the route stays. */
+static void test_route_vertices_in_awkward_coordinates_stay(void **state)
+{
+    (void)state;
+    const double x[17] = {-250.1154634466898, -250.09425108024945, -250.07582941891016, -250.07303822618604, -49.993007799113414, 150.08702208721891, -50.014220653222985, -50.035433019554482, 150.04459686687841, 150.06301810449952, 156.53570218380111, 162.56839385356449, 167.74890938498535, 171.72407727072419, 174.22274966002192, 175.07581293083288, 250.1058239736561};
+    const double y[17] = {-190.0493601536605, 0.026669009574629921, 165.09269433600787, 190.10269817422599, 190.08036859671299, 190.05803902061621, 0.004339947569674818, -190.07168870369799, -190.0940172544436, -25.027992819527721, -24.176374237422365, -21.67904828608247, -17.705036596397694, -12.525408196272279, -6.493274082750589, -0.020780249221731606, -0.029153648624277384};
+    fl_error err;
+    fl_model *m = fl_model_new(-500.0, -500.0, 500.0, 500.0, &err);
+    assert_int_equal(fl_model_add_polyline(m, FL_FOCUS_ROUTE, x, sizeof x[0], y,
+                                           sizeof y[0], 17, 8.0, 40.0, 40.0, NULL, &err),
+                     FL_OK);
+    assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    for (int k = 0; k + 1 < 17; k++)
+        for (int q = 0; q <= 100; q++) {
+            const double t = q / 100.0;
+            const double px = x[k] + t * (x[k + 1] - x[k]);
+            const double py = y[k] + t * (y[k + 1] - y[k]);
+            FL_ASSERT_WARP(m, px, py, px, py, 1e-6);
+        }
     fl_model_free(m);
 }
 
@@ -390,10 +448,12 @@ int main(void)
         cmocka_unit_test(test_straight_route_near_levels_are_the_level_map),
         cmocka_unit_test(test_straight_route_far_levels_are_interpolated),
         cmocka_unit_test(test_what_does_not_move),
+        cmocka_unit_test(test_the_frame_stays_and_nothing_crosses_it),
         cmocka_unit_test(test_hairpin_does_not_fold),
         cmocka_unit_test(test_parallel_legs_keep_their_order),
         cmocka_unit_test(test_separate_legs_move_apart),
         cmocka_unit_test(test_curved_route_stays_put),
+        cmocka_unit_test(test_route_vertices_in_awkward_coordinates_stay),
         cmocka_unit_test(test_prepare_is_required),
         cmocka_unit_test(test_free_foci_after_the_route),
         cmocka_unit_test(test_focus_points_before_the_route),
