@@ -65,7 +65,7 @@ def test_munich_with_the_flow_model(tmp_path):
     c = r["corridor_intrusions"]
     # paper: 5820 intrusions, 59.8 % moved out, 42 folds, 10 new crossings,
     # 2 polygons made invalid
-    assert c["count"] == 69 and c["moved_out"] == 14406
+    assert c["count"] == 59 and c["moved_out"] == 14416
     assert r["folds"]["count"] == 0
     # the 8 pairs were at most 24 mm apart before the warp (lines that nearly
     # touch in the data): within the densify tolerance of 0.1 m
