@@ -289,6 +289,30 @@ def test_a_description_with_blend_flow_validates_against_the_schema(tmp_path):
         assert code == 0, err
 
 
+def test_separate_legs_equals_ogrfocusline_separate_legs(tmp_path):
+    from conftest import ROOT
+    rel = os.path.relpath(TOWN, tmp_path)
+    desc = write_description(tmp_path / "legs.flmap", """
+  <Source>%s</Source>
+  <Route layer="route_parallel"/>
+  <Width old="8m" new="40m"/>
+  <Grid>50</Grid>
+  <SeparateLegs/>""" % rel)
+    code, _, err = gdal_program("xmllint", "--noout", "--schema",
+                                ROOT / "docs" / "driver.xsd", desc)
+    assert code == 0, err
+    out = tmp_path / "via_driver.gpkg"
+    code, _, err = gdal_program("ogr2ogr", out, desc)
+    assert code == 0, err
+    ref, kept = tmp_path / "cli.gpkg", tmp_path / "kept.gpkg"
+    args = ("-route_layer", "route_parallel", "-width", "8m", "40m", "-grid", "50")
+    ogrfocusline(*args, "-separate_legs", ref, TOWN)
+    ogrfocusline(*args, kept, TOWN)
+    assert_same_map(out, ref)
+    # the legs moved: the route differs from the run without it by metres
+    assert largest_move(out, kept, "route_parallel") > 5.0
+
+
 def test_an_unknown_blend_fails_to_open_with_the_message(tmp_path):
     desc = blend_map(tmp_path, "smooth")
     code, _, err = gdal_program("ogrinfo", "-ro", "-so", desc)

@@ -334,6 +334,28 @@ def test_warp_map_blend_paper_equals_ogrfocusline_blend_paper(qgis_app, town_lay
                             {k: v[1] for k, v in other.items()}) > 1e-3
 
 
+def test_warp_map_separate_legs_equals_ogrfocusline_separate_legs(qgis_app, town_layer,
+                                                                   tmp_path):
+    from qgis.core import QgsApplication
+    for alg in QgsApplication.processingRegistry().providerById("focusline").algorithms():
+        param = alg.parameterDefinition("SEPARATE_LEGS")
+        assert param is not None and param.defaultValue() is False, alg.id()
+        assert "-separate_legs" in alg.shortHelpString(), alg.id()
+    out = str(tmp_path / "plugin.gpkg")
+    run("focusline:warpmap", {
+        "INPUTS": [town_layer(n) for n in WARP_MAP_LAYERS], "ROUTE": town_layer("route"),
+        "GRID": 100, "SEPARATE_LEGS": True, "OUTPUT": out})
+    legs = cli_reference(tmp_path, "legs.gpkg", "-grid", "100.0m", "-separate_legs")
+    for n in WARP_MAP_LAYERS + ["route", "focus_lines", "grid"]:
+        assert assert_same_layer(out, n, legs, n) > 0, n
+    # the demo route has legs closer than 40 m: the map differs from the
+    # default's
+    default = cli_reference(tmp_path, "default.gpkg", "-grid", "100.0m")
+    a, b = features(out, "pois"), features(default, "pois")
+    assert worst_difference({k: v[1] for k, v in a.items()},
+                            {k: v[1] for k, v in b.items()}) > 1e-3
+
+
 def warped_buildings(layer):
     return {f["fid"]: [(v.x(), v.y()) for v in f.geometry().vertices()]
             for f in layer.getFeatures()}

@@ -9,6 +9,7 @@ from qgis.core import (
     QgsProcessing,
     QgsProcessingAlgorithm,
     QgsProcessingException,
+    QgsProcessingParameterBoolean,
     QgsProcessingParameterEnum,
     QgsProcessingParameterExtent,
     QgsProcessingParameterFeatureSource,
@@ -54,7 +55,11 @@ it (moving the route with them), focus lines after it, both with the
 paper's blend; the damping length does not apply to the route. It takes a few
 seconds more. <i>paper</i>: the paper's model exactly, every focus weighted by the
 inverse square of its distance; it opens the corridor only partly around
-turns and can fold the map at sharp turns.</p>
+turns and can fold the map at sharp turns.
+<b>Move route legs apart</b> (flow only, as ogrfocusline's -separate_legs):
+route legs that run side by side closer than the new width are first moved
+apart to 1.4 times it; the route moves with them. Off by default: on routes
+of many pieces side by side it can take minutes.</p>
 <p>The same library and options as the ogrfocusline utility; see its manual
 page for the model.</p>
 """
@@ -75,6 +80,7 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
     DENSIFY = "DENSIFY"
     GRID = "GRID"
     BLEND = "BLEND"
+    SEPARATE_LEGS = "SEPARATE_LEGS"
 
     def group(self):
         return ""
@@ -119,6 +125,9 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
             QgsProcessingParameterNumber.Double, grid_default, minValue=0.0))
         self.addParameter(QgsProcessingParameterEnum(
             self.BLEND, "Blend", BLENDS, defaultValue=BLENDS[0], usesStaticStrings=True))
+        self.addParameter(QgsProcessingParameterBoolean(
+            self.SEPARATE_LEGS, "Move route legs closer than the new width apart (flow)",
+            defaultValue=False))
 
     # -- inputs ---------------------------------------------------------
 
@@ -188,6 +197,8 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
             args += ["-grid", "%rm" % grid]
         args += ["-blend", self.parameterAsEnumString(parameters, self.BLEND, context)
                  or BLENDS[0]]
+        if self.parameterAsBoolean(parameters, self.SEPARATE_LEGS, context):
+            args += ["-separate_legs"]
         return args
 
     # -- running --------------------------------------------------------
