@@ -12,6 +12,13 @@
  * new width, and bounds the compression at the fade end. v is Lipschitz,
  * so its exact flow is one-to-one and keeps the frame; what remains of
  * the discretisation's folds is repaired locally (flow_repair.c).
+ *
+ * The whole map of a point: the focus points (paper blend among them),
+ * then the legs' focus lines (flow_legs.c, when asked for), then the
+ * route's flow and repair around the route as those two moved it, then
+ * the free focus lines (paper blend, moved along with the map). Near the
+ * route the flow is integrated on the exact d_s, farther out the nodes'
+ * displacements are interpolated (fl_flow_base).
  */
 #include "fl_flow.h"
 
