@@ -3,12 +3,14 @@
 data to the same output format, side by side, with wall time, peak memory
 (GNU time) and throughput. Not a test.
 
-    bench/bench_e2e.py [--build build] [--sizes 200000,2000000] [--keep DIR]
+    bench/bench_e2e.py [--build build] [--sizes 200000,2000000] [--blends flow,paper]
+                       [--keep DIR]
 
 Inputs: the Munich OpenStreetMap extract from ../shared/data (when present),
 read from the .pbf with a real route; and generated cities (a street grid
 with many vertices per street, in EPSG:25833) of the given vertex counts,
-each with a staircase route of 100 segments through it.
+each with a staircase route of 100 segments through it. One row per data
+set and blend.
 """
 import argparse
 import os
@@ -77,33 +79,41 @@ def main(argv):
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--sizes", default="200000,2000000")
     ap.add_argument("--keep")
+    ap.add_argument("--blends", default="flow,paper",
+                    help="ogrfocusline -blend values to time, one row each")
     args = ap.parse_args(argv[1:])
+    blends = [b for b in args.blends.split(",") if b]
     binary = os.path.join(args.build, "apps", "ogrfocusline")
     work = args.keep or tempfile.mkdtemp(prefix="focusline-bench-")
     os.makedirs(work, exist_ok=True)
     rows = []
     munich = os.path.join(ROOT, "..", "shared", "data", "munich_altstadt", "munchen.osm.pbf")
     if os.path.exists(munich):
-        out = os.path.join(work, "munich_fl.gpkg")
-        t_fl, m_fl, err = timed([binary, "-overwrite", "-route", munich, "-route_layer",
-                                 "multilinestrings", "-route_where",
-                                 "name = 'Traumpfad München-Venedig'", out, munich])
-        vin = int(err.split(" vertices in")[0].split()[-1])
-        foci = int(err.split(" route segments")[0].split()[-1])
         t_o2o, m_o2o, _ = timed(["ogr2ogr", "-overwrite", "-t_srs", "EPSG:25832",
                                  os.path.join(work, "munich_o2o.gpkg"), munich])
-        rows.append(("Munich .pbf, all layers", vin, foci, t_fl, t_o2o, m_fl, m_o2o))
+        for blend in blends:
+            out = os.path.join(work, "munich_fl.gpkg")
+            t_fl, m_fl, err = timed([binary, "-overwrite", "-blend", blend, "-route", munich,
+                                     "-route_layer", "multilinestrings", "-route_where",
+                                     "name = 'Traumpfad München-Venedig'", out, munich])
+            vin = int(err.split(" vertices in")[0].split()[-1])
+            foci = int(err.split(" route segments")[0].split()[-1])
+            rows.append(("Munich .pbf, all layers, " + blend, vin, foci, t_fl, t_o2o, m_fl,
+                         m_o2o))
     for n in [int(s) for s in args.sizes.split(",") if s]:
         src = os.path.join(work, "city_%d.gpkg" % n)
         if not os.path.exists(src):
             city(src, n)
-        out = os.path.join(work, "city_%d_fl.gpkg" % n)
-        t_fl, m_fl, err = timed([binary, "-overwrite", "-route_layer", "route", out, src])
-        vin = int(err.split(" vertices in")[0].split()[-1])
-        foci = int(err.split(" route segments")[0].split()[-1])
         t_o2o, m_o2o, _ = timed(["ogr2ogr", "-overwrite", "-t_srs", "EPSG:4326",
                                  os.path.join(work, "city_%d_o2o.gpkg" % n), src])
-        rows.append(("generated city, %d vertices" % n, vin, foci, t_fl, t_o2o, m_fl, m_o2o))
+        for blend in blends:
+            out = os.path.join(work, "city_%d_fl.gpkg" % n)
+            t_fl, m_fl, err = timed([binary, "-overwrite", "-blend", blend, "-route_layer",
+                                     "route", out, src])
+            vin = int(err.split(" vertices in")[0].split()[-1])
+            foci = int(err.split(" route segments")[0].split()[-1])
+            rows.append(("city, %d vertices, %s" % (n, blend), vin, foci, t_fl, t_o2o, m_fl,
+                         m_o2o))
     print("%-32s %10s %6s %9s %9s %7s %10s %10s %16s" % (
         "data", "vertices", "foci", "focusl s", "ogr2ogr s", "ratio", "focusl MiB",
         "ogr2ogr MiB", "vertex*foci/s"))
