@@ -22,8 +22,9 @@
 /* The smooth route distance d_s = (3/4 Phi)^(-1/4), Phi = sum over
  * segments of the integral of |P - x|^-5 along the segment plus vertex
  * terms c_v |P - V|^-4 (smooth_distance.c). */
-/* Doubles per segment of fl_sdist: ax, ay, bx, by, ux, uy, length. */
-#define FL_SEG 7
+/* Doubles per segment of fl_sdist: ax, ay, bx, by, ux, uy, length, then
+ * its box: xmin, ymin, xmax, ymax. */
+#define FL_SEG 11
 
 typedef struct fl_sdist {
     double *seg;    /* FL_SEG per segment */

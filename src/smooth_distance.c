@@ -26,7 +26,8 @@ static double tail(double rho, double lam, double r2)
 }
 
 /* One segment's integral at P; *dist receives |P - segment|. The segment
- * is stored as ax, ay, bx, by, ux, uy (unit direction), length. */
+ * is stored as ax, ay, bx, by, ux, uy (unit direction), length and its
+ * box xmin, ymin, xmax, ymax. */
 static double segment_term(const double *s, double px, double py,
                            double *dist)
 {
@@ -113,8 +114,8 @@ double fl_sdist_eval_near(const fl_sdist *f, const fl_sdist_near *near,
     for (size_t k = 0; k < near->n_seg; k++) {
         const double *sg = f->seg + FL_SEG * near->seg[k];
         /* beyond the window's reach of the segment's box: nothing */
-        if (x < fmin(sg[0], sg[2]) - r2w || x > fmax(sg[0], sg[2]) + r2w ||
-            y < fmin(sg[1], sg[3]) - r2w || y > fmax(sg[1], sg[3]) + r2w)
+        if (x < sg[7] - r2w || x > sg[9] + r2w || y < sg[8] - r2w ||
+            y > sg[10] + r2w)
             continue;
         double d;
         const double term = segment_term(sg, x, y, &d);
@@ -246,6 +247,10 @@ fl_status fl_sdist_init(fl_sdist *f, const fl_focus *foci, size_t n_foci,
         d[4] = s->ux;
         d[5] = s->uy;
         d[6] = s->length;
+        d[7] = fmin(s->ax, s->bx);
+        d[8] = fmin(s->ay, s->by);
+        d[9] = fmax(s->ax, s->bx);
+        d[10] = fmax(s->ay, s->by);
     }
     f->n_seg = n;
 
