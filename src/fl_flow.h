@@ -39,6 +39,8 @@ typedef struct fl_sdist {
 fl_status fl_sdist_init(fl_sdist *field, const fl_focus *foci, size_t n,
                         double w0, double w1, fl_error *err);
 void fl_sdist_free(fl_sdist *field);
+/* The true distance from (x, y) to the nearest segment (+inf without). */
+double fl_sdist_route_distance(const fl_sdist *field, double x, double y);
 /* d_s at (x, y): 0 on the route, +inf without segments. */
 double fl_sdist_eval(const fl_sdist *field, double x, double y);
 

@@ -221,12 +221,35 @@ static void route_map(const fl_flow *f, double *x, double *y)
     *y += dy;
 }
 
-void fl_flow_warp_point(const fl_flow *f, double *x, double *y)
+/* What comes before the route's map: the focus points, then the legs'
+ * focus lines (each group with the paper's blend). */
+static void pre_map(const fl_flow *f, double *x, double *y)
 {
     if (f->n_points)
         fl_blend_foci(&f->frame, f->points, f->n_points, x, y);
     if (f->n_legs)
         fl_blend_foci(&f->frame, f->legs, f->n_legs, x, y);
+}
+
+/* Gives line g the ends A, B (and its direction and length); leaves it
+ * as it was when they meet. */
+static void with_ends(fl_focus *g, double ax, double ay, double bx, double by)
+{
+    const double len = hypot(bx - ax, by - ay);
+    if (!(len > 0.0))
+        return;
+    g->ax = ax;
+    g->ay = ay;
+    g->bx = bx;
+    g->by = by;
+    g->length = len;
+    g->ux = (bx - ax) / len;
+    g->uy = (by - ay) / len;
+}
+
+void fl_flow_warp_point(const fl_flow *f, double *x, double *y)
+{
+    pre_map(f, x, y);
     if (f->tiles)
         route_map(f, x, y);
     if (f->n_free)
@@ -321,34 +344,18 @@ void fl_flow_free(fl_flow *f)
     free(f);
 }
 
-/* Moves a copy of focus g (a line or a route segment) by the focus points'
- * map and, with_route, the route's map; keeps it as it was if its ends
- * meet. */
-static fl_focus moved_line(const fl_flow *f, const fl_focus *src,
-                           int with_route)
+/* A copy of free line src with its ends moved by pre_map and the route's
+ * map; as it was if its ends meet. */
+static fl_focus moved_line(const fl_flow *f, const fl_focus *src)
 {
-    fl_focus g = *src;
-    double xy[4] = {g.ax, g.ay, g.bx, g.by};
+    double xy[4] = {src->ax, src->ay, src->bx, src->by};
     for (int e = 0; e < 2; e++) {
-        if (f->n_points)
-            fl_blend_foci(&f->frame, f->points, f->n_points, &xy[2 * e],
-                          &xy[2 * e + 1]);
-        if (f->n_legs)
-            fl_blend_foci(&f->frame, f->legs, f->n_legs, &xy[2 * e],
-                          &xy[2 * e + 1]);
-        if (with_route && f->tiles)
+        pre_map(f, &xy[2 * e], &xy[2 * e + 1]);
+        if (f->tiles)
             route_map(f, &xy[2 * e], &xy[2 * e + 1]);
     }
-    const double len = hypot(xy[2] - xy[0], xy[3] - xy[1]);
-    if (!(len > 0.0))
-        return g;
-    g.ax = xy[0];
-    g.ay = xy[1];
-    g.bx = xy[2];
-    g.by = xy[3];
-    g.length = len;
-    g.ux = (g.bx - g.ax) / len;
-    g.uy = (g.by - g.ay) / len;
+    fl_focus g = *src;
+    with_ends(&g, xy[0], xy[1], xy[2], xy[3]);
     return g;
 }
 
@@ -371,15 +378,8 @@ static int push_piece(pieces *p, const fl_focus *like, double ax, double ay,
         p->seg = g;
         p->cap = want;
     }
-    fl_focus g = *like;
-    g.ax = ax;
-    g.ay = ay;
-    g.bx = bx;
-    g.by = by;
-    g.length = len;
-    g.ux = (bx - ax) / len;
-    g.uy = (by - ay) / len;
-    p->seg[p->n++] = g;
+    p->seg[p->n] = *like;
+    with_ends(&p->seg[p->n++], ax, ay, bx, by);
     return 1;
 }
 
@@ -465,7 +465,7 @@ static void move_free_lines(fl_flow *f, const fl_model *model)
 {
     for (size_t i = 0; i < model->n_foci; i++)
         if (model->foci[i].kind == FL_FOCUS_LINE)
-            f->free_foci[f->n_free++] = moved_line(f, &model->foci[i], 1);
+            f->free_foci[f->n_free++] = moved_line(f, &model->foci[i]);
 }
 
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,

@@ -205,23 +205,6 @@ double fl_flow_bilinear(const fl_flow *f, double x, double y, size_t field,
            t * ((1.0 - s) * field_of(n01, field) + s * field_of(n11, field));
 }
 
-/* Distance from (x, y) to the nearest route segment. */
-static double route_distance(const fl_sdist *field, double x, double y)
-{
-    double best = INFINITY;
-    for (size_t k = 0; k < field->n_seg; k++) {
-        const double *s = field->seg + FL_SEG * k;
-        const double abx = s[2] - s[0], aby = s[3] - s[1];
-        double t = ((x - s[0]) * abx + (y - s[1]) * aby) /
-                   (abx * abx + aby * aby);
-        t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
-        const double d = hypot(x - s[0] - t * abx, y - s[1] - t * aby);
-        if (d < best)
-            best = d;
-    }
-    return best;
-}
-
 static void fill_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
                       double y, void *arg)
 {
@@ -288,7 +271,7 @@ fl_status fl_flow_grid_build(fl_flow *f, int n_threads, fl_error *err)
         for (long a = 0; a < f->ti; a++) {
             const double cx = f->x0 + ((double)a + 0.5) * side;
             const double cy = f->y0 + ((double)b + 0.5) * side;
-            if (route_distance(&f->field, cx, cy) < reach)
+            if (fl_sdist_route_distance(&f->field, cx, cy) < reach)
                 list[n++] = (size_t)(b * f->ti + a);
         }
     /* Grow until every node near the region's border is beyond the band:

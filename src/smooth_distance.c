@@ -99,11 +99,24 @@ static double window(double d, double r1, double r2)
     return t * t * (3.0 - 2.0 * t);
 }
 
+/* |P - segment| for a segment stored as in segment_term. */
 static double segment_distance(const double *s, double x, double y)
 {
-    double d;
-    segment_term(s, x, y, &d);
-    return d;
+    double t = (x - s[0]) * s[4] + (y - s[1]) * s[5];
+    t = t < 0.0 ? 0.0 : (t > s[6] ? s[6] : t);
+    const double dx = x - s[0] - t * s[4], dy = y - s[1] - t * s[5];
+    return sqrt(dx * dx + dy * dy);
+}
+
+double fl_sdist_route_distance(const fl_sdist *f, double x, double y)
+{
+    double best = INFINITY;
+    for (size_t k = 0; k < f->n_seg; k++) {
+        const double d = segment_distance(f->seg + FL_SEG * k, x, y);
+        if (d < best)
+            best = d;
+    }
+    return best;
 }
 
 double fl_sdist_eval_near(const fl_sdist *f, const fl_sdist_near *near,

@@ -17,21 +17,30 @@ def test_ogrinfo_lists_the_driver_through_gdal_driver_path():
     assert "FocusLine -vector- (rov): Focus Line warped map (focusline)" in out
 
 
+TOWN_ARGS = ("-route_layer", "route", "-width", "8m", "40m", "-grid", "50")
+
+
+def assert_same_map(a, b, tol=1e-9):
+    """Every layer of LAYERS: the same FIDs, attributes and vertex counts,
+    coordinates within tol."""
+    for layer in LAYERS:
+        fa, fb = features(a, layer), features(b, layer)
+        assert len(fa) == len(fb) > 0, layer
+        for fid, (attrs, pts) in fb.items():
+            got_attrs, got_pts = fa[fid]
+            assert got_attrs == attrs, (layer, fid)
+            assert len(got_pts) == len(pts), (layer, fid)
+            assert max([0.0] + [max(abs(p[0] - q[0]), abs(p[1] - q[1]))
+                                for p, q in zip(got_pts, pts)]) <= tol, (layer, fid)
+
+
 def test_ogr2ogr_of_a_description_equals_ogrfocusline(tmp_path, town_map):
     out = tmp_path / "via_driver.gpkg"
     code, _, err = gdal_program("ogr2ogr", out, town_map)
     assert code == 0, err
     ref = tmp_path / "cli.gpkg"
-    ogrfocusline("-route_layer", "route", "-width", "8m", "40m", "-grid", "50", ref, TOWN)
-    for layer in LAYERS:
-        a, b = features(out, layer), features(ref, layer)
-        assert len(a) == len(b) > 0, layer
-        for fid, (attrs, pts) in b.items():
-            got_attrs, got_pts = a[fid]
-            assert got_attrs == attrs, (layer, fid)
-            assert len(got_pts) == len(pts), (layer, fid)
-            assert max([0.0] + [max(abs(p[0] - q[0]), abs(p[1] - q[1]))
-                                for p, q in zip(got_pts, pts)]) <= 1e-9, (layer, fid)
+    ogrfocusline(*TOWN_ARGS, ref, TOWN)
+    assert_same_map(out, ref)
 
 
 def test_connection_string_opens_the_same_map(tmp_path, town_map):
@@ -204,23 +213,6 @@ def test_cmake_install_puts_the_plugin_where_gdal_driver_path_finds_it(tmp_path)
 # ---------------------------------------------------------------------------
 # <Blend> (-blend): the flow model by default, or the paper's
 # ---------------------------------------------------------------------------
-
-TOWN_ARGS = ("-route_layer", "route", "-width", "8m", "40m", "-grid", "50")
-
-
-def assert_same_map(a, b, tol=1e-9):
-    """Every layer of LAYERS: the same FIDs, attributes and vertex counts,
-    coordinates within tol."""
-    for layer in LAYERS:
-        fa, fb = features(a, layer), features(b, layer)
-        assert len(fa) == len(fb) > 0, layer
-        for fid, (attrs, pts) in fb.items():
-            got_attrs, got_pts = fa[fid]
-            assert got_attrs == attrs, (layer, fid)
-            assert len(got_pts) == len(pts), (layer, fid)
-            assert max([0.0] + [max(abs(p[0] - q[0]), abs(p[1] - q[1]))
-                                for p, q in zip(got_pts, pts)]) <= tol, (layer, fid)
-
 
 def largest_move(a, b, layer="pois"):
     fa, fb = features(a, layer), features(b, layer)
