@@ -18,6 +18,7 @@ add_library(focusline SHARED
   options.c
   srs.c
   foci.c
+  roundabout.c
   geometry.c
   output.c
   display.c

@@ -78,6 +78,8 @@ static const element elements[] = {
     {"Densify", "-densify", {NULL}, TEXT_VALUE},
     {"Blend", "-blend", {NULL}, TEXT_VALUE},
     {"SeparateLegs", "-separate_legs", {NULL}, TEXT_NONE},
+    {"KeepLegs", "-keep_legs", {NULL}, TEXT_NONE},
+    {"Roundabouts", "-roundabouts", {NULL}, TEXT_VALUE},
     {"Grid", "-grid", {NULL}, TEXT_VALUE},
 };
 

@@ -23,6 +23,9 @@ typedef struct fl_foci_point {
 typedef struct fl_foci {
     fl_foci_line *lines;
     size_t n_lines;
+    fl_foci_line *kept;  /* lines the flow keeps like the route (the rest of
+                          * a roundabout's ring), kind FL_FOCUS_ROUTE */
+    size_t n_kept;
     fl_foci_point *points;
     size_t n_points;
 } fl_foci;
@@ -43,11 +46,14 @@ void fl_foci_add_segment(fl_foci *foci, double x1, double y1, double x2,
 void fl_foci_add_point(fl_foci *foci, double x, double y, double r_old,
                        double r_new);
 
+/* Adds a kept line (copies x, y[0..n)). */
+void fl_foci_add_kept(fl_foci *foci, const double *x, const double *y, size_t n);
+
 /* The bounding box of the foci (of the route lines only when route_only).
  * Returns 0 when there is nothing of that kind. */
 int fl_foci_extent(const fl_foci *foci, int route_only, OGREnvelope *env);
 
-/* A model with the frame and every focus; NULL after a CPLError with the
+/* A model with the frame, every focus and the kept lines; NULL after a CPLError with the
  * library's message. Release with fl_model_free. */
 fl_model *fl_foci_build_model(const fl_foci *foci, const double frame[4]);
 

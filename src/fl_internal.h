@@ -35,6 +35,10 @@ struct fl_model {
     size_t capacity;
     fl_blend blend;
     int separate_legs;    /* FL_BLEND_FLOW: move close legs apart first */
+    fl_focus *kept;       /* FL_BLEND_FLOW: lines kept like the route
+                           * (fl_model_add_kept_line), kind FL_FOCUS_ROUTE,
+                           * widths taken from the route when built */
+    size_t n_kept, kept_capacity;
     struct fl_flow *flow; /* FL_BLEND_FLOW: built by fl_model_prepare,
                            * dropped by every change of the model */
 };

@@ -75,7 +75,9 @@ struct fl_warp_options {
     int has_grid;           /* -grid given */
     fl_length grid;         /* -grid spacing */
     int blend;              /* -blend: an fl_blend */
-    int separate_legs;      /* -separate_legs (flow blend) */
+    int separate_legs;      /* -separate_legs 1, -keep_legs 0; -1 unset: on
+                             * with the flow blend */
+    int roundabouts;        /* -roundabouts auto (1, the default) | none (0) */
     char *report;           /* -report: the quality report's JSON file */
     int conflicts;          /* -conflicts: layers conflicts and folds */
     int corridor;           /* -corridor: layer corridor */

@@ -24,11 +24,21 @@ void fl_quality_free(fl_quality *q);
  * CPLError. */
 int fl_quality_add_route(fl_quality *q, OGRGeometryH route);
 
+/* What a feature is to the report. */
+enum {
+    FL_QUALITY_FEATURE = 0, /* an ordinary feature */
+    FL_QUALITY_ROUTE = 1,   /* the route: left out of the corridor and shape
+                             * measures */
+    FL_QUALITY_KEPT = 2     /* a roundabout kept with the route: route
+                             * information, left out of the corridor measure;
+                             * its roundness is measured */
+};
+
 /* Adds one feature's geometry before and after the warp (working CRS,
- * linear; the caller keeps both). Route features are left out of the
- * corridor and shape measures. Returns 0 after a CPLError. */
+ * linear; the caller keeps both); role is an FL_QUALITY_* value. Returns 0
+ * after a CPLError. */
 int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after,
-                   int is_route, const char *layer, long long fid);
+                   int role, const char *layer, long long fid);
 
 /* Computes what needs everything (folds, crossings, junctions) and fills
  * the counts of *stats. Returns 0 after a CPLError. */

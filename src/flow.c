@@ -25,6 +25,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
+#include <string.h>
 
 static double smoothstep(double t)
 {
@@ -468,6 +469,40 @@ static void move_free_lines(fl_flow *f, const fl_model *model)
             f->free_foci[f->n_free++] = moved_line(f, &model->foci[i]);
 }
 
+/* The kept lines (fl_model_add_kept_line) with the route's widths, moved
+ * by the focus points and the legs' lines as the route was, appended to
+ * the route: the flow keeps them and pushes the map away from them. */
+static fl_status add_kept(const fl_flow *f, const fl_model *model,
+                          fl_focus **route, size_t *n_route, fl_error *err)
+{
+    size_t n = model->n_kept;
+    fl_focus *kept = malloc(n * sizeof *kept);
+    if (!kept)
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the kept lines");
+    for (size_t i = 0; i < n; i++) {
+        kept[i] = model->kept[i];
+        kept[i].w0 = (*route)[0].w0;
+        kept[i].w1 = (*route)[0].w1;
+        kept[i].damping = (*route)[0].damping;
+    }
+    fl_status st = FL_OK;
+    if (f->n_points)
+        st = move_route(f, &kept, &n, f->points, f->n_points, err);
+    if (st == FL_OK && f->n_legs)
+        st = move_route(f, &kept, &n, f->legs, f->n_legs, err);
+    fl_focus *all = st == FL_OK ? realloc(*route, (*n_route + n) * sizeof *all) : NULL;
+    if (st == FL_OK && !all)
+        st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the kept lines");
+    if (st == FL_OK) {
+        memcpy(all + *n_route, kept, n * sizeof *kept);
+        *route = all;
+        *n_route += n;
+    }
+    free(kept);
+    return st;
+}
+
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
                         fl_error *err)
 {
@@ -505,6 +540,8 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
         if (st == FL_OK && f->n_legs)
             st = move_route(f, &route, &n_route, f->legs, f->n_legs, err);
     }
+    if (st == FL_OK && n_route && model->n_kept)
+        st = add_kept(f, model, &route, &n_route, err);
     if (st != FL_OK)
         goto fail;
     const fl_focus *first = n_route ? &route[0] : NULL;

@@ -3,13 +3,15 @@
  * the flow.
  *
  * The flow keeps the route where it is, so two legs of the route that run
- * side by side closer than W1 (a U-turn, an out-and-back stretch, the two
- * carriageways of one street) would leave no room for two corridors. Here
- * the route is sampled every w1/4; a sample whose nearest route point
- * farther along the route (by more than 2 d + w0 in arc length, d the
- * distance: another leg, not the same one round a bend; hairpins count)
- * lies within 2 w1 but not within 2 w0, on a leg running within 45 degrees
- * of the same or the opposite way, pairs with it. The midpoints of a run of
+ * side by side closer than W1 (a U-turn, an out-and-back stretch) would
+ * leave no room for two corridors. Here the route is sampled every w1/4; a
+ * sample whose nearest route point farther along the same piece of the
+ * route (by more than 2 d + w0 in arc length, d the distance: another leg,
+ * not the same one round a bend; hairpins count) lies within 2 w1 but not
+ * within 2 w0, on a leg running within 20 degrees of the same or the
+ * opposite way, pairs with it. Separate pieces side by side (the two
+ * carriageways of one street, drawn as two ways) and the legs of an acute
+ * turn keep their places. The midpoints of a run of
  * pairs form the ridge between the two legs, simplified (Douglas-Peucker,
  * w0/2) so that straight legs give one line; each piece becomes a focus
  * line of the paper's model (eqs. 1-4) whose old width is the largest gap
@@ -53,11 +55,14 @@ static void pair(sample *a, const fl_focus *route, const double *start,
             continue;
         if (start[j] + t < a->s)
             continue; /* the pair is found from the earlier leg only */
+        if (start[j] + t - a->s > 1e11)
+            continue; /* another piece of the route: separate ways side by
+                       * side (the carriageways of one street) are kept */
         if (start[j] + t - a->s <= 2.0 * d + w0)
             continue; /* the same leg, round a bend */
         const double cosine = own->ux * route[j].ux + own->uy * route[j].uy;
-        if (fabs(cosine) < 0.7)
-            continue; /* crossing, not running alongside */
+        if (fabs(cosine) < 0.94)
+            continue; /* crossing or an acute turn, not running alongside */
         best = d;
         bx = route[j].ax + t * route[j].ux;
         by = route[j].ay + t * route[j].uy;

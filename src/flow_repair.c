@@ -8,7 +8,8 @@
  * displacement is blended with a Gaussian-smoothed copy of itself:
  *     P' = P + (1 - k(P)) Delta(P) + k(P) keep(P) S(P),
  * k = 1 within r_in of a folded cell, falling smoothly to 0 at R. The
- * folds are looked for on the node grid and on the grid of cell centres;
+ * folds are looked for on the node grid, on the grid of cell centres and
+ * on cells of 2 h with a node at each corner;
  * each round adds the cells still folded with a radius 1.5 times larger.
  * keep (fl_flow_keep) fades S out towards the route and the frame's
  * border, which never move.
@@ -109,6 +110,7 @@ static int quad_folded(double p[4][2])
 typedef struct centres {
     double *xy;
     size_t n, cap;
+    size_t n_coarse; /* of them, cells of 2 h */
 } centres;
 
 static int push(centres *c, double x, double y)
@@ -132,7 +134,7 @@ static int find_folds(const fl_flow *f, centres *out)
 {
     const double h = f->p.h;
     static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    out->n = 0;
+    out->n = out->n_coarse = 0;
     for (long t = 0; t < f->ti * f->tj; t++) {
         if (!f->tiles[t])
             continue;
@@ -175,6 +177,27 @@ static int find_folds(const fl_flow *f, centres *out)
                 }
                 if (all && moved > 0.0 && quad_folded(p) && !push(out, x, y))
                     return 0;
+                /* the cell of twice the size with node (i, j) at its
+                 * corner: a map can bend enough over 2 h to flip it while
+                 * every cell of h stays upright (a report on a grid of
+                 * 2 h sees that); repaired as far as the rounds go */
+                all = 1;
+                moved = 0.0;
+                for (int q = 0; q < 4; q++) {
+                    double dx, dy;
+                    int ok;
+                    node_disp(f, i + 2 * corner[q][0], j + 2 * corner[q][1], &dx, &dy,
+                              &ok);
+                    all &= ok;
+                    moved += fabs(dx) + fabs(dy);
+                    p[q][0] = x + 2.0 * corner[q][0] * h + dx;
+                    p[q][1] = y + 2.0 * corner[q][1] * h + dy;
+                }
+                if (all && moved > 0.0 && quad_folded(p)) {
+                    if (!push(out, x + h, y + h))
+                        return 0;
+                    out->n_coarse++;
+                }
             }
     }
     return 1;
@@ -245,7 +268,9 @@ fl_status fl_flow_repair(fl_flow *f, int n_threads, fl_error *err)
         r *= 1.5;
         f->repair_rounds++;
     }
-    f->folds_left = (long)c.n;
+    /* a cell of 2 h can stay flipped by the curvature of a map that is
+     * one-to-one (its Jacobian positive): only cells of h count as left */
+    f->folds_left = (long)(c.n - c.n_coarse);
 done:
     free(w);
     free(c.xy);

@@ -16,6 +16,11 @@ void fl_foci_clear(fl_foci *foci)
         CPLFree(foci->lines[i].y);
     }
     CPLFree(foci->lines);
+    for (size_t i = 0; i < foci->n_kept; i++) {
+        CPLFree(foci->kept[i].x);
+        CPLFree(foci->kept[i].y);
+    }
+    CPLFree(foci->kept);
     CPLFree(foci->points);
     memset(foci, 0, sizeof *foci);
 }
@@ -29,6 +34,19 @@ static fl_foci_line *new_line(fl_foci *foci, size_t n)
     l->x = CPLMalloc(n * sizeof *l->x);
     l->y = CPLMalloc(n * sizeof *l->y);
     return l;
+}
+
+void fl_foci_add_kept(fl_foci *foci, const double *x, const double *y, size_t n)
+{
+    foci->kept = CPLRealloc(foci->kept, (foci->n_kept + 1) * sizeof *foci->kept);
+    fl_foci_line *l = &foci->kept[foci->n_kept++];
+    memset(l, 0, sizeof *l);
+    l->kind = FL_FOCUS_ROUTE;
+    l->n = n;
+    l->x = CPLMalloc(n * sizeof *l->x);
+    l->y = CPLMalloc(n * sizeof *l->y);
+    memcpy(l->x, x, n * sizeof *x);
+    memcpy(l->y, y, n * sizeof *y);
 }
 
 size_t fl_foci_add_lines(fl_foci *foci, OGRGeometryH g, fl_focus_kind kind,
@@ -133,6 +151,15 @@ fl_model *fl_foci_build_model(const fl_foci *foci, const double frame[4])
     for (size_t i = 0; i < foci->n_points; i++) {
         const fl_foci_point *p = &foci->points[i];
         if (fl_model_add_focus_point(m, p->x, p->y, p->r_old, p->r_new, &err) != FL_OK) {
+            CPLError(CE_Failure, CPLE_IllegalArg, "%s", err.message);
+            fl_model_free(m);
+            return NULL;
+        }
+    }
+    for (size_t i = 0; i < foci->n_kept; i++) {
+        const fl_foci_line *l = &foci->kept[i];
+        if (fl_model_add_kept_line(m, l->x, sizeof(double), l->y, sizeof(double), l->n,
+                                   &err) != FL_OK) {
             CPLError(CE_Failure, CPLE_IllegalArg, "%s", err.message);
             fl_model_free(m);
             return NULL;

@@ -207,12 +207,34 @@ FL_API fl_status fl_model_set_blend(fl_model *model, fl_blend blend,
  * the new width W1 (U-turns, out-and-back stretches, hairpins) are first
  * moved apart to 1.4 W1 by focus lines of the paper's model along the
  * ridge between them, so that both corridors fit; the route moves with
- * them. Off by default: on routes of many pieces side by side the set-up
- * can take minutes (docs/quality.md). Drops what fl_model_prepare built.
+ * them. Only legs of one piece of the route pair up (consecutive route
+ * segments that share their ends): separate pieces side by side, such as
+ * the two carriageways of one street, keep their places. On by default
+ * (a new model); 0 keeps every leg where it is. Drops what
+ * fl_model_prepare built.
  * Fails with FL_ERR_INVALID_ARGUMENT on a NULL model.
  */
 FL_API fl_status fl_model_set_separate_legs(fl_model *model, int on,
                                             fl_error *err);
+
+/**
+ * For FL_BLEND_FLOW: adds a polyline of n >= 2 vertices (strided as in
+ * fl_model_add_polyline) that the flow treats as part of the route: it
+ * stays where it is, and the map is pushed away from it to the route's new
+ * width. Meant for the rest of a roundabout's ring that the route runs
+ * along, so that the ring stays round; ogrfocusline finds those itself
+ * (-roundabouts). It takes the route's widths, is no focus
+ * (fl_model_focus_count does not count it), and the paper blend ignores
+ * it. Copies the coordinates; drops what fl_model_prepare built. Fails,
+ * adding nothing, on a NULL model or array, n < 2 or a non-finite vertex.
+ */
+FL_API fl_status fl_model_add_kept_line(fl_model *model, const double *x,
+                                        size_t x_stride, const double *y,
+                                        size_t y_stride, size_t n,
+                                        fl_error *err);
+
+/** Segments added by fl_model_add_kept_line (0 for NULL). */
+FL_API size_t fl_model_kept_count(const fl_model *model);
 
 /** The model's blend (FL_BLEND_PAPER for NULL). */
 FL_API fl_blend fl_model_get_blend(const fl_model *model);
@@ -232,8 +254,10 @@ FL_API fl_status fl_model_prepare(fl_model *model, int n_threads,
                                   fl_error *err);
 
 /**
- * Numbers of the prepared flow model, for reports: *folds_left the grid
- * cells its repair could not unfold (0 is the aim), *repair_rounds the
+ * Numbers of the prepared flow model, for reports: *folds_left the cells
+ * of its grid (step h = W0/4) that its repair could not unfold (0 is the
+ * aim; cells of 2 h are repaired too but not counted, as one can stay
+ * flipped where the map is one-to-one), *repair_rounds the
  * repair's rounds. Any pointer may be NULL; both are 0 for a paper model.
  */
 FL_API void fl_model_flow_stats(const fl_model *model, long *folds_left,

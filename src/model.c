@@ -46,6 +46,7 @@ fl_model *fl_model_new(double xmin, double ymin, double xmax, double ymax,
     model->frame.ymin = ymin;
     model->frame.xmax = xmax;
     model->frame.ymax = ymax;
+    model->separate_legs = 1;
     return model;
 }
 
@@ -55,6 +56,7 @@ void fl_model_free(fl_model *model)
         return;
     fl_flow_free(model->flow);
     free(model->foci);
+    free(model->kept);
     free(model);
 }
 
@@ -117,25 +119,34 @@ void fl_model_flow_stats(const fl_model *model, long *folds_left,
         *repair_rounds = f ? f->repair_rounds : 0;
 }
 
+/* Makes room for `extra` more segments in *array (n used, *capacity
+ * allocated); `what` names them in the message. */
+static fl_status grow_segments(fl_focus **array, size_t *capacity, size_t n,
+                               size_t extra, const char *what, fl_error *err)
+{
+    if (*capacity - n >= extra)
+        return FL_OK;
+    size_t want = *capacity ? *capacity : 16;
+    while (want - n < extra) {
+        if (want > SIZE_MAX / 2 / sizeof(fl_focus))
+            return fl_set_error(err, FL_ERR_NO_MEMORY, "too many %s", what);
+        want *= 2;
+    }
+    fl_focus *grown = realloc(*array, want * sizeof *grown);
+    if (!grown)
+        return fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for %zu %s",
+                            want, what);
+    *array = grown;
+    *capacity = want;
+    return FL_OK;
+}
+
 /* Makes room for `extra` more foci. */
 static fl_status reserve(fl_model *model, size_t extra, fl_error *err)
 {
     unprepare(model);
-    if (model->capacity - model->n_foci >= extra)
-        return FL_OK;
-    size_t want = model->capacity ? model->capacity : 16;
-    while (want - model->n_foci < extra) {
-        if (want > SIZE_MAX / 2 / sizeof(fl_focus))
-            return fl_set_error(err, FL_ERR_NO_MEMORY, "too many foci");
-        want *= 2;
-    }
-    fl_focus *grown = realloc(model->foci, want * sizeof *grown);
-    if (!grown)
-        return fl_set_error(err, FL_ERR_NO_MEMORY,
-                            "out of memory for %zu foci", want);
-    model->foci = grown;
-    model->capacity = want;
-    return FL_OK;
+    return grow_segments(&model->foci, &model->capacity, model->n_foci, extra,
+                         "foci", err);
 }
 
 /* W0 > 0, W1 >= W0, a >= 0, all finite (R0, R1 for a focus point). */
@@ -325,4 +336,51 @@ fl_status fl_model_focus(const fl_model *model, size_t index,
     info->w_new = f->w1 * scale;
     info->damping = f->damping;
     return FL_OK;
+}
+
+fl_status fl_model_add_kept_line(fl_model *model, const double *x,
+                                 size_t x_stride, const double *y,
+                                 size_t y_stride, size_t n, fl_error *err)
+{
+    if (!model || !x || !y)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "fl_model_add_kept_line: NULL model or array");
+    if (n < 2)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "kept line: a line needs at least 2 vertices, "
+                            "got %zu", n);
+    for (size_t i = 0; i < n; i++) {
+        const double xi = coord(x, x_stride, i), yi = coord(y, y_stride, i);
+        if (!isfinite(xi) || !isfinite(yi))
+            return fl_set_error(err, FL_ERR_NON_FINITE,
+                                "kept line: vertex %zu is not finite (%g %g)",
+                                i, xi, yi);
+        if (i > 0 && !isfinite(hypot(xi - coord(x, x_stride, i - 1),
+                                     yi - coord(y, y_stride, i - 1))))
+            return fl_set_error(err, FL_ERR_NON_FINITE,
+                                "kept line: segment %zu has a length too "
+                                "large to represent", i - 1);
+    }
+    unprepare(model);
+    const fl_status st = grow_segments(&model->kept, &model->kept_capacity,
+                                       model->n_kept, n, "kept segments", err);
+    if (st != FL_OK)
+        return st;
+    for (size_t i = 1; i < n; i++) {
+        const double ax = coord(x, x_stride, i - 1), ay = coord(y, y_stride, i - 1);
+        const double bx = coord(x, x_stride, i), by = coord(y, y_stride, i);
+        if (ax == bx && ay == by)
+            continue;
+        const double length = hypot(bx - ax, by - ay);
+        model->kept[model->n_kept++] =
+            (fl_focus){.kind = FL_FOCUS_ROUTE, .ax = ax, .ay = ay, .bx = bx,
+                       .by = by, .length = length, .ux = (bx - ax) / length,
+                       .uy = (by - ay) / length};
+    }
+    return FL_OK;
+}
+
+size_t fl_model_kept_count(const fl_model *model)
+{
+    return model ? model->n_kept : 0;
 }

@@ -149,6 +149,7 @@ static int option_arity(const char *arg)
         {"-frame", 4},      {"-coord_srs", 1},   {"-densify", 1},
         {"-blend", 1},      {"-grid", 1},        {"-report", 1},
         {"-conflicts", 0},  {"-corridor", 0},    {"-separate_legs", 0},
+        {"-keep_legs", 0},  {"-roundabouts", 1},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
         if (EQUAL(arg, table[i].name))
@@ -273,6 +274,18 @@ static int apply(fl_warp_options *o, fl_warp_options_for_binary *b,
         set_string(&o->report, a[0]);
     } else if (EQUAL(opt, "-separate_legs")) {
         o->separate_legs = 1;
+    } else if (EQUAL(opt, "-keep_legs")) {
+        o->separate_legs = 0;
+    } else if (EQUAL(opt, "-roundabouts")) {
+        if (EQUAL(a[0], "auto")) {
+            o->roundabouts = 1;
+        } else if (EQUAL(a[0], "none")) {
+            o->roundabouts = 0;
+        } else {
+            CPLError(CE_Failure, CPLE_IllegalArg,
+                     "-roundabouts: unknown value '%s' (known: auto, none)", a[0]);
+            return 0;
+        }
     } else if (EQUAL(opt, "-conflicts")) {
         o->conflicts = 1;
     } else if (EQUAL(opt, "-corridor")) {
@@ -337,6 +350,8 @@ fl_warp_options *fl_warp_options_new(char **argv,
     o->densify.value = FL_DEFAULT_DENSIFY_M;
     o->densify.unit = FL_UNIT_M;
     o->blend = FL_BLEND_FLOW;
+    o->separate_legs = -1;
+    o->roundabouts = 1;
 
     const int argc = CSLCount(argv);
     for (int i = 0; i < argc; i++) {
@@ -371,12 +386,14 @@ fl_warp_options *fl_warp_options_new(char **argv,
     }
     if (!check_units(o))
         goto fail;
-    if (o->separate_legs && o->blend != FL_BLEND_FLOW) {
+    if (o->separate_legs == 1 && o->blend != FL_BLEND_FLOW) {
         CPLError(CE_Failure, CPLE_IllegalArg,
                  "-separate_legs: only the flow blend moves route legs "
                  "(not -blend paper)");
         goto fail;
     }
+    if (o->separate_legs < 0)
+        o->separate_legs = o->blend == FL_BLEND_FLOW;
     if (b && (!b->dest || !b->sources)) {
         CPLError(CE_Failure, CPLE_IllegalArg,
                  "%s", !b->dest ? "No destination and no source datasource "

@@ -7,6 +7,7 @@
 
 #include "fl_geometry.h"
 #include "fl_ogr_internal.h"
+#include "fl_roundabout.h"
 
 #include <cpl_conv.h>
 #include <cpl_error.h>
@@ -81,6 +82,9 @@ struct fl_quality {
     size_t n_ends, ends_cap;
     long long n_junctions, n_angles;
     double angle_sum, angle_max;
+    /* roundabouts kept with the route */
+    struct ring_rec { int layer; long long fid; double before, after; } *rings;
+    size_t n_rings, rings_cap;
     /* folds */
     double grid_step;
     long long n_cells, n_folds;
@@ -183,6 +187,7 @@ void fl_quality_free(fl_quality *q)
     CPLFree(q->lines);
     CPLFree(q->intrusions);
     CPLFree(q->folds);
+    CPLFree(q->rings);
     CPLFree(q->ends);
     CPLFree(q->sx);
     CPLFree(q->sy);
@@ -412,15 +417,38 @@ static int skip(fl_quality *q, GEOSGeometry *b, GEOSGeometry *a)
     return 1;
 }
 
-int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after, int is_route,
+/* (max - min) / mean radius of a closed line string's vertices. */
+static double spread_of(OGRGeometryH g)
+{
+    const int n = OGR_G_GetPointCount(g);
+    if (n < 4)
+        return 0.0;
+    double *x = CPLMalloc((size_t)n * sizeof *x), *y = CPLMalloc((size_t)n * sizeof *y);
+    for (int i = 0; i < n; i++) {
+        x[i] = OGR_G_GetX(g, i);
+        y[i] = OGR_G_GetY(g, i);
+    }
+    const double s = fl_ring_spread(x, y, (size_t)n);
+    CPLFree(x);
+    CPLFree(y);
+    return s;
+}
+
+int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after, int role,
                    const char *layer, long long fid)
 {
     if (!before || OGR_G_IsEmpty(before) || !ready(q))
         return q->near_before || q->n_route == 0;
     const int li = layer_index(q, layer);
     const OGRwkbGeometryType t = wkbFlatten(OGR_G_GetGeometryType(before));
-    if (!is_route)
+    const int is_route = role == FL_QUALITY_ROUTE;
+    if (role == FL_QUALITY_FEATURE)
         measure_corridor(q, before, li, fid);
+    if (role == FL_QUALITY_KEPT && t == wkbLineString) {
+        q->rings = grow(q->rings, &q->rings_cap, q->n_rings + 1, sizeof *q->rings);
+        const struct ring_rec rec = {li, fid, spread_of(before), spread_of(after)};
+        q->rings[q->n_rings++] = rec;
+    }
     if (t == wkbLineString || t == wkbMultiLineString) {
         GEOSGeometry *b = to_geos(q, before), *a = to_geos(q, after);
         if (!b || !a)
@@ -727,6 +755,22 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
     VSIFPrintfL(fp, "  \"polygons_made_invalid\": {\n    \"polygons\": %lld,\n"
                     "    \"valid_before\": %lld,\n    \"count\": %lld\n  },\n",
                 q->n_polygons, q->n_valid_before, q->n_made_invalid);
+    double worst_before = 0.0, worst_after = 0.0;
+    for (size_t i = 0; i < q->n_rings; i++) {
+        worst_before = fmax(worst_before, q->rings[i].before);
+        worst_after = fmax(worst_after, q->rings[i].after);
+    }
+    VSIFPrintfL(fp, "  \"roundabouts\": {\n    \"count\": %zu,\n"
+                    "    \"max_spread_before\": %.6f,\n    \"max_spread_after\": %.6f,\n"
+                    "    \"kept\": [",
+                q->n_rings, worst_before, worst_after);
+    for (size_t i = 0; i < q->n_rings; i++) {
+        VSIFPrintfL(fp, "%s\n      {\"layer\": ", i ? "," : "");
+        json_string(fp, q->layers[q->rings[i].layer]);
+        VSIFPrintfL(fp, ", \"fid\": %lld, \"spread_before\": %.6f, \"spread_after\": %.6f}",
+                    q->rings[i].fid, q->rings[i].before, q->rings[i].after);
+    }
+    VSIFPrintfL(fp, "]\n  },\n");
     VSIFPrintfL(fp, "  \"features_geos_cannot_read\": %lld,\n", q->n_not_measured);
     VSIFPrintfL(fp, "  \"shape\": {\n    \"displacement_by_distance\": [");
     const double W1 = 2.0 * q->w1;

@@ -11,6 +11,7 @@
 #include "fl_ogr_internal.h"
 #include "fl_output.h"
 #include "fl_quality.h"
+#include "fl_roundabout.h"
 #include "fl_run.h"
 #include "fl_srs.h"
 
@@ -26,6 +27,7 @@
 /* One source layer and where it goes. */
 typedef struct layer_job {
     OGRLayerH src, dst;
+    const char *ds;  /* the source dataset's description */
     int *field_map;  /* source field i -> output field field_map[i] */
     int n_geom;      /* geometry fields written */
     int fid_field;   /* source field holding the output FID, or -1 */
@@ -58,6 +60,13 @@ struct fl_run {
     long long n_unprojected;
     int usage;
     int in_transaction;         /* a group of features is open on the output */
+    struct kept_ring {          /* roundabouts on the route, kept round */
+        const char *ds;         /* the dataset's description (the run's) */
+        char *layer;            /* layer name (owned) */
+        long long fid;
+        double key[4];          /* vertices, first vertex, perimeter */
+    } *rings;
+    size_t n_rings;
 };
 
 #define FL_TRANSACTION_SIZE 100000
@@ -308,6 +317,141 @@ static int collect_route(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
         OGR_G_DestroyGeometry(g);
     }
     return 1;
+}
+
+/* Roundabouts: closed line strings of the sources that the route runs
+ * along (roundabout.c decides); the rest of each ring becomes a kept line
+ * of the model, and the ring's feature is route information for the
+ * report. */
+typedef struct ring_scan {
+    OGRLayerH layer;          /* the layer to_work is for */
+    OGRCoordinateTransformationH to_work;
+    double *x, *y;
+    size_t cap;
+    GDALDatasetH ds;
+    int failed;
+} ring_scan;
+
+/* Whether a layer can hold a roundabout's closed line string. */
+static int may_hold_rings(GDALDatasetH ds, OGRLayerH l)
+{
+    const OGRwkbGeometryType t = wkbFlatten(OGR_GT_GetLinear(OGR_L_GetGeomType(l)));
+    if (t == wkbLineString || t == wkbUnknown)
+        return 1;
+    /* OSM's other_relations (collections) hold no roundabout ways */
+    GDALDriverH drv = GDALGetDatasetDriver(ds);
+    return t == wkbGeometryCollection &&
+           !(drv && EQUAL(GDALGetDriverShortName(drv), "OSM"));
+}
+
+static void add_kept_run(void *ctx, const double *x, const double *y, size_t n)
+{
+    fl_foci_add_kept(ctx, x, y, n);
+}
+
+static int scan_ring(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
+{
+    ring_scan *s = ctx;
+    OGRGeometryH g = OGR_F_GetGeometryRef(f);
+    if (!g || wkbFlatten(OGR_G_GetGeometryType(g)) != wkbLineString)
+        return 1;
+    const int n = OGR_G_GetPointCount(g);
+    if (n < 4 || OGR_G_GetX(g, 0) != OGR_G_GetX(g, n - 1) ||
+        OGR_G_GetY(g, 0) != OGR_G_GetY(g, n - 1))
+        return 1;
+    if (layer != s->layer) {
+        OCTDestroyCoordinateTransformation(s->to_work);
+        s->to_work = NULL;
+        s->layer = layer;
+        OGRSpatialReferenceH srs = layer_srs(r, layer, s->ds, 1);
+        const int ok = srs && fl_srs_transform(srs, r->work, &s->to_work);
+        fl_srs_release(srs);
+        if (!ok) {
+            s->failed = 1;
+            return 0;
+        }
+    }
+    if ((size_t)n > s->cap) {
+        s->cap = (size_t)n;
+        s->x = CPLRealloc(s->x, s->cap * sizeof *s->x);
+        s->y = CPLRealloc(s->y, s->cap * sizeof *s->y);
+    }
+    for (int i = 0; i < n; i++) {
+        s->x[i] = OGR_G_GetX(g, i);
+        s->y[i] = OGR_G_GetY(g, i);
+    }
+    if (s->to_work && !OCTTransform(s->to_work, n, s->x, s->y, NULL))
+        return 1; /* not in the working CRS's reach: no roundabout of ours */
+    /* the same ring read from the route's dataset and from a source is
+     * kept once */
+    double perimeter = 0.0;
+    for (int i = 1; i < n; i++)
+        perimeter += hypot(s->x[i] - s->x[i - 1], s->y[i] - s->y[i - 1]);
+    const double key[4] = {(double)n, s->x[0], s->y[0], perimeter};
+    int seen = 0;
+    for (size_t i = 0; i < r->n_rings && !seen; i++)
+        seen = memcmp(r->rings[i].key, key, sizeof key) == 0;
+    if (seen || fl_roundabout_runs(s->x, s->y, (size_t)n, &r->foci, r->w_old, r->w_new,
+                                   add_kept_run, &r->foci)) {
+        r->rings = CPLRealloc(r->rings, (r->n_rings + 1) * sizeof *r->rings);
+        struct kept_ring *k = &r->rings[r->n_rings++];
+        k->ds = GDALGetDescription(s->ds);
+        k->layer = CPLStrdup(OGR_L_GetName(layer));
+        k->fid = (long long)OGR_F_GetFID(f);
+        memcpy(k->key, key, sizeof key);
+    }
+    return 1;
+}
+
+static int scan_layer_rings(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
+{
+    ring_scan *s = ctx;
+    return !may_hold_rings(s->ds, layer) || scan_ring(r, ctx, layer, f);
+}
+
+/* Looks in the route's dataset first, so that warping a few layers of a
+ * map finds the same roundabouts as warping all of it, then in the sources
+ * (a route of its own, the streets in a source). */
+static int find_roundabouts(run *r, int n_src, GDALDatasetH *src)
+{
+    ring_scan s = {0};
+    int ok = 1;
+    for (int i = -1; i < n_src && ok; i++) {
+        s.ds = i < 0 ? r->route_ds : src[i];
+        if (!s.ds || (i >= 0 && r->route_ds &&
+                      strcmp(GDALGetDescription(s.ds), GDALGetDescription(r->route_ds)) == 0))
+            continue; /* read once */
+        s.layer = NULL;
+        if (GDALDatasetTestCapability(s.ds, ODsCRandomLayerRead)) {
+            /* read in dataset order (OSM), all layers of interest: one
+             * limited to some layers would stop the driver from keeping
+             * what the next, full read needs for its relations */
+            ok = for_each_feature(r, s.ds, NULL, scan_layer_rings, &s);
+        } else {
+            for (int k = 0; k < GDALDatasetGetLayerCount(s.ds) && ok; k++) {
+                OGRLayerH l = GDALDatasetGetLayer(s.ds, k);
+                if (may_hold_rings(s.ds, l))
+                    ok = for_each_feature(r, s.ds, l, scan_ring, &s);
+            }
+        }
+        OCTDestroyCoordinateTransformation(s.to_work);
+        s.to_work = NULL;
+        ok = ok && !s.failed;
+    }
+    CPLFree(s.x);
+    CPLFree(s.y);
+    return ok;
+}
+
+/* Whether feature fid of a source layer is a kept roundabout (found in it,
+ * or in the same layer of the same dataset opened as the route's). */
+static int is_kept_ring(const run *r, const layer_job *job, long long fid)
+{
+    for (size_t i = 0; i < r->n_rings; i++)
+        if (r->rings[i].fid == fid && strcmp(r->rings[i].ds, job->ds) == 0 &&
+            strcmp(r->rings[i].layer, OGR_L_GetName(job->src)) == 0)
+            return 1;
+    return 0;
 }
 
 /* The first source layer with geometries, and its dataset in *in. */
@@ -623,6 +767,7 @@ static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
     layer_job job;
     memset(&job, 0, sizeof job);
     job.src = src;
+    job.ds = GDALGetDescription(ds);
     OGRSpatialReferenceH in_srs = NULL, out_srs = NULL;
     int ok = 1;
     if (type != wkbNone) {
@@ -707,8 +852,11 @@ static OGRGeometryH warp_geometry(run *r, const layer_job *job, OGRGeometryH g,
         return NULL;
     }
     if (before) {
-        const int ok = fl_quality_add(r->quality, before, g, job->src == r->route_layer,
-                                      OGR_L_GetName(job->dst), fid);
+        const int role = job->src == r->route_layer  ? FL_QUALITY_ROUTE
+                         : is_kept_ring(r, job, fid) ? FL_QUALITY_KEPT
+                                                          : FL_QUALITY_FEATURE;
+        const int ok = fl_quality_add(r->quality, before, g, role, OGR_L_GetName(job->dst),
+                                      fid);
         OGR_G_DestroyGeometry(before);
         if (!ok) {
             OGR_G_DestroyGeometry(g);
@@ -904,6 +1052,8 @@ static int build(run *r, int n_src, GDALDatasetH *src)
                  "point");
         ok = 0;
     }
+    if (ok && o->roundabouts && r->foci.n_lines)
+        ok = find_roundabouts(r, n_src, src);
     double frame[4];
     ok = ok && choose_frame(r, from_coord, frame);
     OCTDestroyCoordinateTransformation(from_coord);
@@ -1175,6 +1325,9 @@ static void release(run *r)
     fl_geom_warper_clear(&r->warper);
     fl_model_free(r->model);
     fl_foci_clear(&r->foci);
+    for (size_t i = 0; i < r->n_rings; i++)
+        CPLFree(r->rings[i].layer);
+    CPLFree(r->rings);
     fl_srs_release(r->s_srs);
     fl_srs_release(r->ref);
     fl_srs_release(r->work);

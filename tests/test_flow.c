@@ -33,6 +33,8 @@ static fl_model *flow_model(const double *x, const double *y, size_t n,
                                            &err),
                      FL_OK);
     assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    /* the flow alone: legs stay where they are */
+    assert_int_equal(fl_model_set_separate_legs(m, 0, &err), FL_OK);
     if (prepare)
         assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     return m;
@@ -241,6 +243,113 @@ static void test_separate_legs_move_apart(void **state)
     fl_model_free(m);
 }
 
+/* A new model moves legs apart; separate pieces of the route side by side
+ * (two carriageways) stay where they are. */
+static void test_legs_of_one_piece_move_apart_by_default(void **state)
+{
+    (void)state;
+    fl_error err;
+    const double x[4] = {0.0, 400.0, 400.0, 0.0}, y[4] = {0.0, 0.0, 15.0, 15.0};
+    fl_model *m = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
+    assert_non_null(m);
+    assert_int_equal(fl_model_add_polyline(m, FL_FOCUS_ROUTE, x, sizeof x[0], y,
+                                           sizeof y[0], 4, W_OLD, W_NEW, 40.0, NULL,
+                                           &err),
+                     FL_OK);
+    assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, -20.5, 1e-6);
+    FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 35.5, 1e-6);
+    fl_model_free(m);
+
+    /* the same legs as two pieces, the second drawn back from x = 400 */
+    m = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
+    assert_non_null(m);
+    for (int piece = 0; piece < 2; piece++)
+        assert_int_equal(fl_model_add_polyline(m, FL_FOCUS_ROUTE, x + 2 * piece,
+                                               sizeof x[0], y + 2 * piece,
+                                               sizeof y[0], 2, W_OLD, W_NEW, 40.0,
+                                               NULL, &err),
+                         FL_OK);
+    assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, 0.0, 1e-9);
+    FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 15.0, 1e-9);
+    fl_model_free(m);
+}
+
+/* A route that runs along a quarter of a roundabout (radius 25 m) between
+ * two arms, the rest of the ring given as a kept line: every vertex of
+ * the ring, on the route's arc or not, stays where it is, a point beside
+ * the far side of the ring is pushed away from it, and the paper blend
+ * ignores the kept line. */
+static void test_kept_line_stays_like_the_route(void **state)
+{
+    (void)state;
+    fl_error err;
+    const double r = 25.0, step = 8.0 * atan(1.0) / 24.0; /* 2 pi / 24 */
+    double rx[25], ry[25];
+    for (int k = 0; k <= 24; k++) {
+        rx[k] = r * cos(-2.0 * atan(1.0) + k * step); /* from the bottom */
+        ry[k] = r * sin(-2.0 * atan(1.0) + k * step);
+    }
+    /* route: up the south arm, along the ring to its east point, out east */
+    double x[9], y[9];
+    size_t n = 0;
+    x[n] = 0.0, y[n++] = -300.0;
+    for (int k = 0; k <= 6; k++)
+        x[n] = rx[k], y[n++] = ry[k];
+    x[n] = 300.0, y[n++] = 0.0;
+    fl_model *m = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
+    assert_non_null(m);
+    assert_int_equal(fl_model_add_polyline(m, FL_FOCUS_ROUTE, x, sizeof x[0], y,
+                                           sizeof y[0], n, W_OLD, W_NEW, 40.0, NULL,
+                                           &err),
+                     FL_OK);
+    /* the rest of the ring, from the east point round to the bottom */
+    assert_int_equal(fl_model_add_kept_line(m, rx + 6, sizeof rx[0], ry + 6,
+                                            sizeof ry[0], 19, &err),
+                     FL_OK);
+    assert_int_equal(fl_model_kept_count(m), 18);
+    assert_int_equal(fl_model_focus_count(m), n - 1);
+    assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    for (int k = 0; k <= 24; k++)
+        FL_ASSERT_WARP(m, rx[k], ry[k], rx[k], ry[k], 1e-6);
+    /* 2 m outside the ring's west point: pushed out beyond 10 m */
+    double px = -27.0, py = 0.0;
+    fl_warp_xy(m, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
+    assert_true(px < -35.0 && fabs(py) < 1.0);
+    long left = -1;
+    fl_model_flow_stats(m, &left, NULL);
+    assert_int_equal(left, 0);
+
+    /* the paper blend: the same as without the kept line */
+    fl_model *plain = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
+    assert_int_equal(fl_model_add_polyline(plain, FL_FOCUS_ROUTE, x, sizeof x[0], y,
+                                           sizeof y[0], n, W_OLD, W_NEW, 40.0, NULL,
+                                           &err),
+                     FL_OK);
+    assert_int_equal(fl_model_set_blend(m, FL_BLEND_PAPER, &err), FL_OK);
+    double ax = -27.0, ay = 0.0, bx = -27.0, by = 0.0;
+    fl_warp_xy(m, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+    fl_warp_xy(plain, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+    assert_true(ax == bx && ay == by);
+
+    /* bad input: nothing added */
+    FL_ASSERT_ERROR(fl_model_add_kept_line(NULL, rx, sizeof rx[0], ry, sizeof ry[0], 3,
+                                           &err),
+                    err, FL_ERR_INVALID_ARGUMENT, "NULL model");
+    FL_ASSERT_ERROR(fl_model_add_kept_line(m, rx, sizeof rx[0], ry, sizeof ry[0], 1, &err),
+                    err, FL_ERR_INVALID_ARGUMENT, "at least 2 vertices");
+    const double bad[2] = {0.0, NAN};
+    FL_ASSERT_ERROR(fl_model_add_kept_line(m, rx, sizeof rx[0], bad, sizeof bad[0], 2, &err),
+                    err, FL_ERR_NON_FINITE, "vertex 1 is not finite");
+    assert_int_equal(fl_model_kept_count(m), 18);
+    fl_model_free(plain);
+    fl_model_free(m);
+}
+
 /* A route along a quarter of a 15 m roundabout between two straight arms:
  * the route's own points, vertices and between them, stay exactly where
  * they are (d_s is evaluated exactly near the route, and the repair fades
@@ -291,6 +400,8 @@ static void test_route_vertices_in_awkward_coordinates_stay(void **state)
                                            sizeof y[0], 17, 8.0, 40.0, 40.0, NULL, &err),
                      FL_OK);
     assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    /* its acute turn would move legs apart: the flow alone here */
+    assert_int_equal(fl_model_set_separate_legs(m, 0, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     for (int k = 0; k + 1 < 17; k++)
         for (int q = 0; q <= 100; q++) {
@@ -452,6 +563,8 @@ int main(void)
         cmocka_unit_test(test_hairpin_does_not_fold),
         cmocka_unit_test(test_parallel_legs_keep_their_order),
         cmocka_unit_test(test_separate_legs_move_apart),
+        cmocka_unit_test(test_legs_of_one_piece_move_apart_by_default),
+        cmocka_unit_test(test_kept_line_stays_like_the_route),
         cmocka_unit_test(test_curved_route_stays_put),
         cmocka_unit_test(test_route_vertices_in_awkward_coordinates_stay),
         cmocka_unit_test(test_prepare_is_required),

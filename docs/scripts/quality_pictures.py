@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Draws the pictures of docs/quality.md: the demo town before the warp,
-with the paper's model and with the flow model (and -separate_legs for the
-parallel legs), zoomed on a route end, on the roundabout and on the
+with the paper's model and with the flow model (and the flow with
+-keep_legs for the parallel legs), zoomed on a route end, on the roundabout and on the
 parallel legs. Runs ogrfocusline from a build tree.
 
     quality_pictures.py <ogrfocusline> <town.gpkg> <work folder> <images folder>
@@ -32,7 +32,7 @@ VIEWS = [
 # the panels after "before": label and the options that make them
 PANELS = [("-blend paper", ["-blend", "paper"]),
           ("-blend flow (default)", ["-blend", "flow"])]
-LEGS_PANEL = ("-blend flow -separate_legs", ["-blend", "flow", "-separate_legs"])
+LEGS_PANEL = ("-blend flow -keep_legs", ["-blend", "flow", "-keep_legs"])
 
 
 def warp(exe, town, out, route_layer, options):
@@ -47,7 +47,7 @@ def main(argv):
     exe, town, work, images = argv[1:]
     os.makedirs(work, exist_ok=True)
     for name, layer, box, what in VIEWS:
-        panels = PANELS + ([LEGS_PANEL] if name == "parallel_legs" else [])
+        panels = PANELS if name != "parallel_legs" else [PANELS[0], LEGS_PANEL, PANELS[1]]
         fig, axes = plt.subplots(1, 1 + len(panels), figsize=(4.5 * (1 + len(panels)), 4.8))
         draw(axes[0], town, "before", False)
         for k, (label, options) in enumerate(panels):

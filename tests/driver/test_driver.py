@@ -281,28 +281,58 @@ def test_a_description_with_blend_flow_validates_against_the_schema(tmp_path):
         assert code == 0, err
 
 
-def test_separate_legs_equals_ogrfocusline_separate_legs(tmp_path):
+def valid_map_through_ogr2ogr(tmp_path, body):
+    """Writes a description of the demo town with body, checks it against
+    the schema and converts it with ogr2ogr; returns the output."""
     from conftest import ROOT
     rel = os.path.relpath(TOWN, tmp_path)
-    desc = write_description(tmp_path / "legs.flmap", """
+    desc = write_description(tmp_path / "town.flmap", """
   <Source>%s</Source>
-  <Route layer="route_parallel"/>
-  <Width old="8m" new="40m"/>
-  <Grid>50</Grid>
-  <SeparateLegs/>""" % rel)
+  %s""" % (rel, body))
     code, _, err = gdal_program("xmllint", "--noout", "--schema",
                                 ROOT / "docs" / "driver.xsd", desc)
     assert code == 0, err
     out = tmp_path / "via_driver.gpkg"
     code, _, err = gdal_program("ogr2ogr", out, desc)
     assert code == 0, err
-    ref, kept = tmp_path / "cli.gpkg", tmp_path / "kept.gpkg"
+    return out
+
+
+@pytest.mark.parametrize("element", ["<SeparateLegs/>", "<KeepLegs/>"])
+def test_separate_and_keep_legs_equal_ogrfocusline(tmp_path, element):
+    out = valid_map_through_ogr2ogr(tmp_path, """<Route layer="route_parallel"/>
+  <Width old="8m" new="40m"/>
+  <Grid>50</Grid>
+  %s""" % element)
+    ref, other = tmp_path / "cli.gpkg", tmp_path / "other.gpkg"
     args = ("-route_layer", "route_parallel", "-width", "8m", "40m", "-grid", "50")
-    ogrfocusline(*args, "-separate_legs", ref, TOWN)
+    option = "-separate_legs" if "Separate" in element else "-keep_legs"
+    ogrfocusline(*args, option, ref, TOWN)
+    ogrfocusline(*args, "-keep_legs" if option == "-separate_legs" else "-separate_legs",
+                 other, TOWN)
+    assert_same_map(out, ref)
+    # one moves the legs, the other does not: the routes differ by metres
+    assert largest_move(out, other, "route_parallel") > 5.0
+
+
+def test_roundabouts_none_equals_ogrfocusline_roundabouts_none(tmp_path):
+    out = valid_map_through_ogr2ogr(tmp_path, """<Route layer="route"/>
+  <Width old="8m" new="40m"/>
+  <Grid>50</Grid>
+  <Roundabouts>none</Roundabouts>""")
+    ref, kept = tmp_path / "cli.gpkg", tmp_path / "kept.gpkg"
+    args = ("-route_layer", "route", "-width", "8m", "40m", "-grid", "50")
+    ogrfocusline(*args, "-roundabouts", "none", ref, TOWN)
     ogrfocusline(*args, kept, TOWN)
     assert_same_map(out, ref)
-    # the legs moved: the route differs from the run without it by metres
-    assert largest_move(out, kept, "route_parallel") > 5.0
+    # the default keeps Station Circle (radius 25 m) in place; without it
+    # the flow pushes the ring off the route's arc
+
+    def radii(path):
+        return [((x - 500700.0) ** 2 + (y - 5800500.0) ** 2) ** 0.5
+                for x, y in features(path, "streets")[68][1]]
+    assert max(abs(r - 25.0) for r in radii(kept)) < 0.01
+    assert max(radii(out)) > 28.0
 
 
 def test_an_unknown_blend_fails_to_open_with_the_message(tmp_path):

@@ -244,9 +244,9 @@ def test_warp_map_writes_the_quality_report_and_layers(qgis_app, town_layer, tmp
         r = json.load(fh)
     # the same numbers as ogrfocusline -blend paper -report on the demo town
     assert r["blend"] == "paper"
-    assert r["corridor_intrusions"]["count"] == 81 and r["folds"]["count"] == 95
-    assert any("Quality: 81 corridor intrusions" in line for line in log.lines)
-    assert len(features(out, "conflicts")) == 81
+    assert r["corridor_intrusions"]["count"] == 69 and r["folds"]["count"] == 95
+    assert any("Quality: 69 corridor intrusions" in line for line in log.lines)
+    assert len(features(out, "conflicts")) == 69
     assert len(features(out, "corridor")) == 1
 
 
@@ -334,26 +334,58 @@ def test_warp_map_blend_paper_equals_ogrfocusline_blend_paper(qgis_app, town_lay
                             {k: v[1] for k, v in other.items()}) > 1e-3
 
 
-def test_warp_map_separate_legs_equals_ogrfocusline_separate_legs(qgis_app, town_layer,
-                                                                   tmp_path):
+def test_warp_map_keep_legs_equals_ogrfocusline_keep_legs(qgis_app, town_layer,
+                                                           tmp_path):
     from qgis.core import QgsApplication
     for alg in QgsApplication.processingRegistry().providerById("focusline").algorithms():
         param = alg.parameterDefinition("SEPARATE_LEGS")
-        assert param is not None and param.defaultValue() is False, alg.id()
+        assert param is not None and param.defaultValue() is True, alg.id()
         assert "-separate_legs" in alg.shortHelpString(), alg.id()
+        assert "-keep_legs" in alg.shortHelpString(), alg.id()
+    layers = ["streets", "pois", "buildings"]
+    parallel = TOWN_CLI[:TOWN_CLI.index("route")] + ["route_parallel", "-densify", "0.1m",
+                                                      "-grid", "100.0m"]
+    for legs, option in ((False, "-keep_legs"), (True, "-separate_legs")):
+        out = str(tmp_path / ("plugin%s.gpkg" % option))
+        run("focusline:warpmap", {
+            "INPUTS": [town_layer(n) for n in layers], "ROUTE": town_layer("route_parallel"),
+            "GRID": 100, "SEPARATE_LEGS": legs, "OUTPUT": out})
+        ref = str(tmp_path / ("cli%s.gpkg" % option))
+        code, err = ogrfocusline(*parallel, option, ref, TOWN)
+        assert code == 0, err
+        for n in layers + ["route_parallel", "grid"]:
+            assert assert_same_layer(out, n, ref, n) > 0, n
+    # the legs of route_parallel are 35 m apart: moving them apart changes
+    # the map
+    a = features(str(tmp_path / "plugin-keep_legs.gpkg"), "pois")
+    b = features(str(tmp_path / "plugin-separate_legs.gpkg"), "pois")
+    assert worst_difference({k: v[1] for k, v in a.items()},
+                            {k: v[1] for k, v in b.items()}) > 1e-3
+
+
+def test_warp_map_roundabouts_off_equals_ogrfocusline_roundabouts_none(qgis_app, town_layer,
+                                                                       tmp_path):
+    from qgis.core import QgsApplication
+    for alg in QgsApplication.processingRegistry().providerById("focusline").algorithms():
+        param = alg.parameterDefinition("ROUNDABOUTS")
+        assert param is not None and param.defaultValue() is True, alg.id()
+        assert "-roundabouts none" in alg.shortHelpString(), alg.id()
     out = str(tmp_path / "plugin.gpkg")
     run("focusline:warpmap", {
         "INPUTS": [town_layer(n) for n in WARP_MAP_LAYERS], "ROUTE": town_layer("route"),
-        "GRID": 100, "SEPARATE_LEGS": True, "OUTPUT": out})
-    legs = cli_reference(tmp_path, "legs.gpkg", "-grid", "100.0m", "-separate_legs")
-    for n in WARP_MAP_LAYERS + ["route", "focus_lines", "grid"]:
-        assert assert_same_layer(out, n, legs, n) > 0, n
-    # the demo route has legs closer than 40 m: the map differs from the
-    # default's
+        "GRID": 100, "ROUNDABOUTS": False, "OUTPUT": out})
+    ref = cli_reference(tmp_path, "none.gpkg", "-grid", "100.0m", "-roundabouts", "none")
+    for n in WARP_MAP_LAYERS + ["route", "grid"]:
+        assert assert_same_layer(out, n, ref, n) > 0, n
+    # with them found (the default) Station Circle stays where it is; here
+    # the flow pushes its ring off the route's arc
     default = cli_reference(tmp_path, "default.gpkg", "-grid", "100.0m")
-    a, b = features(out, "pois"), features(default, "pois")
-    assert worst_difference({k: v[1] for k, v in a.items()},
-                            {k: v[1] for k, v in b.items()}) > 1e-3
+
+    def radii(path):
+        ring = features(path, "streets")[68][1]
+        return [((x - 500700.0) ** 2 + (y - 5800500.0) ** 2) ** 0.5 for x, y in ring]
+    assert max(abs(r - 25.0) for r in radii(default)) < 0.01
+    assert max(radii(out)) > 28.0
 
 
 def warped_buildings(layer):

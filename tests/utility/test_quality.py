@@ -99,8 +99,15 @@ def test_the_demo_town_with_the_paper_model(tmp_path):
         r = json.load(fh)
     assert r["blend"] == "paper" and r["route_segments"] == 16
     c = r["corridor_intrusions"]
-    assert c["samples"] == 14114 and c["count"] == 81
-    assert c["moved_out"] == 783 and c["samples_between_w_old_and_w_new"] == 864
+    # Station Circle, the roundabout on the route, is route information:
+    # its samples are not counted (-roundabouts none: 14114, 81, 783, 864)
+    assert c["samples"] == 14017 and c["count"] == 69
+    assert c["moved_out"] == 775 and c["samples_between_w_old_and_w_new"] == 844
+    # the paper's model warps the roundabout out of round (the flow keeps it)
+    rb = r["roundabouts"]
+    assert rb["count"] == 1 and rb["kept"][0]["fid"] == 68
+    assert rb["kept"][0]["spread_before"] < 1e-4
+    assert abs(rb["kept"][0]["spread_after"] - 0.112) < 0.001
     # the paper's model folds the plane at the sharp turns of the route
     assert r["folds"]["count"] == 95
     xs = [p[0] for p in r["folds"]["first"]]
@@ -112,6 +119,18 @@ def test_the_demo_town_with_the_paper_model(tmp_path):
     # the distortion fades with the distance from the route
     means = [b["mean"] for b in bands if b["samples"]]
     assert means == sorted(means, reverse=True)
+
+
+def test_roundabouts_none_counts_the_roundabout_as_any_street(tmp_path):
+    out, rep = tmp_path / "town.gpkg", tmp_path / "town.json"
+    run_ok("-route_layer", "route", "-report", rep, "-roundabouts", "none", *PAPER, out, TOWN)
+    with open(rep, encoding="utf-8") as fh:
+        r = json.load(fh)
+    c = r["corridor_intrusions"]
+    assert c["samples"] == 14114 and c["count"] == 81
+    assert c["moved_out"] == 783 and c["samples_between_w_old_and_w_new"] == 864
+    assert r["roundabouts"] == {"count": 0, "max_spread_before": 0.0,
+                                "max_spread_after": 0.0, "kept": []}
 
 
 def test_munich_with_the_paper_model_has_the_known_weaknesses(tmp_path):

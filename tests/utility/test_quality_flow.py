@@ -6,6 +6,7 @@ import json
 import math
 
 import pytest
+from osgeo import ogr
 
 from conftest import HELSINKI, MUNICH, TOWN, TRAUMPFAD, run, run_ok
 
@@ -25,26 +26,56 @@ def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
     r = report(tmp_path, "-route_layer", "route", TOWN)
     assert r["blend"] == "flow" and r["route_segments"] == 16
     c = r["corridor_intrusions"]
-    # the paper's model: 81 intrusions, 783 of 864 moved out, 95 folds
-    assert c["samples"] == 14114 and c["count"] == 19
-    assert c["moved_out"] == 845 and c["samples_between_w_old_and_w_new"] == 864
+    # the paper's model: 69 intrusions, 775 of 844 moved out, 95 folds (the
+    # roundabout's samples are route information in both)
+    assert c["samples"] == 14017 and c["count"] == 19
+    assert c["moved_out"] == 825 and c["samples_between_w_old_and_w_new"] == 844
+    # Station Circle stays round: the flow keeps the part of its ring that
+    # the route does not run along (the paper's model: spread 0.112)
+    rb = r["roundabouts"]
+    assert rb["count"] == 1 and rb["kept"][0]["fid"] == 68
+    assert rb["max_spread_after"] < 1e-4
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"]["count"] == 0
     # junctions away from the route keep their angles
     assert r["shape"]["junction_angles"]["max_change_deg"] < 0.5
+    ds = ogr.Open(str(tmp_path / "out.gpkg"))
+    layer = ds.GetLayerByName("streets")
+    before_ds = ogr.Open(str(TOWN))
+    before_layer = before_ds.GetLayerByName("streets")
+    # (the features stay referenced while their geometries are read)
+    f_before, f_after = before_layer.GetFeature(68), layer.GetFeature(68)
+    ring_before = f_before.GetGeometryRef().GetPoints()
+    ring_after = f_after.GetGeometryRef().GetPoints()
+    # every vertex of the ring where it was (the warp densifies, nothing
+    # to add on a ring of 25 m kept in place)
+    assert len(ring_after) == len(ring_before)
+    assert max(math.hypot(a[0] - b[0], a[1] - b[1])
+               for a, b in zip(ring_before, ring_after)) < 1e-6
     bands = r["shape"]["displacement_by_distance"]
     # nothing beyond the fade length (5 W1/2 = 100 m plus its soft end) moves
     assert [b["max"] for b in bands if b["from"] >= 200] == [0.0, 0.0]
 
 
-def test_parallel_legs_with_the_flow_model(tmp_path):
-    r = report(tmp_path, "-route_layer", "route_parallel", TOWN)
+def test_parallel_legs_with_the_flow_model_kept_in_place(tmp_path):
+    r = report(tmp_path, "-route_layer", "route_parallel", "-keep_legs", TOWN)
     c = r["corridor_intrusions"]
-    # paper: 37 intrusions, 386 folds
+    # paper: 37 intrusions, 386 folds; legs moved apart (the default): 6
     assert c["count"] == 13 and c["moved_out"] == 229
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
+
+
+def test_an_acute_turn_is_not_a_pair_of_legs(tmp_path):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    # the route's 45-degree turn at Station Road: its legs are closer than
+    # W1 for 50 m but not parallel, and stay where they are
+    a = report(tmp_path / "a", "-route_layer", "route", "-keep_legs", TOWN)
+    b = report(tmp_path / "b", "-route_layer", "route", TOWN)
+    assert a["corridor_intrusions"] == b["corridor_intrusions"]
+    assert a["shape"] == b["shape"]
 
 
 def test_explicit_flow_equals_the_default(tmp_path):
@@ -65,7 +96,7 @@ def test_munich_with_the_flow_model(tmp_path):
     c = r["corridor_intrusions"]
     # paper: 5820 intrusions, 59.8 % moved out, 42 folds, 10 new crossings,
     # 2 polygons made invalid
-    assert c["count"] == 59 and c["moved_out"] == 14416
+    assert c["count"] == 90 and c["moved_out"] == 14385
     assert r["folds"]["count"] == 0
     # the 8 pairs were at most 24 mm apart before the warp (lines that nearly
     # touch in the data): within the densify tolerance of 0.1 m
@@ -89,11 +120,12 @@ def test_helsinki_with_the_flow_model(tmp_path):
     assert r["features_geos_cannot_read"] == 11
 
 
-def test_separate_legs_moves_close_legs_apart(tmp_path):
+@pytest.mark.parametrize("option", [[], ["-separate_legs"]])
+def test_separate_legs_moves_close_legs_apart(tmp_path, option):
     from osgeo import ogr
-    r = report(tmp_path, "-route_layer", "route_parallel", "-separate_legs", TOWN)
+    r = report(tmp_path, "-route_layer", "route_parallel", *option, TOWN)
     c = r["corridor_intrusions"]
-    # without -separate_legs: 13 intrusions, legs 35 m apart
+    # with -keep_legs: 13 intrusions, legs 35 m apart
     assert c["count"] == 6
     assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
     ds = ogr.Open(str(tmp_path / "out.gpkg"))
@@ -113,4 +145,37 @@ def test_separate_legs_needs_the_flow_blend(tmp_path):
                      tmp_path / "out.gpkg", TOWN)
     assert rc == 1
     assert "-separate_legs: only the flow blend moves route legs" in err
+    assert not (tmp_path / "out.gpkg").exists()
+
+
+def test_keep_legs_with_the_paper_blend_is_the_paper_model(tmp_path):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    a = report(tmp_path / "a", "-route_layer", "route_parallel", "-blend", "paper", TOWN)
+    b = report(tmp_path / "b", "-route_layer", "route_parallel", "-blend", "paper",
+               "-keep_legs", TOWN)
+    assert a["blend"] == b["blend"] == "paper"
+    assert a["corridor_intrusions"]["count"] == b["corridor_intrusions"]["count"] == 37
+
+
+def test_roundabouts_none_lets_the_flow_push_the_ring_off_the_route(tmp_path):
+    r = report(tmp_path, "-route_layer", "route", "-roundabouts", "none", TOWN)
+    c = r["corridor_intrusions"]
+    assert c["samples"] == 14114 and c["count"] == 19 and c["moved_out"] == 845
+    assert r["roundabouts"]["count"] == 0
+    ds = ogr.Open(str(tmp_path / "out.gpkg"))
+    layer = ds.GetLayerByName("streets")
+    feature = layer.GetFeature(68)
+    pts = feature.GetGeometryRef().GetPoints()
+    centre = (500700.0, 5800500.0)
+    radii = [math.hypot(p[0] - centre[0], p[1] - centre[1]) for p in pts]
+    # the arc on the route stays at 25 m, the rest is pushed away from it
+    assert min(radii) < 25.01 and max(radii) > 28.0
+
+
+def test_an_unknown_roundabouts_value_fails(tmp_path):
+    rc, _, err = run("-route_layer", "route", "-roundabouts", "round", tmp_path / "out.gpkg",
+                     TOWN)
+    assert rc == 1
+    assert "-roundabouts: unknown value 'round' (known: auto, none)" in err
     assert not (tmp_path / "out.gpkg").exists()

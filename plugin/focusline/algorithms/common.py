@@ -56,10 +56,16 @@ paper's blend; the damping length does not apply to the route. It takes a few
 seconds more. <i>paper</i>: the paper's model exactly, every focus weighted by the
 inverse square of its distance; it opens the corridor only partly around
 turns and can fold the map at sharp turns.
-<b>Move route legs apart</b> (flow only, as ogrfocusline's -separate_legs):
-route legs that run side by side closer than the new width are first moved
-apart to 1.4 times it; the route moves with them. Off by default: on routes
-of many pieces side by side it can take minutes.</p>
+<b>Move route legs apart</b> (flow only, as ogrfocusline's -separate_legs,
+on by default; off is -keep_legs): legs of one piece of the route that run
+side by side closer than the new width (a U-turn, an out-and-back stretch)
+are first moved apart to 1.4 times it, so that both corridors fit; the route
+moves with them. Separate pieces side by side (the two carriageways of one
+street) keep their places.
+<b>Keep roundabouts on the route round</b> (as -roundabouts auto; off is
+-roundabouts none): closed, round lines of the inputs that the route runs
+along are found; the flow keeps the rest of their ring in place like the
+route, and the quality report counts them as route information.</p>
 <p>The same library and options as the ogrfocusline utility; see its manual
 page for the model.</p>
 """
@@ -81,6 +87,7 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
     GRID = "GRID"
     BLEND = "BLEND"
     SEPARATE_LEGS = "SEPARATE_LEGS"
+    ROUNDABOUTS = "ROUNDABOUTS"
 
     def group(self):
         return ""
@@ -127,7 +134,9 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
             self.BLEND, "Blend", BLENDS, defaultValue=BLENDS[0], usesStaticStrings=True))
         self.addParameter(QgsProcessingParameterBoolean(
             self.SEPARATE_LEGS, "Move route legs closer than the new width apart (flow)",
-            defaultValue=False))
+            defaultValue=True))
+        self.addParameter(QgsProcessingParameterBoolean(
+            self.ROUNDABOUTS, "Keep roundabouts on the route round", defaultValue=True))
 
     # -- inputs ---------------------------------------------------------
 
@@ -195,10 +204,14 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
         grid = self.parameterAsDouble(parameters, self.GRID, context)
         if grid > 0:
             args += ["-grid", "%rm" % grid]
-        args += ["-blend", self.parameterAsEnumString(parameters, self.BLEND, context)
-                 or BLENDS[0]]
-        if self.parameterAsBoolean(parameters, self.SEPARATE_LEGS, context):
-            args += ["-separate_legs"]
+        blend = self.parameterAsEnumString(parameters, self.BLEND, context) or BLENDS[0]
+        args += ["-blend", blend]
+        if blend == "flow":
+            # the paper's blend never moves legs: the parameter is moot there
+            separate = self.parameterAsBoolean(parameters, self.SEPARATE_LEGS, context)
+            args += ["-separate_legs" if separate else "-keep_legs"]
+        if not self.parameterAsBoolean(parameters, self.ROUNDABOUTS, context):
+            args += ["-roundabouts", "none"]
         return args
 
     # -- running --------------------------------------------------------
