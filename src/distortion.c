@@ -36,6 +36,28 @@ static double shift(double s, double s0, double s1)
     return x * excess / (h + root);
 }
 
+void fl_distortion_shift_slope(double s, double s0, double s1, double *shift_out,
+                               double *slope)
+{
+    const double ds = s1 - s0;
+    if (s <= s0) {
+        const double q = s / s0;
+        *shift_out = ds * q * (2.0 - q);
+        *slope = 2.0 * (s0 - s1) / (s0 * s0) * s + 2.0 * s1 / s0 - 1.0;
+        return;
+    }
+    /* as in shift(), one square root for both */
+    const double x = 1.0 - s;
+    const double b = 1.0 - s1;
+    const double h = 2.0 * (1.0 - s0) / b - 1.0;
+    const double g = (s0 - s1) / (b * b);
+    const double root = sqrt(h * h + 4.0 * g * x);
+    const double excess = ds * (2.0 / b + 4.0 * (s - s0) / (b * b * (root + 1.0)));
+    const double hs = h + root;
+    *shift_out = x * excess / hs;
+    *slope = (2.0 * hs - 4.0 * g * x / root) / (hs * hs);
+}
+
 static double clamp01(double s)
 {
     return s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s);

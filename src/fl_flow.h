@@ -63,6 +63,12 @@ void fl_sdist_near_free(fl_sdist_near *near);
 /* d_s from the listed terms, windowed. */
 double fl_sdist_eval_near(const fl_sdist *field, const fl_sdist_near *near,
                           double x, double y);
+/* The same d_s in *c and its gradient, from the terms' own gradients (the
+ * window's included): *c = 0 and no gradient on the route; returns 0
+ * (nothing set but the gradient, 0) where no term reaches (x, y). */
+int fl_sdist_eval_near_grad(const fl_sdist *field, const fl_sdist_near *near,
+                            double x, double y, double *c, double *gx,
+                            double *gy);
 
 /* The model's constants, all lengths in metres (flow.c chooses them from
  * the route's widths). */
@@ -137,8 +143,9 @@ int fl_flow_sample(const fl_flow *flow, double x, double y, double *c,
 int fl_flow_interp_disp(const fl_flow *f, double x, double y, double *dx,
                         double *dy);
 /* c and g = grad c at (x, y) from d_s itself (the terms near its tile,
- * central differences), for points near the route: exact on curves and at
- * sharp vertices, 0 on the route. 0 outside the allocated tiles. */
+ * with their exact gradients), for points near the route: exact on
+ * curves and at sharp vertices, 0 on the route. 0 outside the allocated
+ * tiles. */
 int fl_flow_sample_exact(const fl_flow *f, double x, double y, double *c,
                          double *gx, double *gy);
 /* Bilinear interpolation of the node field at byte offset `field`

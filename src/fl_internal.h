@@ -80,6 +80,10 @@ fl_vec fl_focus_point_eval(const fl_focus *focus, const fl_frame *frame,
  * half-widths (or radii) w0, w1: D(r/r_max) r_max - r, or 0 where the focus
  * moves nothing (r = 0, r_max <= r, s1 >= 1). */
 double fl_radial_shift(double r, double r_max, double w0, double w1);
+/* D(s) - s and D'(s) for s in [0, 1], 0 < s0 <= s1 < 1 (not checked),
+ * with one square root. */
+void fl_distortion_shift_slope(double s, double s0, double s1, double *shift,
+                               double *slope);
 
 /* blend.c: the polyfocal blend of the given foci at one point, which must
  * be finite. */

@@ -33,30 +33,19 @@ static double smoothstep(double t)
     return t * t * (3.0 - 2.0 * t);
 }
 
-/* D'(s; s0, s1) for s in [0, 1]. */
-static double distortion_slope(double s, double s0, double s1)
+/* Psi_F(y) - y = F (D(y/F) - y/F) and Psi_F'(y) = D'(y/F), y in [0, F]
+ * (y beyond F: 0 and 1). */
+static void psi_shift_slope(const fl_flow_params *p, double y, double fade,
+                            double *shift, double *slope)
 {
-    if (s <= s0)
-        return 2.0 * (s0 - s1) / (s0 * s0) * s + 2.0 * s1 / s0 - 1.0;
-    const double b = 1.0 - s1, x = 1.0 - s;
-    const double g = (s0 - s1) / (b * b), h = 2.0 * (1.0 - s0) / b - 1.0;
-    const double root = sqrt(h * h + 4.0 * g * x);
-    const double hs = h + root;
-    return (2.0 * hs - 4.0 * g * x / root) / (hs * hs);
-}
-
-static double psi(const fl_flow_params *p, double y, double fade)
-{
-    if (y >= fade)
-        return y;
-    return fade * fl_distortion(y / fade, p->c0 / fade, p->c1 / fade);
-}
-
-static double psi_slope(const fl_flow_params *p, double y, double fade)
-{
-    if (y >= fade)
-        return 1.0;
-    return distortion_slope(y / fade, p->c0 / fade, p->c1 / fade);
+    if (y >= fade) {
+        *shift = 0.0;
+        *slope = 1.0;
+        return;
+    }
+    fl_distortion_shift_slope(y < 0.0 ? 0.0 : y / fade, p->c0 / fade,
+                              p->c1 / fade, shift, slope);
+    *shift *= fade;
 }
 
 /* Fade length F and motion weight rho at (x, y), level c. */
@@ -113,8 +102,10 @@ static void velocity(const fl_flow *f, double x, double y, double t,
     if (w > c)
         w = c;
     for (int it = 0; it < 3; it++) {
-        const double H = w + t * rho * (psi(p, w, F) - w) - c;
-        const double dH = 1.0 + t * rho * (psi_slope(p, w, F) - 1.0);
+        double sh, sl;
+        psi_shift_slope(p, w, F, &sh, &sl);
+        const double H = w + t * rho * sh - c;
+        const double dH = 1.0 + t * rho * (sl - 1.0);
         w -= H / dH;
         if (w < 0.0)
             w = 0.0;
@@ -122,7 +113,9 @@ static void velocity(const fl_flow *f, double x, double y, double t,
             w = F;
     }
     *z = w;
-    const double u = rho * (psi(p, w, F) - w);
+    double sh, sl;
+    psi_shift_slope(p, w, F, &sh, &sl);
+    const double u = rho * sh;
     double g2 = gx * gx + gy * gy;
     if (g2 < p->gmin * p->gmin)
         g2 = p->gmin * p->gmin;
@@ -146,6 +139,11 @@ void fl_flow_displace(const fl_flow *f, double x, double y, int exact,
         const double t = k * dt;
         double k1x, k1y, k2x, k2y, k3x, k3y, k4x, k4y;
         velocity(f, px, py, t, exact, &z, &k1x, &k1y);
+        /* no motion at the start means none at any time there (on the
+         * route, beyond the fade, without room or gradient: nothing in
+         * the velocity depends on t then), so the point stays */
+        if (k == 0 && k1x == 0.0 && k1y == 0.0)
+            return;
         double z2 = z, z3 = z, z4 = z;
         velocity(f, px + 0.5 * dt * k1x, py + 0.5 * dt * k1y, t + 0.5 * dt,
                  exact, &z2, &k2x, &k2y);

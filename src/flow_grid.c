@@ -53,12 +53,23 @@ static int stencil_at(const fl_flow *f, double x, double y, stencil *st)
           v < (double)(f->nj - 2)))
         return 0;
     const long i = (long)u, j = (long)v;
-    for (int b = 0; b < 4; b++)
-        for (int a = 0; a < 4; a++) {
-            st->n[b][a] = fl_flow_node_at(f, i - 1 + a, j - 1 + b);
-            if (!st->n[b][a])
-                return 0;
-        }
+    const long ti = (i - 1) / FL_TILE, tj = (j - 1) / FL_TILE;
+    const fl_flow_node *tile = f->tiles[tj * f->ti + ti];
+    if (tile && (i + 2) / FL_TILE == ti && (j + 2) / FL_TILE == tj) {
+        /* all 16 in one tile (most of the time) */
+        const fl_flow_node *n0 =
+            tile + ((j - 1) % FL_TILE) * FL_TILE + (i - 1) % FL_TILE;
+        for (int b = 0; b < 4; b++)
+            for (int a = 0; a < 4; a++)
+                st->n[b][a] = n0 + b * FL_TILE + a;
+    } else {
+        for (int b = 0; b < 4; b++)
+            for (int a = 0; a < 4; a++) {
+                st->n[b][a] = fl_flow_node_at(f, i - 1 + a, j - 1 + b);
+                if (!st->n[b][a])
+                    return 0;
+            }
+    }
     keys(u - (double)i, st->wx, st->dwx);
     keys(v - (double)j, st->wy, st->dwy);
     return 1;
@@ -120,20 +131,9 @@ int fl_flow_sample_exact(const fl_flow *f, double x, double y, double *c,
     const long t = ((long)v / FL_TILE) * f->ti + (long)u / FL_TILE;
     if (!f->tiles[t])
         return 0;
-    const fl_sdist_near *near = &f->near[t];
-    const double cc = fl_sdist_eval_near(&f->field, near, x, y);
-    if (!(cc < INFINITY))
-        return 0; /* no term within reach: far from the route */
-    *c = cc;
-    *gx = *gy = 0.0;
-    if (!(cc > 0.0))
-        return 1; /* on the route: no direction, and nothing moves */
-    /* forward differences: a relative step of 1e-7 of the level keeps the
-     * gradient's error near 1e-7 of it */
-    const double d = cc * 1e-7 > 1e-8 ? cc * 1e-7 : 1e-8;
-    *gx = (fl_sdist_eval_near(&f->field, near, x + d, y) - cc) / d;
-    *gy = (fl_sdist_eval_near(&f->field, near, x, y + d) - cc) / d;
-    return 1;
+    /* the terms' own gradients: one pass over them (on the route c = 0
+     * with no direction, and nothing moves) */
+    return fl_sdist_eval_near_grad(&f->field, &f->near[t], x, y, c, gx, gy);
 }
 
 typedef struct tiles_job {

@@ -153,6 +153,134 @@ double fl_sdist_eval_near(const fl_sdist *f, const fl_sdist_near *near,
     return pow(0.75 * phi, -0.25);
 }
 
+/* The tail of the gradient's integral, int_{|lam|}^inf (t^2 + r2)^-7/2 dt,
+ * in the same stable form: q^3 (4/3 - r2 q + r2^2 q^2 / 5). */
+static double tail7(double rho, double lam, double r2)
+{
+    const double q = 1.0 / (rho * (rho + fabs(lam)));
+    return q * q * q * (4.0 / 3.0 - r2 * q + 0.2 * r2 * r2 * q * q);
+}
+
+/* One segment's integral at P as in segment_term, its gradient (gx, gy)
+ * and the gradient of |P - segment| (ux, uy). 0 when P is on the
+ * segment (no gradient there). */
+static int segment_term_grad(const double *s, double px, double py,
+                             double *term, double *dist, double *gx,
+                             double *gy, double *nx, double *ny)
+{
+    const double ux = s[4], uy = s[5], len = s[6];
+    const double dx = px - s[0], dy = py - s[1];
+    const double lam = dx * ux + dy * uy;
+    const double perp = dy * ux - dx * uy;
+    const double r2 = perp * perp;
+    const double ex = px - s[2], ey = py - s[3];
+    const double rho_a = sqrt(dx * dx + dy * dy);
+    const double rho_b = sqrt(ex * ex + ey * ey);
+    const double lb = lam - len;
+    if (rho_a == 0.0 || rho_b == 0.0)
+        return 0;
+    double v, i7;
+    if (lam > 0.0 && lb < 0.0) {
+        if (r2 == 0.0)
+            return 0;
+        *dist = fabs(perp);
+        v = 4.0 / (3.0 * r2 * r2) - tail(rho_a, lam, r2) - tail(rho_b, lb, r2);
+        i7 = 16.0 / (15.0 * r2 * r2 * r2) - tail7(rho_a, lam, r2) -
+             tail7(rho_b, lb, r2);
+        /* d |P - segment| = the unit normal towards P */
+        const double sg = perp > 0.0 ? 1.0 : -1.0;
+        *nx = -uy * sg;
+        *ny = ux * sg;
+    } else {
+        const int at_a = lam <= 0.0;
+        *dist = at_a ? rho_a : rho_b;
+        v = fabs(tail(rho_a, lam, r2) - tail(rho_b, lb, r2));
+        i7 = fabs(tail7(rho_a, lam, r2) - tail7(rho_b, lb, r2));
+        *nx = at_a ? dx / rho_a : ex / rho_b;
+        *ny = at_a ? dy / rho_a : ey / rho_b;
+    }
+    if (isnan(v) || v < 0.0 || !isfinite(v))
+        return 0;
+    /* along: rho_a^-5 - rho_b^-5; across: -5 perp int (t^2 + r2)^-7/2 */
+    const double ra2 = rho_a * rho_a, rb2 = rho_b * rho_b;
+    const double g_lam = 1.0 / (ra2 * ra2 * rho_a) - 1.0 / (rb2 * rb2 * rho_b);
+    const double g_perp = -5.0 * perp * i7;
+    *term = v;
+    *gx = g_lam * ux - g_perp * uy;
+    *gy = g_lam * uy + g_perp * ux;
+    return 1;
+}
+
+/* The window's slope at d (0 outside (r1, r2)). */
+static double window_slope(double d, double r1, double r2)
+{
+    if (d <= r1 || d >= r2)
+        return 0.0;
+    const double t = (r2 - d) / (r2 - r1);
+    return -6.0 * t * (1.0 - t) / (r2 - r1);
+}
+
+int fl_sdist_eval_near_grad(const fl_sdist *f, const fl_sdist_near *near,
+                            double x, double y, double *c, double *gx,
+                            double *gy)
+{
+    double phi = 0.0, px = 0.0, py = 0.0;
+    const double r2w = near->r2;
+    *gx = *gy = 0.0;
+    for (size_t k = 0; k < near->n_seg; k++) {
+        const double *sg = f->seg + FL_SEG * near->seg[k];
+        if (x < sg[7] - r2w || x > sg[9] + r2w || y < sg[8] - r2w ||
+            y > sg[10] + r2w)
+            continue;
+        double term, d, tx, ty, nx, ny;
+        if (!segment_term_grad(sg, x, y, &term, &d, &tx, &ty, &nx, &ny)) {
+            *c = 0.0; /* on the route */
+            return 1;
+        }
+        const double w = window(d, near->r1, near->r2);
+        if (w > 0.0) {
+            const double dw = window_slope(d, near->r1, near->r2);
+            phi += w * term;
+            px += w * tx + dw * term * nx;
+            py += w * ty + dw * term * ny;
+        }
+    }
+    for (size_t k = 0; k < near->n_vert; k++) {
+        const double *v = f->vert + 3 * near->vert[k];
+        const double vx = x - v[0], vy = y - v[1];
+        const double r2 = vx * vx + vy * vy;
+        if (r2 >= r2w * r2w)
+            continue;
+        if (!(r2 > 0.0)) {
+            *c = 0.0;
+            return 1;
+        }
+        const double r = sqrt(r2);
+        const double w = window(r, near->r1, near->r2);
+        if (!(w > 0.0))
+            continue;
+        const double term = v[2] / (r2 * r2);
+        const double dw = window_slope(r, near->r1, near->r2);
+        /* grad c_v r^-4 = -4 c_v r^-6 (P - V) */
+        const double g = -4.0 * term / r2;
+        phi += w * term;
+        px += w * g * vx + dw * term * vx / r;
+        py += w * g * vy + dw * term * vy / r;
+    }
+    if (isinf(phi)) {
+        *c = 0.0;
+        return 1;
+    }
+    if (!(phi > 0.0))
+        return 0;
+    const double ds = pow(0.75 * phi, -0.25);
+    /* d_s = (3/4 phi)^-1/4: grad d_s = -d_s / (4 phi) grad phi */
+    *c = ds;
+    *gx = -ds / (4.0 * phi) * px;
+    *gy = -ds / (4.0 * phi) * py;
+    return 1;
+}
+
 fl_status fl_sdist_near_init(fl_sdist_near *near, const fl_sdist *f,
                              double cx, double cy, double reach, double r1,
                              double r2, fl_error *err)
