@@ -18,22 +18,9 @@ static int domain_ok(double s0, double s1)
 /* D(s) - s for s in [0, 1], 0 < s0 <= s1 < 1. */
 static double shift(double s, double s0, double s1)
 {
-    const double ds = s1 - s0;
-    if (s <= s0) {
-        /* e s^2 + f s - s = (s1 - s0) q (2 - q), q = s / s0 */
-        const double q = s / s0;
-        return ds * q * (2.0 - q);
-    }
-    /* D = 1 - 2x / (h + S), x = 1 - s, S = sqrt(h^2 + 4 g x);
-     * D - s = x (h + S - 2) / (h + S), and
-     * h + S - 2 = (s1 - s0) (2/b + 4 (s - s0) / (b^2 (S + 1))), b = 1 - s1. */
-    const double x = 1.0 - s;
-    const double b = 1.0 - s1;
-    const double h = 2.0 * (1.0 - s0) / b - 1.0;
-    const double g = (s0 - s1) / (b * b);
-    const double root = sqrt(h * h + 4.0 * g * x);
-    const double excess = ds * (2.0 / b + 4.0 * (s - s0) / (b * b * (root + 1.0)));
-    return x * excess / (h + root);
+    double sh, slope;
+    fl_distortion_shift_slope(s, s0, s1, &sh, &slope);
+    return sh;
 }
 
 void fl_distortion_shift_slope(double s, double s0, double s1, double *shift_out,
@@ -41,12 +28,16 @@ void fl_distortion_shift_slope(double s, double s0, double s1, double *shift_out
 {
     const double ds = s1 - s0;
     if (s <= s0) {
+        /* e s^2 + f s - s = (s1 - s0) q (2 - q), q = s / s0 */
         const double q = s / s0;
         *shift_out = ds * q * (2.0 - q);
         *slope = 2.0 * (s0 - s1) / (s0 * s0) * s + 2.0 * s1 / s0 - 1.0;
         return;
     }
-    /* as in shift(), one square root for both */
+    /* D = 1 - 2x / (h + S), x = 1 - s, S = sqrt(h^2 + 4 g x);
+     * D - s = x (h + S - 2) / (h + S), and
+     * h + S - 2 = (s1 - s0) (2/b + 4 (s - s0) / (b^2 (S + 1))), b = 1 - s1;
+     * D' = (2 (h + S) - 4 g x / S) / (h + S)^2 */
     const double x = 1.0 - s;
     const double b = 1.0 - s1;
     const double h = 2.0 * (1.0 - s0) / b - 1.0;

@@ -25,21 +25,37 @@ static double tail(double rho, double lam, double r2)
     return (3.0 * q * q - r2 * q * q * q) / 3.0;
 }
 
-/* One segment's integral at P; *dist receives |P - segment|. The segment
- * is stored as ax, ay, bx, by, ux, uy (unit direction), length and its
- * box xmin, ymin, xmax, ymax. */
+/* P in a segment's frame: offsets from its ends A and B, the offset lam
+ * along it from A (lb from B), the signed offset perp across it, perp^2
+ * and the distances to its ends. The segment is stored as ax, ay, bx, by,
+ * ux, uy (unit direction), length and its box xmin, ymin, xmax, ymax. */
+typedef struct seg_frame {
+    double dx, dy, ex, ey, lam, lb, perp, r2, rho_a, rho_b;
+} seg_frame;
+
+static seg_frame frame_of(const double *s, double px, double py)
+{
+    seg_frame g;
+    g.dx = px - s[0];
+    g.dy = py - s[1];
+    g.lam = g.dx * s[4] + g.dy * s[5];
+    g.perp = g.dy * s[4] - g.dx * s[5];
+    g.r2 = g.perp * g.perp;
+    g.ex = px - s[2];
+    g.ey = py - s[3];
+    g.rho_a = sqrt(g.dx * g.dx + g.dy * g.dy);
+    g.rho_b = sqrt(g.ex * g.ex + g.ey * g.ey);
+    g.lb = g.lam - s[6];
+    return g;
+}
+
+/* One segment's integral at P; *dist receives |P - segment|. */
 static double segment_term(const double *s, double px, double py,
                            double *dist)
 {
-    const double ux = s[4], uy = s[5], len = s[6];
-    const double dx = px - s[0], dy = py - s[1];
-    const double lam = dx * ux + dy * uy;
-    const double perp = dy * ux - dx * uy;
-    const double r2 = perp * perp;
-    const double ex = px - s[2], ey = py - s[3];
-    const double rho_a = sqrt(dx * dx + dy * dy);
-    const double rho_b = sqrt(ex * ex + ey * ey);
-    const double lb = lam - len;
+    const seg_frame g = frame_of(s, px, py);
+    const double lam = g.lam, lb = g.lb, perp = g.perp, r2 = g.r2;
+    const double rho_a = g.rho_a, rho_b = g.rho_b;
     if (rho_a == 0.0 || rho_b == 0.0) {
         *dist = 0.0;
         return INFINITY; /* P at an end */
@@ -168,15 +184,10 @@ static int segment_term_grad(const double *s, double px, double py,
                              double *term, double *dist, double *gx,
                              double *gy, double *nx, double *ny)
 {
-    const double ux = s[4], uy = s[5], len = s[6];
-    const double dx = px - s[0], dy = py - s[1];
-    const double lam = dx * ux + dy * uy;
-    const double perp = dy * ux - dx * uy;
-    const double r2 = perp * perp;
-    const double ex = px - s[2], ey = py - s[3];
-    const double rho_a = sqrt(dx * dx + dy * dy);
-    const double rho_b = sqrt(ex * ex + ey * ey);
-    const double lb = lam - len;
+    const seg_frame g = frame_of(s, px, py);
+    const double ux = s[4], uy = s[5];
+    const double lam = g.lam, lb = g.lb, perp = g.perp, r2 = g.r2;
+    const double rho_a = g.rho_a, rho_b = g.rho_b;
     if (rho_a == 0.0 || rho_b == 0.0)
         return 0;
     double v, i7;
@@ -196,8 +207,8 @@ static int segment_term_grad(const double *s, double px, double py,
         *dist = at_a ? rho_a : rho_b;
         v = fabs(tail(rho_a, lam, r2) - tail(rho_b, lb, r2));
         i7 = fabs(tail7(rho_a, lam, r2) - tail7(rho_b, lb, r2));
-        *nx = at_a ? dx / rho_a : ex / rho_b;
-        *ny = at_a ? dy / rho_a : ey / rho_b;
+        *nx = at_a ? g.dx / rho_a : g.ex / rho_b;
+        *ny = at_a ? g.dy / rho_a : g.ey / rho_b;
     }
     if (isnan(v) || v < 0.0 || !isfinite(v))
         return 0;
