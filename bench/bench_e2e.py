@@ -4,13 +4,14 @@ data to the same output format, side by side, with wall time, peak memory
 (GNU time) and throughput. Not a test.
 
     bench/bench_e2e.py [--build build] [--sizes 200000,2000000] [--blends flow,paper]
-                       [--keep DIR]
+                       [--threads all,1] [--keep DIR]
 
 Inputs: the Munich OpenStreetMap extract from ../shared/data (when present),
 read from the .pbf with a real route; and generated cities (a street grid
 with many vertices per street, in EPSG:25833) of the given vertex counts,
 each with a staircase route of 100 segments through it. One row per data
-set and blend.
+set, blend and thread count (GDAL_NUM_THREADS), and the speed-up from one
+thread to all cores.
 """
 import argparse
 import os
@@ -81,8 +82,18 @@ def main(argv):
     ap.add_argument("--keep")
     ap.add_argument("--blends", default="flow,paper",
                     help="ogrfocusline -blend values to time, one row each")
+    ap.add_argument("--threads", default="all,1",
+                    help="GDAL_NUM_THREADS values to time (all: every core)")
     args = ap.parse_args(argv[1:])
     blends = [b for b in args.blends.split(",") if b]
+    threads = [t for t in args.threads.split(",") if t]
+    runs = [(b, t) for b in blends for t in threads]
+
+    def config(t):
+        return [] if t == "all" else ["--config", "GDAL_NUM_THREADS", t]
+
+    def label(blend, t):
+        return blend + ("" if t == "all" else ", %s thread%s" % (t, "" if t == "1" else "s"))
     binary = os.path.join(args.build, "apps", "ogrfocusline")
     work = args.keep or tempfile.mkdtemp(prefix="focusline-bench-")
     os.makedirs(work, exist_ok=True)
@@ -91,36 +102,43 @@ def main(argv):
     if os.path.exists(munich):
         t_o2o, m_o2o, _ = timed(["ogr2ogr", "-overwrite", "-t_srs", "EPSG:25832",
                                  os.path.join(work, "munich_o2o.gpkg"), munich])
-        for blend in blends:
+        for blend, t in runs:
             out = os.path.join(work, "munich_fl.gpkg")
-            t_fl, m_fl, err = timed([binary, "-overwrite", "-blend", blend, "-route", munich,
-                                     "-route_layer", "multilinestrings", "-route_where",
-                                     "name = 'Traumpfad München-Venedig'", out, munich])
+            t_fl, m_fl, err = timed([binary, *config(t), "-overwrite", "-blend", blend,
+                                     "-route", munich, "-route_layer", "multilinestrings",
+                                     "-route_where", "name = 'Traumpfad München-Venedig'",
+                                     out, munich])
             vin = int(err.split(" vertices in")[0].split()[-1])
             foci = int(err.split(" route segments")[0].split()[-1])
-            rows.append(("Munich .pbf, all layers, " + blend, vin, foci, t_fl, t_o2o, m_fl,
-                         m_o2o))
+            rows.append(("Munich .pbf, all layers, " + label(blend, t), vin, foci, t_fl,
+                         t_o2o, m_fl, m_o2o))
     for n in [int(s) for s in args.sizes.split(",") if s]:
         src = os.path.join(work, "city_%d.gpkg" % n)
         if not os.path.exists(src):
             city(src, n)
         t_o2o, m_o2o, _ = timed(["ogr2ogr", "-overwrite", "-t_srs", "EPSG:4326",
                                  os.path.join(work, "city_%d_o2o.gpkg" % n), src])
-        for blend in blends:
+        for blend, t in runs:
             out = os.path.join(work, "city_%d_fl.gpkg" % n)
-            t_fl, m_fl, err = timed([binary, "-overwrite", "-blend", blend, "-route_layer",
-                                     "route", out, src])
+            t_fl, m_fl, err = timed([binary, *config(t), "-overwrite", "-blend", blend,
+                                     "-route_layer", "route", out, src])
             vin = int(err.split(" vertices in")[0].split()[-1])
             foci = int(err.split(" route segments")[0].split()[-1])
-            rows.append(("city, %d vertices, %s" % (n, blend), vin, foci, t_fl, t_o2o, m_fl,
-                         m_o2o))
-    print("%-32s %10s %6s %9s %9s %7s %10s %10s %16s" % (
+            rows.append(("city, %d vertices, %s" % (n, label(blend, t)), vin, foci, t_fl,
+                         t_o2o, m_fl, m_o2o))
+    print("%-42s %10s %6s %9s %9s %7s %10s %10s %16s" % (
         "data", "vertices", "foci", "focusl s", "ogr2ogr s", "ratio", "focusl MiB",
         "ogr2ogr MiB", "vertex*foci/s"))
     for name, vin, foci, t_fl, t_o2o, m_fl, m_o2o in rows:
-        print("%-32s %10d %6d %9.2f %9.2f %7.2f %10.1f %10.1f %16.3e" % (
+        print("%-42s %10d %6d %9.2f %9.2f %7.2f %10.1f %10.1f %16.3e" % (
             name, vin, foci, t_fl, t_o2o, t_fl / max(t_o2o, 1e-3), m_fl, m_o2o,
             vin * foci / max(t_fl, 1e-3)))
+    seconds = {name: t_fl for name, _, _, t_fl, _, _, _ in rows}
+    for name, t_all in seconds.items():
+        one = name + ", 1 thread"
+        if one in seconds:
+            print("speed-up from 1 thread to all %d cores, %s: %.2f" % (
+                os.cpu_count() or 1, name, seconds[one] / max(t_all, 1e-3)))
     if not args.keep:
         shutil.rmtree(work)
     return 0

@@ -15,6 +15,7 @@
 #define FL_FLOW_H
 
 #include "fl_internal.h"
+#include "fl_parallel.h"
 
 /* Nodes per tile side. */
 #define FL_TILE 32
@@ -206,13 +207,5 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
 void fl_flow_free(fl_flow *flow);
 /* The whole map of the flow blend at one finite point. */
 void fl_flow_warp_point(const fl_flow *flow, double *x, double *y);
-
-/* parallel.c: runs fn(ctx, i) for every i in [0, n) on up to n_threads
- * threads (0: one per online core), the calling thread included; when a
- * thread cannot start, the others do its share. */
-void fl_parallel_for(size_t n, int n_threads,
-                     void (*fn)(void *ctx, size_t i), void *ctx);
-/* The number of threads n_threads asks for (0: one per online core). */
-int fl_parallel_threads(int n_threads);
 
 #endif /* FL_FLOW_H */

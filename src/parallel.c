@@ -3,7 +3,7 @@
  * threads. Items are handed out one at a time from a shared counter, so
  * uneven items (tiles near and far from the route) balance themselves.
  */
-#include "fl_flow.h"
+#include "fl_parallel.h"
 
 #include <pthread.h>
 #include <stdatomic.h>
@@ -11,19 +11,29 @@
 
 typedef struct loop {
     void (*fn)(void *ctx, size_t i);
+    void (*fn_t)(void *ctx, size_t i, int thread);
     void *ctx;
     size_t n;
     atomic_size_t next;
 } loop;
 
+typedef struct seat {
+    loop *l;
+    int thread;
+} seat;
+
 static void *worker(void *arg)
 {
-    loop *l = arg;
+    const seat *s = arg;
+    loop *l = s->l;
     for (;;) {
         const size_t i = atomic_fetch_add(&l->next, 1);
         if (i >= l->n)
             break;
-        l->fn(l->ctx, i);
+        if (l->fn_t)
+            l->fn_t(l->ctx, i, s->thread);
+        else
+            l->fn(l->ctx, i);
     }
     return NULL;
 }
@@ -36,22 +46,38 @@ int fl_parallel_threads(int n_threads)
     return cores < 1 ? 1 : (cores > 64 ? 64 : (int)cores);
 }
 
+static void run_loop(loop *l, int n_threads)
+{
+    atomic_init(&l->next, 0);
+    int want = fl_parallel_threads(n_threads);
+    if ((size_t)want > l->n)
+        want = (int)l->n;
+    pthread_t th[64];
+    seat seats[64];
+    int started = 0;
+    for (int t = 1; t < want; t++) {
+        seats[started] = (seat){l, started + 1};
+        if (pthread_create(&th[started], NULL, worker, &seats[started]) != 0)
+            break; /* fewer threads: the others share the work */
+        started++;
+    }
+    const seat self = {l, 0};
+    worker((void *)&self);
+    for (int t = 0; t < started; t++)
+        pthread_join(th[t], NULL);
+}
+
 void fl_parallel_for(size_t n, int n_threads, void (*fn)(void *ctx, size_t i),
                      void *ctx)
 {
     loop l = {.fn = fn, .ctx = ctx, .n = n};
-    atomic_init(&l.next, 0);
-    int want = fl_parallel_threads(n_threads);
-    if ((size_t)want > n)
-        want = (int)n;
-    pthread_t th[64];
-    int started = 0;
-    for (int t = 1; t < want; t++) {
-        if (pthread_create(&th[started], NULL, worker, &l) != 0)
-            break; /* fewer threads: the others share the work */
-        started++;
-    }
-    worker(&l);
-    for (int t = 0; t < started; t++)
-        pthread_join(th[t], NULL);
+    run_loop(&l, n_threads);
+}
+
+void fl_parallel_for_each_thread(size_t n, int n_threads,
+                                 void (*fn)(void *ctx, size_t i, int thread),
+                                 void *ctx)
+{
+    loop l = {.fn_t = fn, .ctx = ctx, .n = n};
+    run_loop(&l, n_threads);
 }

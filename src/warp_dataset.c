@@ -10,6 +10,7 @@
 #include "fl_geometry.h"
 #include "fl_ogr_internal.h"
 #include "fl_output.h"
+#include "fl_parallel.h"
 #include "fl_quality.h"
 #include "fl_roundabout.h"
 #include "fl_run.h"
@@ -22,6 +23,7 @@
 #include <cpl_vsi.h>
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* One source layer and where it goes. */
@@ -67,6 +69,10 @@ struct fl_run {
         double key[4];          /* vertices, first vertex, perimeter */
     } *rings;
     size_t n_rings;
+    int n_threads;              /* GDAL_NUM_THREADS (0: every core) */
+    struct batch *batch;        /* features read, waiting to be warped */
+    fl_geom_warper *warpers;    /* one per thread of the batch warp */
+    int n_warpers;
 };
 
 #define FL_TRANSACTION_SIZE 100000
@@ -827,10 +833,22 @@ static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
     return 1;
 }
 
-/* Reprojects, warps and reprojects back one geometry (consumed). */
-static OGRGeometryH warp_geometry(run *r, const layer_job *job, OGRGeometryH g,
-                                  long long fid)
+/* The role of a source feature in the quality report. */
+static int report_role(const run *r, const layer_job *job, long long fid)
 {
+    return job->src == r->route_layer  ? FL_QUALITY_ROUTE
+           : is_kept_ring(r, job, fid) ? FL_QUALITY_KEPT
+                                       : FL_QUALITY_FEATURE;
+}
+
+/* Before the warp: made linear, counted when invalid, into the working
+ * CRS. Returns the geometry (consumed g) and sets *warp when it is to be
+ * warped (not empty, transformed), and *before to a copy for the report. */
+static OGRGeometryH before_warp(run *r, const layer_job *job, OGRGeometryH g, int *warp,
+                                OGRGeometryH *before)
+{
+    *warp = 0;
+    *before = NULL;
     if (!g || OGR_G_IsEmpty(g))
         return g;
     g = linear(g);
@@ -844,19 +862,19 @@ static OGRGeometryH warp_geometry(run *r, const layer_job *job, OGRGeometryH g,
         r->n_unprojected++; /* written as it is */
         return g;
     }
-    OGRGeometryH before = r->quality ? OGR_G_Clone(g) : NULL;
-    if (!fl_geom_warp(&r->warper, g)) {
-        OGR_G_DestroyGeometry(g);
-        OGR_G_DestroyGeometry(before);
-        CPLError(CE_Failure, CPLE_OutOfMemory, "out of memory while warping");
-        return NULL;
-    }
+    *warp = 1;
+    *before = r->quality ? OGR_G_Clone(g) : NULL;
+    return g;
+}
+
+/* After the warp: measured for the report, back into the output CRS.
+ * Returns g, or NULL (g destroyed) after a CPLError. */
+static OGRGeometryH after_warp(run *r, const layer_job *job, OGRGeometryH g,
+                               OGRGeometryH before, long long fid)
+{
     if (before) {
-        const int role = job->src == r->route_layer  ? FL_QUALITY_ROUTE
-                         : is_kept_ring(r, job, fid) ? FL_QUALITY_KEPT
-                                                          : FL_QUALITY_FEATURE;
-        const int ok = fl_quality_add(r->quality, before, g, role, OGR_L_GetName(job->dst),
-                                      fid);
+        const int ok = fl_quality_add(r->quality, before, g, report_role(r, job, fid),
+                                      OGR_L_GetName(job->dst), fid);
         OGR_G_DestroyGeometry(before);
         if (!ok) {
             OGR_G_DestroyGeometry(g);
@@ -868,11 +886,153 @@ static OGRGeometryH warp_geometry(run *r, const layer_job *job, OGRGeometryH g,
     return g;
 }
 
+/* Reprojects, warps and reprojects back one geometry (consumed), on the
+ * calling thread. */
+static OGRGeometryH warp_geometry(run *r, const layer_job *job, OGRGeometryH g,
+                                  long long fid)
+{
+    int warp;
+    OGRGeometryH before;
+    g = before_warp(r, job, g, &warp, &before);
+    if (!warp)
+        return g;
+    if (!fl_geom_warp(&r->warper, g)) {
+        OGR_G_DestroyGeometry(g);
+        OGR_G_DestroyGeometry(before);
+        CPLError(CE_Failure, CPLE_OutOfMemory, "out of memory while warping");
+        return NULL;
+    }
+    return after_warp(r, job, g, before, fid);
+}
+
 #define MAX_GEOM_FIELDS 16
+
+/* Features are read into a batch, their geometries warped together on
+ * every thread (the model is read-only, each thread has its own scratch),
+ * then measured and written in the order read. A batch holds at most
+ * FL_BATCH_FEATURES features or about FL_BATCH_VERTICES vertices, so
+ * memory does not grow with the data. */
+#define FL_BATCH_FEATURES 4096
+#define FL_BATCH_VERTICES 262144
+
+typedef struct pending_geom {
+    OGRGeometryH g;      /* working CRS when warp, else as it is */
+    OGRGeometryH before; /* for the report, or NULL */
+    int warp;            /* 1: to be warped */
+    int failed;          /* out of memory while warping */
+} pending_geom;
+
+typedef struct pending_feature {
+    layer_job *job;
+    OGRFeatureH out;     /* attributes and FID set, geometries to come */
+    long long fid;       /* the source FID */
+    size_t first;        /* its geometries: geoms[first .. first + n) */
+    int n;
+} pending_feature;
+
+struct batch {
+    pending_feature *features;
+    size_t n_features, cap_features;
+    pending_geom *geoms;
+    size_t n_geoms, cap_geoms;
+    size_t n_vertices;
+};
+
+static void drop_batch(struct batch *b)
+{
+    for (size_t i = 0; i < b->n_geoms; i++) {
+        OGR_G_DestroyGeometry(b->geoms[i].g);
+        OGR_G_DestroyGeometry(b->geoms[i].before);
+    }
+    for (size_t i = 0; i < b->n_features; i++)
+        OGR_F_Destroy(b->features[i].out);
+    b->n_geoms = b->n_features = b->n_vertices = 0;
+}
+
+static void free_batch(run *r)
+{
+    if (r->batch) {
+        drop_batch(r->batch);
+        CPLFree(r->batch->features);
+        CPLFree(r->batch->geoms);
+        CPLFree(r->batch);
+        r->batch = NULL;
+    }
+    for (int i = 0; i < r->n_warpers; i++)
+        fl_geom_warper_clear(&r->warpers[i]);
+    CPLFree(r->warpers);
+    r->warpers = NULL;
+    r->n_warpers = 0;
+}
+
+static size_t vertex_count(OGRGeometryH g)
+{
+    const int parts = OGR_G_GetGeometryCount(g);
+    if (parts == 0)
+        return (size_t)OGR_G_GetPointCount(g);
+    size_t n = 0;
+    for (int i = 0; i < parts; i++)
+        n += vertex_count(OGR_G_GetGeometryRef(g, i));
+    return n;
+}
+
+static void warp_pending(void *ctx, size_t i, int thread)
+{
+    run *r = ctx;
+    pending_geom *pg = &r->batch->geoms[i];
+    if (pg->warp && !fl_geom_warp(&r->warpers[thread], pg->g))
+        pg->failed = 1;
+}
 
 static int commit_group(run *r, int again);
 
-static int write_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
+/* Warps the batch on every thread, then measures and writes it. */
+static int flush_batch(run *r)
+{
+    struct batch *b = r->batch;
+    if (!b || b->n_features == 0)
+        return 1;
+    fl_parallel_for_each_thread(b->n_geoms, r->n_warpers, warp_pending, r);
+    int ok = 1;
+    size_t done = 0;
+    for (; done < b->n_features && ok; done++) {
+        pending_feature *pf = &b->features[done];
+        for (int k = 0; k < pf->n; k++) {
+            pending_geom *pg = &b->geoms[pf->first + (size_t)k];
+            OGRGeometryH g = pg->g;
+            pg->g = NULL;
+            if (pg->failed) {
+                OGR_G_DestroyGeometry(g);
+                CPLError(CE_Failure, CPLE_OutOfMemory, "out of memory while warping");
+                ok = 0;
+                break;
+            }
+            if (pg->warp) {
+                g = after_warp(r, pf->job, g, pg->before, pf->fid);
+                pg->before = NULL;
+                if (!g) {
+                    ok = 0;
+                    break;
+                }
+            }
+            OGR_F_SetGeomFieldDirectly(pf->out, k, g);
+        }
+        if (ok && OGR_L_CreateFeature(pf->job->dst, pf->out) != OGRERR_NONE) {
+            CPLError(CE_Failure, CPLE_AppDefined, "cannot write feature %lld of layer '%s': %s",
+                     pf->fid, OGR_L_GetName(pf->job->dst), fl_last_error());
+            ok = 0;
+        }
+        r->stats.n_features++;
+        if (ok && r->in_transaction && r->stats.n_features % FL_TRANSACTION_SIZE == 0)
+            ok = commit_group(r, 1);
+        if (ok && (r->stats.n_features & 255) == 0)
+            ok = progress(r, r->fraction);
+    }
+    drop_batch(b);
+    return ok;
+}
+
+static int queue_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
 {
     (void)ctx;
     layer_job *job = NULL;
@@ -881,43 +1041,48 @@ static int write_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
             job = &r->jobs[i];
     if (!job)
         return 1;
-    OGRGeometryH geoms[MAX_GEOM_FIELDS];
+    struct batch *b = r->batch;
     int n_geom = OGR_F_GetGeomFieldCount(f);
     n_geom = n_geom > MAX_GEOM_FIELDS ? MAX_GEOM_FIELDS : n_geom;
+    const int kept = n_geom < job->n_geom ? n_geom : job->n_geom;
+    if (b->n_features == b->cap_features) {
+        b->cap_features = b->cap_features ? 2 * b->cap_features : 256;
+        b->features = CPLRealloc(b->features, b->cap_features * sizeof *b->features);
+    }
+    if (b->n_geoms + (size_t)kept > b->cap_geoms) {
+        while (b->n_geoms + (size_t)kept > b->cap_geoms)
+            b->cap_geoms = b->cap_geoms ? 2 * b->cap_geoms : 256;
+        b->geoms = CPLRealloc(b->geoms, b->cap_geoms * sizeof *b->geoms);
+    }
+    /* the geometries out first: the attributes are copied without them */
+    OGRGeometryH geoms[MAX_GEOM_FIELDS];
     for (int i = 0; i < n_geom; i++)
         geoms[i] = OGR_F_StealGeometryEx(f, i);
-    OGRFeatureH out = OGR_F_Create(OGR_L_GetLayerDefn(job->dst));
-    OGR_F_SetFromWithMap(out, f, TRUE, job->field_map);
+    for (int i = kept; i < n_geom; i++)
+        OGR_G_DestroyGeometry(geoms[i]);
+    pending_feature *pf = &b->features[b->n_features++];
+    pf->job = job;
+    pf->fid = (long long)OGR_F_GetFID(f);
+    pf->first = b->n_geoms;
+    pf->n = kept;
+    pf->out = OGR_F_Create(OGR_L_GetLayerDefn(job->dst));
+    OGR_F_SetFromWithMap(pf->out, f, TRUE, job->field_map);
     if (job->fid_field < 0)
-        OGR_F_SetFID(out, OGR_F_GetFID(f));
+        OGR_F_SetFID(pf->out, OGR_F_GetFID(f));
     else if (OGR_F_IsFieldSetAndNotNull(f, job->fid_field))
-        OGR_F_SetFID(out, OGR_F_GetFieldAsInteger64(f, job->fid_field));
+        OGR_F_SetFID(pf->out, OGR_F_GetFieldAsInteger64(f, job->fid_field));
     else
-        OGR_F_SetFID(out, OGRNullFID);
-    int ok = 1;
-    for (int i = 0; i < n_geom; i++) {
-        if (!ok || i >= job->n_geom) {
-            OGR_G_DestroyGeometry(geoms[i]);
-            continue;
-        }
-        OGRGeometryH g = warp_geometry(r, job, geoms[i], (long long)OGR_F_GetFID(f));
-        if (!g && geoms[i])
-            ok = 0;
-        else
-            OGR_F_SetGeomFieldDirectly(out, i, g);
+        OGR_F_SetFID(pf->out, OGRNullFID);
+    for (int i = 0; i < kept; i++) {
+        pending_geom *pg = &b->geoms[b->n_geoms++];
+        pg->failed = 0;
+        pg->g = before_warp(r, job, geoms[i], &pg->warp, &pg->before);
+        if (pg->warp)
+            b->n_vertices += vertex_count(pg->g);
     }
-    if (ok && OGR_L_CreateFeature(job->dst, out) != OGRERR_NONE) {
-        CPLError(CE_Failure, CPLE_AppDefined, "cannot write feature %lld of layer '%s': %s",
-                 (long long)OGR_F_GetFID(f), OGR_L_GetName(job->dst), fl_last_error());
-        ok = 0;
-    }
-    OGR_F_Destroy(out);
-    r->stats.n_features++;
-    if (ok && r->in_transaction && r->stats.n_features % FL_TRANSACTION_SIZE == 0)
-        ok = commit_group(r, 1);
-    if (ok && (r->stats.n_features & 255) == 0)
-        ok = progress(r, r->fraction);
-    return ok;
+    if (b->n_features >= FL_BATCH_FEATURES || b->n_vertices >= FL_BATCH_VERTICES)
+        return flush_batch(r);
+    return 1;
 }
 
 /* Commits the features written so far when the output has transactions
@@ -947,7 +1112,15 @@ static int copy_dataset(run *r, GDALDatasetH ds, OGRLayerH only, int is_source)
     /* features in groups of FL_TRANSACTION_SIZE, as ogr2ogr does */
     r->in_transaction = GDALDatasetTestCapability(r->out.ds, ODsCTransactions) &&
                         GDALDatasetStartTransaction(r->out.ds, FALSE) == OGRERR_NONE;
-    int ok = for_each_feature(r, ds, only, write_feature, NULL);
+    if (!r->batch) {
+        r->batch = CPLCalloc(1, sizeof *r->batch);
+        r->n_warpers = fl_parallel_threads(r->n_threads);
+        r->warpers = CPLCalloc((size_t)r->n_warpers, sizeof *r->warpers);
+        for (int i = 0; i < r->n_warpers; i++)
+            fl_geom_warper_init(&r->warpers[i], r->model, r->tolerance);
+    }
+    int ok = for_each_feature(r, ds, only, queue_feature, NULL) && flush_batch(r);
+    drop_batch(r->batch); /* what a failure left */
     ok = commit_group(r, 0) && ok;
     /* these layers are done: forget them, so a later dataset with the same
      * layer handles cannot be confused with them */
@@ -984,9 +1157,21 @@ static int resolve_lengths(run *r)
     return 1;
 }
 
+/* GDAL_NUM_THREADS, as GDAL's drivers read it: ALL_CPUS (the default
+ * here) or a count; 0 for every core. */
+static int threads_from_config(void)
+{
+    const char *v = CPLGetConfigOption("GDAL_NUM_THREADS", "ALL_CPUS");
+    if (EQUAL(v, "ALL_CPUS"))
+        return 0;
+    const int n = atoi(v);
+    return n > 0 ? n : 0;
+}
+
 static int build(run *r, int n_src, GDALDatasetH *src)
 {
     const fl_warp_options *o = r->o;
+    r->n_threads = threads_from_config();
     if (o->s_srs && !(r->s_srs = fl_srs_from_user("-s_srs", o->s_srs)))
         return 0;
     if (!locate_route(r, n_src, src))
@@ -1066,7 +1251,7 @@ static int build(run *r, int n_src, GDALDatasetH *src)
     fl_error err;
     if (fl_model_set_blend(r->model, (fl_blend)r->o->blend, &err) != FL_OK ||
         fl_model_set_separate_legs(r->model, r->o->separate_legs, &err) != FL_OK ||
-        fl_model_prepare(r->model, 0, &err) != FL_OK) {
+        fl_model_prepare(r->model, r->n_threads, &err) != FL_OK) {
         CPLError(CE_Failure, CPLE_AppDefined, "%s", err.message);
         return 0;
     }
@@ -1096,6 +1281,11 @@ static void fill_stats(run *r)
     s->n_vertices_in = (long long)r->warper.n_vertices_in;
     s->n_vertices_out = (long long)r->warper.n_vertices_out;
     s->n_non_finite = (long long)r->warper.n_non_finite;
+    for (int i = 0; i < r->n_warpers; i++) {
+        s->n_vertices_in += (long long)r->warpers[i].n_vertices_in;
+        s->n_vertices_out += (long long)r->warpers[i].n_vertices_out;
+        s->n_non_finite += (long long)r->warpers[i].n_non_finite;
+    }
     const char *label = fl_srs_label(r->work);
     if (label[0] == '\'') {
         char *proj = NULL;
@@ -1323,6 +1513,7 @@ static void release(run *r)
 {
     free_jobs(r);
     fl_geom_warper_clear(&r->warper);
+    free_batch(r);
     fl_model_free(r->model);
     fl_foci_clear(&r->foci);
     for (size_t i = 0; i < r->n_rings; i++)
