@@ -4,14 +4,16 @@ data to the same output format, side by side, with wall time, peak memory
 (GNU time) and throughput. Not a test.
 
     bench/bench_e2e.py [--build build] [--sizes 200000,2000000] [--blends flow,paper]
-                       [--threads all,1] [--keep DIR]
+                       [--threads all,1] [--splits 1] [--keep DIR]
 
 Inputs: the Munich OpenStreetMap extract from ../shared/data (when present),
 read from the .pbf with a real route; and generated cities (a street grid
 with many vertices per street, in EPSG:25833) of the given vertex counts,
 each with a staircase route of 100 segments through it. One row per data
 set, blend and thread count (GDAL_NUM_THREADS), and the speed-up from one
-thread to all cores.
+thread to all cores. --splits 1,10,100 also times the city with each route
+segment cut into that many collinear pieces (the same route, 100 to 10,000
+foci): how the cost grows with the number of foci alone.
 """
 import argparse
 import os
@@ -36,9 +38,10 @@ def timed(cmd):
     return float(last[0]), float(last[1]) / 1024.0, p.stderr
 
 
-def city(path, n_vertices):
+def city(path, n_vertices, split=1):
     """A square city of streets every 50 m, each street with vertices every
-    `step` m, chosen so that the total is about n_vertices; and a route."""
+    `step` m, chosen so that the total is about n_vertices; and a route of
+    100 segments, each cut into `split` collinear pieces."""
     side = max(1000.0, 5.0 * n_vertices ** 0.5)
     n_streets = int(side / 50.0) + 1
     step = 2.0 * n_streets * side / n_vertices
@@ -66,8 +69,11 @@ def city(path, n_vertices):
     route = ds.CreateLayer("route", srs, ogr.wkbLineString)
     g = ogr.Geometry(ogr.wkbLineString)
     cx, cy = x0 + side * 0.25, y0 + side * 0.25
-    for s in range(101):  # a staircase of 100 segments of 50 m
-        g.AddPoint_2D(cx + 50.0 * ((s + 1) // 2), cy + 50.0 * (s // 2))
+    corners = [(cx + 50.0 * ((s + 1) // 2), cy + 50.0 * (s // 2)) for s in range(101)]
+    g.AddPoint_2D(*corners[0])
+    for (ax, ay), (bx, by) in zip(corners, corners[1:]):  # a staircase, 50 m steps
+        for k in range(1, split + 1):
+            g.AddPoint_2D(ax + (bx - ax) * k / split, ay + (by - ay) * k / split)
     f = ogr.Feature(route.GetLayerDefn())
     f.SetGeometry(g)
     route.CreateFeature(f)
@@ -82,6 +88,8 @@ def main(argv):
     ap.add_argument("--keep")
     ap.add_argument("--blends", default="flow,paper",
                     help="ogrfocusline -blend values to time, one row each")
+    ap.add_argument("--splits", default="1",
+                    help="pieces per route segment of the generated cities")
     ap.add_argument("--threads", default="all,1",
                     help="GDAL_NUM_THREADS values to time (all: every core)")
     args = ap.parse_args(argv[1:])
@@ -112,10 +120,12 @@ def main(argv):
             foci = int(err.split(" route segments")[0].split()[-1])
             rows.append(("Munich .pbf, all layers, " + label(blend, t), vin, foci, t_fl,
                          t_o2o, m_fl, m_o2o))
-    for n in [int(s) for s in args.sizes.split(",") if s]:
-        src = os.path.join(work, "city_%d.gpkg" % n)
+    cities = [(int(s), int(k)) for s in args.sizes.split(",") if s
+              for k in args.splits.split(",") if k]
+    for n, split in cities:
+        src = os.path.join(work, "city_%d_%d.gpkg" % (n, split))
         if not os.path.exists(src):
-            city(src, n)
+            city(src, n, split)
         t_o2o, m_o2o, _ = timed(["ogr2ogr", "-overwrite", "-t_srs", "EPSG:4326",
                                  os.path.join(work, "city_%d_o2o.gpkg" % n), src])
         for blend, t in runs:
@@ -126,6 +136,9 @@ def main(argv):
             foci = int(err.split(" route segments")[0].split()[-1])
             rows.append(("city, %d vertices, %s" % (n, label(blend, t)), vin, foci, t_fl,
                          t_o2o, m_fl, m_o2o))
+            if split > 1:
+                rows[-1] = ("city, %d vertices x %d, %s" % (n, split, label(blend, t)),) + \
+                    rows[-1][1:]
     print("%-42s %10s %6s %9s %9s %7s %10s %10s %16s" % (
         "data", "vertices", "foci", "focusl s", "ogr2ogr s", "ratio", "focusl MiB",
         "ogr2ogr MiB", "vertex*foci/s"))
