@@ -35,10 +35,11 @@ enum {
 };
 
 /* Adds one feature's geometry before and after the warp (working CRS,
- * linear; the caller keeps both); role is an FL_QUALITY_* value. Returns 0
- * after a CPLError. */
+ * linear; the caller keeps both); role is an FL_QUALITY_* value, ring the
+ * kept roundabout (0, 1, ...) the feature is all or part of, for
+ * FL_QUALITY_KEPT. Returns 0 after a CPLError. */
 int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after,
-                   int role, const char *layer, long long fid);
+                   int role, int ring, const char *layer, long long fid);
 
 /* Computes what needs everything (folds, crossings, junctions) and fills
  * the counts of *stats. Returns 0 after a CPLError. */

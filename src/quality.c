@@ -83,8 +83,14 @@ struct fl_quality {
     long long n_junctions, n_angles;
     double angle_sum, angle_max;
     /* roundabouts kept with the route */
-    struct ring_rec { int layer; long long fid; double before, after; } *rings;
-    size_t n_rings, rings_cap;
+    struct ring_rec {
+        double *bx, *by, *ax, *ay; /* its vertices before and after */
+        size_t nb, na, capb, capa;
+        int *layer;                /* its features */
+        long long *fid;
+        size_t n_features;
+    } *rings;
+    size_t n_rings;
     /* folds */
     double grid_step;
     long long n_cells, n_folds;
@@ -187,6 +193,15 @@ void fl_quality_free(fl_quality *q)
     CPLFree(q->lines);
     CPLFree(q->intrusions);
     CPLFree(q->folds);
+    for (size_t i = 0; i < q->n_rings; i++) {
+        struct ring_rec *rr = &q->rings[i];
+        CPLFree(rr->bx);
+        CPLFree(rr->by);
+        CPLFree(rr->ax);
+        CPLFree(rr->ay);
+        CPLFree(rr->layer);
+        CPLFree(rr->fid);
+    }
     CPLFree(q->rings);
     CPLFree(q->ends);
     CPLFree(q->sx);
@@ -417,25 +432,25 @@ static int skip(fl_quality *q, GEOSGeometry *b, GEOSGeometry *a)
     return 1;
 }
 
-/* (max - min) / mean radius of a closed line string's vertices. */
-static double spread_of(OGRGeometryH g)
+/* Appends the vertices of line string g to (*x, *y)[0..*n). */
+static void add_vertices(OGRGeometryH g, double **x, double **y, size_t *n, size_t *cap)
 {
-    const int n = OGR_G_GetPointCount(g);
-    if (n < 4)
-        return 0.0;
-    double *x = CPLMalloc((size_t)n * sizeof *x), *y = CPLMalloc((size_t)n * sizeof *y);
-    for (int i = 0; i < n; i++) {
-        x[i] = OGR_G_GetX(g, i);
-        y[i] = OGR_G_GetY(g, i);
+    const int m = OGR_G_GetPointCount(g);
+    if (*n + (size_t)m > *cap) {
+        while (*n + (size_t)m > *cap)
+            *cap = *cap ? 2 * *cap : 64;
+        *x = CPLRealloc(*x, *cap * sizeof **x);
+        *y = CPLRealloc(*y, *cap * sizeof **y);
     }
-    const double s = fl_ring_spread(x, y, (size_t)n);
-    CPLFree(x);
-    CPLFree(y);
-    return s;
+    for (int i = 0; i < m; i++) {
+        (*x)[*n] = OGR_G_GetX(g, i);
+        (*y)[*n] = OGR_G_GetY(g, i);
+        (*n)++;
+    }
 }
 
 int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after, int role,
-                   const char *layer, long long fid)
+                   int ring, const char *layer, long long fid)
 {
     if (!before || OGR_G_IsEmpty(before) || !ready(q))
         return q->near_before || q->n_route == 0;
@@ -444,10 +459,20 @@ int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after, int r
     const int is_route = role == FL_QUALITY_ROUTE;
     if (role == FL_QUALITY_FEATURE)
         measure_corridor(q, before, li, fid);
-    if (role == FL_QUALITY_KEPT && t == wkbLineString) {
-        q->rings = grow(q->rings, &q->rings_cap, q->n_rings + 1, sizeof *q->rings);
-        const struct ring_rec rec = {li, fid, spread_of(before), spread_of(after)};
-        q->rings[q->n_rings++] = rec;
+    if (role == FL_QUALITY_KEPT && ring >= 0 && t == wkbLineString) {
+        if ((size_t)ring >= q->n_rings) {
+            q->rings = CPLRealloc(q->rings, (size_t)(ring + 1) * sizeof *q->rings);
+            memset(q->rings + q->n_rings, 0,
+                   ((size_t)ring + 1 - q->n_rings) * sizeof *q->rings);
+            q->n_rings = (size_t)ring + 1;
+        }
+        struct ring_rec *rr = &q->rings[ring];
+        add_vertices(before, &rr->bx, &rr->by, &rr->nb, &rr->capb);
+        add_vertices(after, &rr->ax, &rr->ay, &rr->na, &rr->capa);
+        rr->layer = CPLRealloc(rr->layer, (rr->n_features + 1) * sizeof *rr->layer);
+        rr->fid = CPLRealloc(rr->fid, (rr->n_features + 1) * sizeof *rr->fid);
+        rr->layer[rr->n_features] = li;
+        rr->fid[rr->n_features++] = fid;
     }
     if (t == wkbLineString || t == wkbMultiLineString) {
         GEOSGeometry *b = to_geos(q, before), *a = to_geos(q, after);
@@ -755,20 +780,36 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
     VSIFPrintfL(fp, "  \"polygons_made_invalid\": {\n    \"polygons\": %lld,\n"
                     "    \"valid_before\": %lld,\n    \"count\": %lld\n  },\n",
                 q->n_polygons, q->n_valid_before, q->n_made_invalid);
+    /* a roundabout's roundness from all its features' vertices (a ring may
+     * be drawn as several ways); rings none of whose features were
+     * written are left out */
     double worst_before = 0.0, worst_after = 0.0;
+    size_t n_measured = 0;
     for (size_t i = 0; i < q->n_rings; i++) {
-        worst_before = fmax(worst_before, q->rings[i].before);
-        worst_after = fmax(worst_after, q->rings[i].after);
+        const struct ring_rec *rr = &q->rings[i];
+        if (!rr->n_features)
+            continue;
+        n_measured++;
+        worst_before = fmax(worst_before, fl_ring_spread(rr->bx, rr->by, rr->nb));
+        worst_after = fmax(worst_after, fl_ring_spread(rr->ax, rr->ay, rr->na));
     }
     VSIFPrintfL(fp, "  \"roundabouts\": {\n    \"count\": %zu,\n"
                     "    \"max_spread_before\": %.6f,\n    \"max_spread_after\": %.6f,\n"
                     "    \"kept\": [",
-                q->n_rings, worst_before, worst_after);
-    for (size_t i = 0; i < q->n_rings; i++) {
-        VSIFPrintfL(fp, "%s\n      {\"layer\": ", i ? "," : "");
-        json_string(fp, q->layers[q->rings[i].layer]);
-        VSIFPrintfL(fp, ", \"fid\": %lld, \"spread_before\": %.6f, \"spread_after\": %.6f}",
-                    q->rings[i].fid, q->rings[i].before, q->rings[i].after);
+                n_measured, worst_before, worst_after);
+    for (size_t i = 0, k = 0; i < q->n_rings; i++) {
+        const struct ring_rec *rr = &q->rings[i];
+        if (!rr->n_features)
+            continue;
+        VSIFPrintfL(fp, "%s\n      {\"features\": [", k++ ? "," : "");
+        for (size_t m = 0; m < rr->n_features; m++) {
+            VSIFPrintfL(fp, "%s{\"layer\": ", m ? ", " : "");
+            json_string(fp, q->layers[rr->layer[m]]);
+            VSIFPrintfL(fp, ", \"fid\": %lld}", rr->fid[m]);
+        }
+        VSIFPrintfL(fp, "], \"spread_before\": %.6f, \"spread_after\": %.6f}",
+                    fl_ring_spread(rr->bx, rr->by, rr->nb),
+                    fl_ring_spread(rr->ax, rr->ay, rr->na));
     }
     VSIFPrintfL(fp, "]\n  },\n");
     VSIFPrintfL(fp, "  \"features_geos_cannot_read\": %lld,\n", q->n_not_measured);

@@ -105,9 +105,10 @@ def test_the_demo_town_with_the_paper_model(tmp_path):
     assert c["moved_out"] == 775 and c["samples_between_w_old_and_w_new"] == 844
     # the paper's model warps the roundabout out of round (the flow keeps it)
     rb = r["roundabouts"]
-    assert rb["count"] == 1 and rb["kept"][0]["fid"] == 68
+    assert rb["count"] == 1
+    assert rb["kept"][0]["features"] == [{"layer": "streets", "fid": 68}]
     assert rb["kept"][0]["spread_before"] < 1e-4
-    assert abs(rb["kept"][0]["spread_after"] - 0.112) < 0.001
+    assert abs(rb["kept"][0]["spread_after"] - 0.0994) < 0.0005
     # the paper's model folds the plane at the sharp turns of the route
     assert r["folds"]["count"] == 95
     xs = [p[0] for p in r["folds"]["first"]]

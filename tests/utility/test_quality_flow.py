@@ -31,9 +31,10 @@ def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
     assert c["samples"] == 14017 and c["count"] == 19
     assert c["moved_out"] == 825 and c["samples_between_w_old_and_w_new"] == 844
     # Station Circle stays round: the flow keeps the part of its ring that
-    # the route does not run along (the paper's model: spread 0.112)
+    # the route does not run along (the paper's model: spread 0.099)
     rb = r["roundabouts"]
-    assert rb["count"] == 1 and rb["kept"][0]["fid"] == 68
+    assert rb["count"] == 1
+    assert rb["kept"][0]["features"] == [{"layer": "streets", "fid": 68}]
     assert rb["max_spread_after"] < 1e-4
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
@@ -179,3 +180,32 @@ def test_an_unknown_roundabouts_value_fails(tmp_path):
     assert rc == 1
     assert "-roundabouts: unknown value 'round' (known: auto, none)" in err
     assert not (tmp_path / "out.gpkg").exists()
+
+
+GAERTNERPLATZ_HALF = "osm_id = '3810307'"
+
+
+@pytest.mark.parametrize("blend", ["flow", "paper"])
+def test_munich_gaertnerplatz_drawn_as_two_ways(tmp_path, blend):
+    """Gärtnerplatz, a roundabout of radius ~35 m drawn as two ways of about
+    half its ring each; the route runs along one of them. The two are
+    joined into one ring: the flow keeps it round, the paper's model does
+    not (-roundabouts none lets the flow push the other half off: spread
+    0.72)."""
+    if not MUNICH.exists():
+        pytest.skip("no shared Munich data")
+    r = report(tmp_path, "-route", MUNICH, "-route_layer", "lines", "-route_where",
+               GAERTNERPLATZ_HALF, "-blend", blend, MUNICH, timeout=300)
+    rb = r["roundabouts"]
+    assert rb["count"] == 1
+    assert sorted(f["fid"] for f in rb["kept"][0]["features"]) == [3810307, 160527471]
+    assert abs(rb["kept"][0]["spread_before"] - 0.003324) < 1e-6
+    if blend == "flow":
+        assert abs(rb["kept"][0]["spread_after"] - rb["kept"][0]["spread_before"]) < 1e-6
+        # what lies on the island stays on it, inside the corridor
+        assert r["corridor_intrusions"]["count"] == 535
+    else:
+        assert abs(rb["kept"][0]["spread_after"] - 0.1749) < 0.0005
+        assert r["corridor_intrusions"]["count"] == 367
+    assert r["folds"]["count"] == 0
+    assert r["new_crossings"]["count"] == 0
