@@ -18,6 +18,8 @@ add_library(focusline SHARED
   options.c
   srs.c
   foci.c
+  roundabout_scan.c
+  feature_batch.c
   roundabout.c
   geometry.c
   output.c

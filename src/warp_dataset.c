@@ -6,14 +6,7 @@
 /* stat64 (VSIStatBufL) is LFS, not C11 */
 #define _GNU_SOURCE
 #include "fl_display.h"
-#include "fl_foci.h"
-#include "fl_geometry.h"
-#include "fl_ogr_internal.h"
-#include "fl_output.h"
-#include "fl_parallel.h"
-#include "fl_quality.h"
-#include "fl_roundabout.h"
-#include "fl_run.h"
+#include "fl_run_internal.h"
 #include "fl_srs.h"
 
 #include <cpl_conv.h>
@@ -25,61 +18,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* One source layer and where it goes. */
-typedef struct layer_job {
-    OGRLayerH src, dst;
-    const char *ds;  /* the source dataset's description */
-    int *field_map;  /* source field i -> output field field_map[i] */
-    int n_geom;      /* geometry fields written */
-    int fid_field;   /* source field holding the output FID, or -1 */
-    OGRCoordinateTransformationH to_work, to_out;
-} layer_job;
-
-/* Everything one run holds. */
-typedef struct fl_run run;
-struct fl_run {
-    const fl_warp_options *o;
-    fl_warp_stats stats;
-    GDALDatasetH route_ds;      /* -route, opened here; NULL otherwise */
-    GDALDatasetH route_src_ds;  /* the dataset the route layer is in */
-    OGRLayerH route_layer;      /* NULL: no route */
-    OGRSpatialReferenceH s_srs; /* -s_srs */
-    OGRSpatialReferenceH ref;   /* the reference CRS (route's, or first layer's) */
-    OGRSpatialReferenceH work;  /* the working CRS */
-    double w_old, w_new, damping, tolerance; /* working units */
-    fl_foci foci;
-    fl_model *model;
-    fl_quality *quality;        /* NULL unless a quality report is asked for */
-    char *report_tmp;           /* the report, written before the commit */
-    fl_geom_warper warper;
-    fl_output out;
-    layer_job *jobs;
-    size_t n_jobs;
-    double progress_base, progress_span; /* the share of the current source */
-    double fraction;            /* how much of the current dataset is read */
-    const char *dest;           /* the destination name */
-    long long n_unprojected;
-    int usage;
-    int in_transaction;         /* a group of features is open on the output */
-    struct kept_ring {          /* roundabouts on the route, kept round */
-        const char *ds;         /* the dataset's description (the run's) */
-        char *layer;            /* layer name (owned) */
-        long long fid;
-        double key[4];          /* its ring's vertices, first vertex,
-                                 * perimeter */
-        int ring;               /* the ring it belongs to (pieces of one
-                                 * ring share it) */
-    } *rings;
-    size_t n_rings;
-    int n_ring_ids;
-    int n_threads;              /* GDAL_NUM_THREADS (0: every core) */
-    struct batch *batch;        /* features read, waiting to be warped */
-    fl_geom_warper *warpers;    /* one per thread of the batch warp */
-    int n_warpers;
-};
-
-#define FL_TRANSACTION_SIZE 100000
 
 /* ------------------------------------------------------------------ */
 /* Errors: GDAL's errors are captured while the run goes on; the last   */
@@ -116,7 +54,7 @@ static int is_line_type(OGRwkbGeometryType t)
 }
 
 /* The geometry itself, or its linear approximation (g is consumed). */
-static OGRGeometryH linear(OGRGeometryH g)
+OGRGeometryH fl_run_linear(OGRGeometryH g)
 {
     if (!g || !OGR_G_HasCurveGeometry(g, TRUE))
         return g;
@@ -127,7 +65,7 @@ static OGRGeometryH linear(OGRGeometryH g)
 
 /* The CRS of a layer (a copy for the caller): -s_srs overrides the
  * sources' own CRS and fills in for any input that has none. */
-static OGRSpatialReferenceH layer_srs(run *r, OGRLayerH l, GDALDatasetH ds,
+OGRSpatialReferenceH fl_run_layer_srs(run *r, OGRLayerH l, GDALDatasetH ds,
                                       int is_source)
 {
     if (is_source && r->s_srs)
@@ -143,7 +81,6 @@ static OGRSpatialReferenceH layer_srs(run *r, OGRLayerH l, GDALDatasetH ds,
     return NULL;
 }
 
-typedef int (*feature_fn)(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f);
 
 /* Calls fn on every feature of layer (every layer when NULL) of ds, in
  * dataset order for formats that need it (OSM .pbf), keeping r->fraction
@@ -154,7 +91,7 @@ static int read_features(run *r, GDALDatasetH ds, OGRLayerH layer, feature_fn fn
 
 /* A read that GDAL reported as failed fails the run: a source that cannot
  * be read must not pass for an empty one. */
-static int for_each_feature(run *r, GDALDatasetH ds, OGRLayerH layer, feature_fn fn,
+int fl_run_for_each_feature(run *r, GDALDatasetH ds, OGRLayerH layer, feature_fn fn,
                             void *ctx)
 {
     CPLErrorReset();
@@ -210,7 +147,7 @@ static int read_features(run *r, GDALDatasetH ds, OGRLayerH layer, feature_fn fn
     return 1;
 }
 
-static int progress(run *r, double fraction)
+int fl_run_progress(run *r, double fraction)
 {
     if (!r->o->progress)
         return 1;
@@ -319,7 +256,7 @@ static int collect_route(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
     (void)r;
     (void)layer;
     route_read *rr = ctx;
-    OGRGeometryH g = linear(OGR_F_StealGeometry(f));
+    OGRGeometryH g = fl_run_linear(OGR_F_StealGeometry(f));
     if (g && is_line_type(OGR_G_GetGeometryType(g)) && !OGR_G_IsEmpty(g)) {
         OGR_G_AddGeometryDirectly(rr->collection, g);
         rr->n_lines++;
@@ -327,224 +264,6 @@ static int collect_route(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
         OGR_G_DestroyGeometry(g);
     }
     return 1;
-}
-
-/* Roundabouts: closed line strings of the sources that the route runs
- * along (roundabout.c decides); the rest of each ring becomes a kept line
- * of the model, and the ring's feature is route information for the
- * report. */
-typedef struct ring_piece_of {
-    const char *ds;
-    char *layer;
-    long long fid;
-} ring_piece_of;
-
-typedef struct ring_scan {
-    OGRLayerH layer;          /* the layer to_work is for */
-    OGRCoordinateTransformationH to_work;
-    double *x, *y;
-    size_t cap;
-    GDALDatasetH ds;
-    int failed;
-    /* open line strings that may close a ring with others */
-    fl_ring_piece *pieces;
-    ring_piece_of *piece_of;
-    size_t n_pieces, cap_pieces;
-} ring_scan;
-
-/* Whether a layer can hold a roundabout's closed line string. */
-static int may_hold_rings(GDALDatasetH ds, OGRLayerH l)
-{
-    const OGRwkbGeometryType t = wkbFlatten(OGR_GT_GetLinear(OGR_L_GetGeomType(l)));
-    if (t == wkbLineString || t == wkbUnknown)
-        return 1;
-    /* OSM's other_relations (collections) hold no roundabout ways */
-    GDALDriverH drv = GDALGetDatasetDriver(ds);
-    return t == wkbGeometryCollection &&
-           !(drv && EQUAL(GDALGetDriverShortName(drv), "OSM"));
-}
-
-static void add_kept_run(void *ctx, const double *x, const double *y, size_t n)
-{
-    fl_foci_add_kept(ctx, x, y, n);
-}
-
-/* The ring (x, y)[0..n), closed, made of the features of[0..n_of): kept
- * when it is a roundabout the route runs along (its runs off the route
- * become kept lines), once however often it is read (the route's dataset
- * and a source, pieces read twice); every feature of it is recorded. */
-static void consider_ring(run *r, const double *x, const double *y, size_t n,
-                          const ring_piece_of *of, int n_of)
-{
-    double perimeter = 0.0;
-    for (size_t i = 1; i < n; i++)
-        perimeter += hypot(x[i] - x[i - 1], y[i] - y[i - 1]);
-    const double key[4] = {(double)n, x[0], y[0], perimeter};
-    int ring = -1;
-    for (size_t i = 0; i < r->n_rings && ring < 0; i++)
-        if (memcmp(r->rings[i].key, key, sizeof key) == 0)
-            ring = r->rings[i].ring;
-    if (ring < 0 && fl_roundabout_runs(x, y, n, &r->foci, r->w_old, r->w_new,
-                                       add_kept_run, &r->foci))
-        ring = r->n_ring_ids++;
-    if (ring < 0)
-        return;
-    for (int k = 0; k < n_of; k++) {
-        r->rings = CPLRealloc(r->rings, (r->n_rings + 1) * sizeof *r->rings);
-        struct kept_ring *kr = &r->rings[r->n_rings++];
-        kr->ds = of[k].ds;
-        kr->layer = CPLStrdup(of[k].layer);
-        kr->fid = of[k].fid;
-        kr->ring = ring;
-        memcpy(kr->key, key, sizeof key);
-    }
-}
-
-static void assembled_ring(void *ctx, const double *x, const double *y, size_t n,
-                           const size_t *pieces, int n_pieces)
-{
-    void **args = ctx;
-    run *r = args[0];
-    const ring_scan *s = args[1];
-    ring_piece_of of[3];
-    for (int k = 0; k < n_pieces; k++)
-        of[k] = s->piece_of[pieces[k]];
-    consider_ring(r, x, y, n, of, n_pieces);
-}
-
-static int scan_ring(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
-{
-    ring_scan *s = ctx;
-    OGRGeometryH g = OGR_F_GetGeometryRef(f);
-    if (!g || wkbFlatten(OGR_G_GetGeometryType(g)) != wkbLineString)
-        return 1;
-    const int n = OGR_G_GetPointCount(g);
-    if (n < 2)
-        return 1;
-    const int closed = OGR_G_GetX(g, 0) == OGR_G_GetX(g, n - 1) &&
-                       OGR_G_GetY(g, 0) == OGR_G_GetY(g, n - 1);
-    if (closed && n < 4)
-        return 1;
-    if (layer != s->layer) {
-        OCTDestroyCoordinateTransformation(s->to_work);
-        s->to_work = NULL;
-        s->layer = layer;
-        OGRSpatialReferenceH srs = layer_srs(r, layer, s->ds, 1);
-        const int ok = srs && fl_srs_transform(srs, r->work, &s->to_work);
-        fl_srs_release(srs);
-        if (!ok) {
-            s->failed = 1;
-            return 0;
-        }
-    }
-    if ((size_t)n > s->cap) {
-        s->cap = (size_t)n;
-        s->x = CPLRealloc(s->x, s->cap * sizeof *s->x);
-        s->y = CPLRealloc(s->y, s->cap * sizeof *s->y);
-    }
-    for (int i = 0; i < n; i++) {
-        s->x[i] = OGR_G_GetX(g, i);
-        s->y[i] = OGR_G_GetY(g, i);
-    }
-    if (s->to_work && !OCTTransform(s->to_work, n, s->x, s->y, NULL))
-        return 1; /* not in the working CRS's reach: no roundabout of ours */
-    const char *ds_name = GDALGetDescription(s->ds);
-    const long long fid = (long long)OGR_F_GetFID(f);
-    if (!closed) {
-        /* a piece: kept for the assembly when both its ends are near the
-         * route and it is short enough for a roundabout's ring */
-        double len = 0.0;
-        for (int i = 1; i < n; i++)
-            len += hypot(s->x[i] - s->x[i - 1], s->y[i] - s->y[i - 1]);
-        const double reach = 2.0 * r->w_new;
-        if (len > FL_RING_MAX_TURN * r->w_new ||
-            fl_foci_route_distance(&r->foci, s->x[0], s->y[0]) > reach ||
-            fl_foci_route_distance(&r->foci, s->x[n - 1], s->y[n - 1]) > reach)
-            return 1;
-        if (s->n_pieces == s->cap_pieces) {
-            s->cap_pieces = s->cap_pieces ? 2 * s->cap_pieces : 64;
-            s->pieces = CPLRealloc(s->pieces, s->cap_pieces * sizeof *s->pieces);
-            s->piece_of = CPLRealloc(s->piece_of, s->cap_pieces * sizeof *s->piece_of);
-        }
-        fl_ring_piece *p = &s->pieces[s->n_pieces];
-        p->n = (size_t)n;
-        p->x = CPLMalloc((size_t)n * sizeof *p->x);
-        p->y = CPLMalloc((size_t)n * sizeof *p->y);
-        memcpy(p->x, s->x, (size_t)n * sizeof *p->x);
-        memcpy(p->y, s->y, (size_t)n * sizeof *p->y);
-        s->piece_of[s->n_pieces++] =
-            (ring_piece_of){ds_name, CPLStrdup(OGR_L_GetName(layer)), fid};
-        return 1;
-    }
-    const ring_piece_of of = {ds_name, (char *)OGR_L_GetName(layer), fid};
-    consider_ring(r, s->x, s->y, (size_t)n, &of, 1);
-    return 1;
-}
-
-static int scan_layer_rings(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
-{
-    ring_scan *s = ctx;
-    return !may_hold_rings(s->ds, layer) || scan_ring(r, ctx, layer, f);
-}
-
-/* Looks in the route's dataset first, so that warping a few layers of a
- * map finds the same roundabouts as warping all of it, then in the sources
- * (a route of its own, the streets in a source). */
-static int find_roundabouts(run *r, int n_src, GDALDatasetH *src)
-{
-    ring_scan s = {0};
-    int ok = 1;
-    for (int i = -1; i < n_src && ok; i++) {
-        s.ds = i < 0 ? r->route_ds : src[i];
-        if (!s.ds || (i >= 0 && r->route_ds &&
-                      strcmp(GDALGetDescription(s.ds), GDALGetDescription(r->route_ds)) == 0))
-            continue; /* read once */
-        s.layer = NULL;
-        if (GDALDatasetTestCapability(s.ds, ODsCRandomLayerRead)) {
-            /* read in dataset order (OSM), all layers of interest: one
-             * limited to some layers would stop the driver from keeping
-             * what the next, full read needs for its relations */
-            ok = for_each_feature(r, s.ds, NULL, scan_layer_rings, &s);
-        } else {
-            for (int k = 0; k < GDALDatasetGetLayerCount(s.ds) && ok; k++) {
-                OGRLayerH l = GDALDatasetGetLayer(s.ds, k);
-                if (may_hold_rings(s.ds, l))
-                    ok = for_each_feature(r, s.ds, l, scan_ring, &s);
-            }
-        }
-        OCTDestroyCoordinateTransformation(s.to_work);
-        s.to_work = NULL;
-        ok = ok && !s.failed;
-    }
-    /* rings drawn as two or three ways */
-    void *args[2] = {r, &s};
-    if (ok && !fl_ring_assemble(s.pieces, s.n_pieces, FL_RING_MAX_TURN * r->w_new,
-                                assembled_ring, args)) {
-        CPLError(CE_Failure, CPLE_OutOfMemory, "out of memory while looking for roundabouts");
-        ok = 0;
-    }
-    for (size_t i = 0; i < s.n_pieces; i++) {
-        CPLFree(s.pieces[i].x);
-        CPLFree(s.pieces[i].y);
-        CPLFree(s.piece_of[i].layer);
-    }
-    CPLFree(s.pieces);
-    CPLFree(s.piece_of);
-    CPLFree(s.x);
-    CPLFree(s.y);
-    return ok;
-}
-
-/* The kept roundabout that feature fid of a source layer belongs to (found
- * in it, or in the same layer of the same dataset opened as the route's),
- * or -1. */
-static int kept_ring_of(const run *r, const layer_job *job, long long fid)
-{
-    for (size_t i = 0; i < r->n_rings; i++)
-        if (r->rings[i].fid == fid && strcmp(r->rings[i].ds, job->ds) == 0 &&
-            strcmp(r->rings[i].layer, OGR_L_GetName(job->src)) == 0)
-            return r->rings[i].ring;
-    return -1;
 }
 
 /* The first source layer with geometries, and its dataset in *in. */
@@ -702,7 +421,7 @@ static int collect_foci(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
 {
     (void)layer;
     foci_read *fr = ctx;
-    OGRGeometryH g = linear(OGR_F_StealGeometry(f));
+    OGRGeometryH g = fl_run_linear(OGR_F_StealGeometry(f));
     if (!g || OGR_G_IsEmpty(g)) {
         OGR_G_DestroyGeometry(g);
         return 1;
@@ -751,7 +470,7 @@ static int read_foci_datasource(run *r)
         OGRLayerH l = GDALDatasetGetLayer(ds, i);
         if (OGR_L_GetGeomType(l) == wkbNone)
             continue;
-        OGRSpatialReferenceH srs = layer_srs(r, l, ds, 0);
+        OGRSpatialReferenceH srs = fl_run_layer_srs(r, l, ds, 0);
         foci_read fr = {path, NULL, -1, -1, -1, -1, -1, 0};
         ok = srs && fl_srs_transform(srs, r->work, &fr.ct);
         fl_srs_release(srs);
@@ -762,7 +481,7 @@ static int read_foci_datasource(run *r)
         fr.i_w_new = OGR_FD_GetFieldIndex(defn, "w_new");
         fr.i_damping = OGR_FD_GetFieldIndex(defn, "damping");
         if (ok)
-            ok = for_each_feature(r, ds, l, collect_foci, &fr);
+            ok = fl_run_for_each_feature(r, ds, l, collect_foci, &fr);
         if (fr.n_ignored)
             CPLError(CE_Warning, CPLE_AppDefined,
                      "-foci '%s': %lld features that are neither points nor lines "
@@ -864,7 +583,7 @@ static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
     OGRSpatialReferenceH in_srs = NULL, out_srs = NULL;
     int ok = 1;
     if (type != wkbNone) {
-        in_srs = layer_srs(r, src, ds, is_source);
+        in_srs = fl_run_layer_srs(r, src, ds, is_source);
         ok = in_srs != NULL;
         out_srs = ok ? (o->t_srs ? fl_srs_from_user("-t_srs", o->t_srs) : fl_srs_clone(in_srs))
                      : NULL;
@@ -920,263 +639,10 @@ static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
     return 1;
 }
 
-/* The role of a source feature in the quality report. */
-static int report_role(const run *r, const layer_job *job, long long fid)
-{
-    return job->src == r->route_layer         ? FL_QUALITY_ROUTE
-           : kept_ring_of(r, job, fid) >= 0 ? FL_QUALITY_KEPT
-                                              : FL_QUALITY_FEATURE;
-}
-
-/* Before the warp: made linear, counted when invalid, into the working
- * CRS. Returns the geometry (consumed g) and sets *warp when it is to be
- * warped (not empty, transformed), and *before to a copy for the report. */
-static OGRGeometryH before_warp(run *r, const layer_job *job, OGRGeometryH g, int *warp,
-                                OGRGeometryH *before)
-{
-    *warp = 0;
-    *before = NULL;
-    if (!g || OGR_G_IsEmpty(g))
-        return g;
-    g = linear(g);
-    const OGRwkbGeometryType t = wkbFlatten(OGR_G_GetGeometryType(g));
-    if (t == wkbPolygon || t == wkbMultiPolygon) {
-        CPLPushErrorHandler(CPLQuietErrorHandler); /* GEOS says where; we count */
-        r->stats.n_invalid += !OGR_G_IsValid(g);
-        CPLPopErrorHandler();
-    }
-    if (job->to_work && OGR_G_Transform(g, job->to_work) != OGRERR_NONE) {
-        r->n_unprojected++; /* written as it is */
-        return g;
-    }
-    *warp = 1;
-    *before = r->quality ? OGR_G_Clone(g) : NULL;
-    return g;
-}
-
-/* After the warp: measured for the report, back into the output CRS.
- * Returns g, or NULL (g destroyed) after a CPLError. */
-static OGRGeometryH after_warp(run *r, const layer_job *job, OGRGeometryH g,
-                               OGRGeometryH before, long long fid)
-{
-    if (before) {
-        const int ok = fl_quality_add(r->quality, before, g, report_role(r, job, fid),
-                                      kept_ring_of(r, job, fid), OGR_L_GetName(job->dst),
-                                      fid);
-        OGR_G_DestroyGeometry(before);
-        if (!ok) {
-            OGR_G_DestroyGeometry(g);
-            return NULL;
-        }
-    }
-    if (job->to_out && OGR_G_Transform(g, job->to_out) != OGRERR_NONE)
-        r->n_unprojected++;
-    return g;
-}
-
-/* Reprojects, warps and reprojects back one geometry (consumed), on the
- * calling thread. */
-static OGRGeometryH warp_geometry(run *r, const layer_job *job, OGRGeometryH g,
-                                  long long fid)
-{
-    int warp;
-    OGRGeometryH before;
-    g = before_warp(r, job, g, &warp, &before);
-    if (!warp)
-        return g;
-    if (!fl_geom_warp(&r->warper, g)) {
-        OGR_G_DestroyGeometry(g);
-        OGR_G_DestroyGeometry(before);
-        CPLError(CE_Failure, CPLE_OutOfMemory, "out of memory while warping");
-        return NULL;
-    }
-    return after_warp(r, job, g, before, fid);
-}
-
-#define MAX_GEOM_FIELDS 16
-
-/* Features are read into a batch, their geometries warped together on
- * every thread (the model is read-only, each thread has its own scratch),
- * then measured and written in the order read. A batch holds at most
- * FL_BATCH_FEATURES features or about FL_BATCH_VERTICES vertices, so
- * memory does not grow with the data. */
-#define FL_BATCH_FEATURES 4096
-#define FL_BATCH_VERTICES 262144
-
-typedef struct pending_geom {
-    OGRGeometryH g;      /* working CRS when warp, else as it is */
-    OGRGeometryH before; /* for the report, or NULL */
-    int warp;            /* 1: to be warped */
-    int failed;          /* out of memory while warping */
-} pending_geom;
-
-typedef struct pending_feature {
-    layer_job *job;
-    OGRFeatureH out;     /* attributes and FID set, geometries to come */
-    long long fid;       /* the source FID */
-    size_t first;        /* its geometries: geoms[first .. first + n) */
-    int n;
-} pending_feature;
-
-struct batch {
-    pending_feature *features;
-    size_t n_features, cap_features;
-    pending_geom *geoms;
-    size_t n_geoms, cap_geoms;
-    size_t n_vertices;
-};
-
-static void drop_batch(struct batch *b)
-{
-    for (size_t i = 0; i < b->n_geoms; i++) {
-        OGR_G_DestroyGeometry(b->geoms[i].g);
-        OGR_G_DestroyGeometry(b->geoms[i].before);
-    }
-    for (size_t i = 0; i < b->n_features; i++)
-        OGR_F_Destroy(b->features[i].out);
-    b->n_geoms = b->n_features = b->n_vertices = 0;
-}
-
-static void free_batch(run *r)
-{
-    if (r->batch) {
-        drop_batch(r->batch);
-        CPLFree(r->batch->features);
-        CPLFree(r->batch->geoms);
-        CPLFree(r->batch);
-        r->batch = NULL;
-    }
-    for (int i = 0; i < r->n_warpers; i++)
-        fl_geom_warper_clear(&r->warpers[i]);
-    CPLFree(r->warpers);
-    r->warpers = NULL;
-    r->n_warpers = 0;
-}
-
-static size_t vertex_count(OGRGeometryH g)
-{
-    const int parts = OGR_G_GetGeometryCount(g);
-    if (parts == 0)
-        return (size_t)OGR_G_GetPointCount(g);
-    size_t n = 0;
-    for (int i = 0; i < parts; i++)
-        n += vertex_count(OGR_G_GetGeometryRef(g, i));
-    return n;
-}
-
-static void warp_pending(void *ctx, size_t i, int thread)
-{
-    run *r = ctx;
-    pending_geom *pg = &r->batch->geoms[i];
-    if (pg->warp && !fl_geom_warp(&r->warpers[thread], pg->g))
-        pg->failed = 1;
-}
-
-static int commit_group(run *r, int again);
-
-/* Warps the batch on every thread, then measures and writes it. */
-static int flush_batch(run *r)
-{
-    struct batch *b = r->batch;
-    if (!b || b->n_features == 0)
-        return 1;
-    fl_parallel_for_each_thread(b->n_geoms, r->n_warpers, warp_pending, r);
-    int ok = 1;
-    size_t done = 0;
-    for (; done < b->n_features && ok; done++) {
-        pending_feature *pf = &b->features[done];
-        for (int k = 0; k < pf->n; k++) {
-            pending_geom *pg = &b->geoms[pf->first + (size_t)k];
-            OGRGeometryH g = pg->g;
-            pg->g = NULL;
-            if (pg->failed) {
-                OGR_G_DestroyGeometry(g);
-                CPLError(CE_Failure, CPLE_OutOfMemory, "out of memory while warping");
-                ok = 0;
-                break;
-            }
-            if (pg->warp) {
-                g = after_warp(r, pf->job, g, pg->before, pf->fid);
-                pg->before = NULL;
-                if (!g) {
-                    ok = 0;
-                    break;
-                }
-            }
-            OGR_F_SetGeomFieldDirectly(pf->out, k, g);
-        }
-        if (ok && OGR_L_CreateFeature(pf->job->dst, pf->out) != OGRERR_NONE) {
-            CPLError(CE_Failure, CPLE_AppDefined, "cannot write feature %lld of layer '%s': %s",
-                     pf->fid, OGR_L_GetName(pf->job->dst), fl_last_error());
-            ok = 0;
-        }
-        r->stats.n_features++;
-        if (ok && r->in_transaction && r->stats.n_features % FL_TRANSACTION_SIZE == 0)
-            ok = commit_group(r, 1);
-        if (ok && (r->stats.n_features & 255) == 0)
-            ok = progress(r, r->fraction);
-    }
-    drop_batch(b);
-    return ok;
-}
-
-static int queue_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
-{
-    (void)ctx;
-    layer_job *job = NULL;
-    for (size_t i = 0; i < r->n_jobs && !job; i++)
-        if (r->jobs[i].src == layer)
-            job = &r->jobs[i];
-    if (!job)
-        return 1;
-    struct batch *b = r->batch;
-    int n_geom = OGR_F_GetGeomFieldCount(f);
-    n_geom = n_geom > MAX_GEOM_FIELDS ? MAX_GEOM_FIELDS : n_geom;
-    const int kept = n_geom < job->n_geom ? n_geom : job->n_geom;
-    if (b->n_features == b->cap_features) {
-        b->cap_features = b->cap_features ? 2 * b->cap_features : 256;
-        b->features = CPLRealloc(b->features, b->cap_features * sizeof *b->features);
-    }
-    if (b->n_geoms + (size_t)kept > b->cap_geoms) {
-        while (b->n_geoms + (size_t)kept > b->cap_geoms)
-            b->cap_geoms = b->cap_geoms ? 2 * b->cap_geoms : 256;
-        b->geoms = CPLRealloc(b->geoms, b->cap_geoms * sizeof *b->geoms);
-    }
-    /* the geometries out first: the attributes are copied without them */
-    OGRGeometryH geoms[MAX_GEOM_FIELDS];
-    for (int i = 0; i < n_geom; i++)
-        geoms[i] = OGR_F_StealGeometryEx(f, i);
-    for (int i = kept; i < n_geom; i++)
-        OGR_G_DestroyGeometry(geoms[i]);
-    pending_feature *pf = &b->features[b->n_features++];
-    pf->job = job;
-    pf->fid = (long long)OGR_F_GetFID(f);
-    pf->first = b->n_geoms;
-    pf->n = kept;
-    pf->out = OGR_F_Create(OGR_L_GetLayerDefn(job->dst));
-    OGR_F_SetFromWithMap(pf->out, f, TRUE, job->field_map);
-    if (job->fid_field < 0)
-        OGR_F_SetFID(pf->out, OGR_F_GetFID(f));
-    else if (OGR_F_IsFieldSetAndNotNull(f, job->fid_field))
-        OGR_F_SetFID(pf->out, OGR_F_GetFieldAsInteger64(f, job->fid_field));
-    else
-        OGR_F_SetFID(pf->out, OGRNullFID);
-    for (int i = 0; i < kept; i++) {
-        pending_geom *pg = &b->geoms[b->n_geoms++];
-        pg->failed = 0;
-        pg->g = before_warp(r, job, geoms[i], &pg->warp, &pg->before);
-        if (pg->warp)
-            b->n_vertices += vertex_count(pg->g);
-    }
-    if (b->n_features >= FL_BATCH_FEATURES || b->n_vertices >= FL_BATCH_VERTICES)
-        return flush_batch(r);
-    return 1;
-}
-
 /* Commits the features written so far when the output has transactions
  * (SQLite-based formats write a feature a transaction otherwise), and
  * starts the next group when `again`. */
-static int commit_group(run *r, int again)
+int fl_run_commit_group(run *r, int again)
 {
     if (!r->in_transaction)
         return 1;
@@ -1200,16 +666,10 @@ static int copy_dataset(run *r, GDALDatasetH ds, OGRLayerH only, int is_source)
     /* features in groups of FL_TRANSACTION_SIZE, as ogr2ogr does */
     r->in_transaction = GDALDatasetTestCapability(r->out.ds, ODsCTransactions) &&
                         GDALDatasetStartTransaction(r->out.ds, FALSE) == OGRERR_NONE;
-    if (!r->batch) {
-        r->batch = CPLCalloc(1, sizeof *r->batch);
-        r->n_warpers = fl_parallel_threads(r->n_threads);
-        r->warpers = CPLCalloc((size_t)r->n_warpers, sizeof *r->warpers);
-        for (int i = 0; i < r->n_warpers; i++)
-            fl_geom_warper_init(&r->warpers[i], r->model, r->tolerance);
-    }
-    int ok = for_each_feature(r, ds, only, queue_feature, NULL) && flush_batch(r);
-    drop_batch(r->batch); /* what a failure left */
-    ok = commit_group(r, 0) && ok;
+    fl_run_start_batch(r);
+    int ok = fl_run_for_each_feature(r, ds, only, fl_run_queue_feature, NULL) && fl_run_flush_batch(r);
+    fl_run_drop_batch(r); /* what a failure left */
+    ok = fl_run_commit_group(r, 0) && ok;
     /* these layers are done: forget them, so a later dataset with the same
      * layer handles cannot be confused with them */
     for (size_t i = first; i < r->n_jobs; i++)
@@ -1270,9 +730,9 @@ static int build(run *r, int n_src, GDALDatasetH *src)
     OGREnvelope route_env;
     int ok = 1;
     if (r->route_layer) {
-        r->ref = layer_srs(r, r->route_layer, r->route_src_ds, r->route_src_ds != r->route_ds);
+        r->ref = fl_run_layer_srs(r, r->route_layer, r->route_src_ds, r->route_src_ds != r->route_ds);
         interest_only(r->route_src_ds, r->route_layer);
-        ok = r->ref && for_each_feature(r, r->route_src_ds, r->route_layer, collect_route, &rr);
+        ok = r->ref && fl_run_for_each_feature(r, r->route_src_ds, r->route_layer, collect_route, &rr);
         interest_only(r->route_src_ds, NULL);
         if (ok && rr.n_lines == 0) {
             CPLError(CE_Failure, CPLE_AppDefined,
@@ -1290,7 +750,7 @@ static int build(run *r, int n_src, GDALDatasetH *src)
         GDALDatasetH ds = NULL;
         OGRLayerH l = first_geometry_layer(n_src, src, &ds);
         if (l)
-            ok = (r->ref = layer_srs(r, l, ds, 1)) != NULL;
+            ok = (r->ref = fl_run_layer_srs(r, l, ds, 1)) != NULL;
     }
     ok = ok && choose_work_srs(r, r->route_layer ? &route_env : NULL, n_src, src) &&
          resolve_lengths(r);
@@ -1326,7 +786,7 @@ static int build(run *r, int n_src, GDALDatasetH *src)
         ok = 0;
     }
     if (ok && o->roundabouts && r->foci.n_lines)
-        ok = find_roundabouts(r, n_src, src);
+        ok = fl_run_find_roundabouts(r, n_src, src);
     double frame[4];
     ok = ok && choose_frame(r, from_coord, frame);
     OCTDestroyCoordinateTransformation(from_coord);
@@ -1552,7 +1012,7 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
     for (int i = 0; ok && i < parts; i++) {
         r->progress_base = 0.95 * i / parts;
         r->progress_span = 0.95 / parts;
-        ok = progress(r, 0.0) && (i < n_src ? copy_dataset(r, src[i], NULL, 1)
+        ok = fl_run_progress(r, 0.0) && (i < n_src ? copy_dataset(r, src[i], NULL, 1)
                                             : copy_dataset(r, r->route_ds, r->route_layer, 0));
     }
     if (ok && r->out.multi_layer) {
@@ -1582,7 +1042,7 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
         ok = finish_quality(r);
     r->progress_base = 0.0;
     r->progress_span = 1.0;
-    return ok && progress(r, 1.0);
+    return ok && fl_run_progress(r, 1.0);
 }
 
 /* A run needs a route or a free focus; a usage error otherwise. */
@@ -1601,7 +1061,7 @@ static void release(run *r)
 {
     free_jobs(r);
     fl_geom_warper_clear(&r->warper);
-    free_batch(r);
+    fl_run_free_batch(r);
     fl_model_free(r->model);
     fl_foci_clear(&r->foci);
     for (size_t i = 0; i < r->n_rings; i++)
@@ -1739,7 +1199,7 @@ int fl_run_layer_prepare(fl_run *r, GDALDatasetH ds, OGRLayerH layer, int is_sou
     memset(out, 0, sizeof *out);
     if (OGR_L_GetGeomType(layer) == wkbNone)
         return 1;
-    OGRSpatialReferenceH in = layer_srs(r, layer, ds, is_source);
+    OGRSpatialReferenceH in = fl_run_layer_srs(r, layer, ds, is_source);
     if (!in)
         return 0;
     out->srs = r->o->t_srs ? fl_srs_from_user("-t_srs", r->o->t_srs) : fl_srs_clone(in);
@@ -1765,7 +1225,7 @@ OGRGeometryH fl_run_warp(fl_run *r, const fl_run_layer *l, OGRGeometryH g)
     memset(&job, 0, sizeof job);
     job.to_work = l->to_work;
     job.to_out = l->to_out;
-    return warp_geometry(r, &job, g, -1);
+    return fl_run_warp_geometry(r, &job, g, -1);
 }
 
 OGRSpatialReferenceH fl_run_display_srs(const fl_run *r, OGRCoordinateTransformationH *ct)

@@ -1,0 +1,283 @@
+/*
+ * feature_batch.c: a run's features warped in batches on every thread.
+ * Features are read into a batch, their geometries warped together on
+ * GDAL_NUM_THREADS threads (the model is read-only, each thread has its
+ * own scratch), then measured and written in the order read, so the
+ * output is the same whatever the number of threads.
+ */
+#include "fl_parallel.h"
+#include "fl_run_internal.h"
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+
+#include <string.h>
+
+/* The role of a source feature in the quality report. */
+static int report_role(const run *r, const layer_job *job, long long fid)
+{
+    return job->src == r->route_layer         ? FL_QUALITY_ROUTE
+           : fl_run_kept_ring_of(r, job, fid) >= 0 ? FL_QUALITY_KEPT
+                                              : FL_QUALITY_FEATURE;
+}
+
+/* Before the warp: made fl_run_linear, counted when invalid, into the working
+ * CRS. Returns the geometry (consumed g) and sets *warp when it is to be
+ * warped (not empty, transformed), and *before to a copy for the report. */
+static OGRGeometryH before_warp(run *r, const layer_job *job, OGRGeometryH g, int *warp,
+                                OGRGeometryH *before)
+{
+    *warp = 0;
+    *before = NULL;
+    if (!g || OGR_G_IsEmpty(g))
+        return g;
+    g = fl_run_linear(g);
+    const OGRwkbGeometryType t = wkbFlatten(OGR_G_GetGeometryType(g));
+    if (t == wkbPolygon || t == wkbMultiPolygon) {
+        CPLPushErrorHandler(CPLQuietErrorHandler); /* GEOS says where; we count */
+        r->stats.n_invalid += !OGR_G_IsValid(g);
+        CPLPopErrorHandler();
+    }
+    if (job->to_work && OGR_G_Transform(g, job->to_work) != OGRERR_NONE) {
+        r->n_unprojected++; /* written as it is */
+        return g;
+    }
+    *warp = 1;
+    *before = r->quality ? OGR_G_Clone(g) : NULL;
+    return g;
+}
+
+/* After the warp: measured for the report, back into the output CRS.
+ * Returns g, or NULL (g destroyed) after a CPLError. */
+static OGRGeometryH after_warp(run *r, const layer_job *job, OGRGeometryH g,
+                               OGRGeometryH before, long long fid)
+{
+    if (before) {
+        const int ok = fl_quality_add(r->quality, before, g, report_role(r, job, fid),
+                                      fl_run_kept_ring_of(r, job, fid), OGR_L_GetName(job->dst),
+                                      fid);
+        OGR_G_DestroyGeometry(before);
+        if (!ok) {
+            OGR_G_DestroyGeometry(g);
+            return NULL;
+        }
+    }
+    if (job->to_out && OGR_G_Transform(g, job->to_out) != OGRERR_NONE)
+        r->n_unprojected++;
+    return g;
+}
+
+/* Reprojects, warps and reprojects back one geometry (consumed), on the
+ * calling thread. */
+OGRGeometryH fl_run_warp_geometry(run *r, const layer_job *job, OGRGeometryH g,
+                                  long long fid)
+{
+    int warp;
+    OGRGeometryH before;
+    g = before_warp(r, job, g, &warp, &before);
+    if (!warp)
+        return g;
+    if (!fl_geom_warp(&r->warper, g)) {
+        OGR_G_DestroyGeometry(g);
+        OGR_G_DestroyGeometry(before);
+        CPLError(CE_Failure, CPLE_OutOfMemory, "out of memory while warping");
+        return NULL;
+    }
+    return after_warp(r, job, g, before, fid);
+}
+
+#define MAX_GEOM_FIELDS 16
+
+/* Features are read into a batch, their geometries warped together on
+ * every thread (the model is read-only, each thread has its own scratch),
+ * then measured and written in the order read. A batch holds at most
+ * FL_BATCH_FEATURES features or about FL_BATCH_VERTICES vertices, so
+ * memory does not grow with the data. */
+#define FL_BATCH_FEATURES 4096
+#define FL_BATCH_VERTICES 262144
+
+typedef struct pending_geom {
+    OGRGeometryH g;      /* working CRS when warp, else as it is */
+    OGRGeometryH before; /* for the report, or NULL */
+    int warp;            /* 1: to be warped */
+    int failed;          /* out of memory while warping */
+} pending_geom;
+
+typedef struct pending_feature {
+    layer_job *job;
+    OGRFeatureH out;     /* attributes and FID set, geometries to come */
+    long long fid;       /* the source FID */
+    size_t first;        /* its geometries: geoms[first .. first + n) */
+    int n;
+} pending_feature;
+
+struct batch {
+    pending_feature *features;
+    size_t n_features, cap_features;
+    pending_geom *geoms;
+    size_t n_geoms, cap_geoms;
+    size_t n_vertices;
+};
+
+static void drop_batch(struct batch *b)
+{
+    for (size_t i = 0; i < b->n_geoms; i++) {
+        OGR_G_DestroyGeometry(b->geoms[i].g);
+        OGR_G_DestroyGeometry(b->geoms[i].before);
+    }
+    for (size_t i = 0; i < b->n_features; i++)
+        OGR_F_Destroy(b->features[i].out);
+    b->n_geoms = b->n_features = b->n_vertices = 0;
+}
+
+void fl_run_free_batch(run *r)
+{
+    if (r->batch) {
+        drop_batch(r->batch);
+        CPLFree(r->batch->features);
+        CPLFree(r->batch->geoms);
+        CPLFree(r->batch);
+        r->batch = NULL;
+    }
+    for (int i = 0; i < r->n_warpers; i++)
+        fl_geom_warper_clear(&r->warpers[i]);
+    CPLFree(r->warpers);
+    r->warpers = NULL;
+    r->n_warpers = 0;
+}
+
+static size_t vertex_count(OGRGeometryH g)
+{
+    const int parts = OGR_G_GetGeometryCount(g);
+    if (parts == 0)
+        return (size_t)OGR_G_GetPointCount(g);
+    size_t n = 0;
+    for (int i = 0; i < parts; i++)
+        n += vertex_count(OGR_G_GetGeometryRef(g, i));
+    return n;
+}
+
+static void warp_pending(void *ctx, size_t i, int thread)
+{
+    run *r = ctx;
+    pending_geom *pg = &r->batch->geoms[i];
+    if (pg->warp && !fl_geom_warp(&r->warpers[thread], pg->g))
+        pg->failed = 1;
+}
+
+/* Warps the batch on every thread, then measures and writes it. */
+int fl_run_flush_batch(run *r)
+{
+    struct batch *b = r->batch;
+    if (!b || b->n_features == 0)
+        return 1;
+    fl_parallel_for_each_thread(b->n_geoms, r->n_warpers, warp_pending, r);
+    int ok = 1;
+    size_t done = 0;
+    for (; done < b->n_features && ok; done++) {
+        pending_feature *pf = &b->features[done];
+        for (int k = 0; k < pf->n; k++) {
+            pending_geom *pg = &b->geoms[pf->first + (size_t)k];
+            OGRGeometryH g = pg->g;
+            pg->g = NULL;
+            if (pg->failed) {
+                OGR_G_DestroyGeometry(g);
+                CPLError(CE_Failure, CPLE_OutOfMemory, "out of memory while warping");
+                ok = 0;
+                break;
+            }
+            if (pg->warp) {
+                g = after_warp(r, pf->job, g, pg->before, pf->fid);
+                pg->before = NULL;
+                if (!g) {
+                    ok = 0;
+                    break;
+                }
+            }
+            OGR_F_SetGeomFieldDirectly(pf->out, k, g);
+        }
+        if (ok && OGR_L_CreateFeature(pf->job->dst, pf->out) != OGRERR_NONE) {
+            CPLError(CE_Failure, CPLE_AppDefined, "cannot write feature %lld of layer '%s': %s",
+                     pf->fid, OGR_L_GetName(pf->job->dst), fl_last_error());
+            ok = 0;
+        }
+        r->stats.n_features++;
+        if (ok && r->in_transaction && r->stats.n_features % FL_TRANSACTION_SIZE == 0)
+            ok = fl_run_commit_group(r, 1);
+        if (ok && (r->stats.n_features & 255) == 0)
+            ok = fl_run_progress(r, r->fraction);
+    }
+    drop_batch(b);
+    return ok;
+}
+
+int fl_run_queue_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
+{
+    (void)ctx;
+    layer_job *job = NULL;
+    for (size_t i = 0; i < r->n_jobs && !job; i++)
+        if (r->jobs[i].src == layer)
+            job = &r->jobs[i];
+    if (!job)
+        return 1;
+    struct batch *b = r->batch;
+    int n_geom = OGR_F_GetGeomFieldCount(f);
+    n_geom = n_geom > MAX_GEOM_FIELDS ? MAX_GEOM_FIELDS : n_geom;
+    const int kept = n_geom < job->n_geom ? n_geom : job->n_geom;
+    if (b->n_features == b->cap_features) {
+        b->cap_features = b->cap_features ? 2 * b->cap_features : 256;
+        b->features = CPLRealloc(b->features, b->cap_features * sizeof *b->features);
+    }
+    if (b->n_geoms + (size_t)kept > b->cap_geoms) {
+        while (b->n_geoms + (size_t)kept > b->cap_geoms)
+            b->cap_geoms = b->cap_geoms ? 2 * b->cap_geoms : 256;
+        b->geoms = CPLRealloc(b->geoms, b->cap_geoms * sizeof *b->geoms);
+    }
+    /* the geometries out first: the attributes are copied without them */
+    OGRGeometryH geoms[MAX_GEOM_FIELDS];
+    for (int i = 0; i < n_geom; i++)
+        geoms[i] = OGR_F_StealGeometryEx(f, i);
+    for (int i = kept; i < n_geom; i++)
+        OGR_G_DestroyGeometry(geoms[i]);
+    pending_feature *pf = &b->features[b->n_features++];
+    pf->job = job;
+    pf->fid = (long long)OGR_F_GetFID(f);
+    pf->first = b->n_geoms;
+    pf->n = kept;
+    pf->out = OGR_F_Create(OGR_L_GetLayerDefn(job->dst));
+    OGR_F_SetFromWithMap(pf->out, f, TRUE, job->field_map);
+    if (job->fid_field < 0)
+        OGR_F_SetFID(pf->out, OGR_F_GetFID(f));
+    else if (OGR_F_IsFieldSetAndNotNull(f, job->fid_field))
+        OGR_F_SetFID(pf->out, OGR_F_GetFieldAsInteger64(f, job->fid_field));
+    else
+        OGR_F_SetFID(pf->out, OGRNullFID);
+    for (int i = 0; i < kept; i++) {
+        pending_geom *pg = &b->geoms[b->n_geoms++];
+        pg->failed = 0;
+        pg->g = before_warp(r, job, geoms[i], &pg->warp, &pg->before);
+        if (pg->warp)
+            b->n_vertices += vertex_count(pg->g);
+    }
+    if (b->n_features >= FL_BATCH_FEATURES || b->n_vertices >= FL_BATCH_VERTICES)
+        return fl_run_flush_batch(r);
+    return 1;
+}
+
+
+void fl_run_drop_batch(run *r)
+{
+    if (r->batch)
+        drop_batch(r->batch);
+}
+
+void fl_run_start_batch(run *r)
+{
+    if (r->batch)
+        return;
+    r->batch = CPLCalloc(1, sizeof *r->batch);
+    r->n_warpers = fl_parallel_threads(r->n_threads);
+    r->warpers = CPLCalloc((size_t)r->n_warpers, sizeof *r->warpers);
+    for (int i = 0; i < r->n_warpers; i++)
+        fl_geom_warper_init(&r->warpers[i], r->model, r->tolerance);
+}
