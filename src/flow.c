@@ -294,8 +294,11 @@ static void cap_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
     (void)i;
     (void)j;
     (void)arg;
-    n->ell = n->q < f->p.band * f->p.band ? fl_flow_trace_cap(f, x, y)
-                                          : f->p.fmax;
+    /* Only points below level fmax move, and the cap they read comes from
+     * the corners of their cell, less than 2 h higher (|grad d_s| <= 1):
+     * a node above fmax + 2 h needs no trace. */
+    const double reach = f->p.fmax + 2.0 * f->p.h;
+    n->ell = n->q < reach * reach ? fl_flow_trace_cap(f, x, y) : f->p.fmax;
 }
 
 static void flow_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
