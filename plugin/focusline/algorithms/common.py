@@ -50,7 +50,8 @@ adds a warped grid layer.</p>
 push the map away from the route along the gradient lines of a smooth
 distance to it, so that what was farther than half the old width from the
 route ends farther than half the new width where there is room, without
-folding the map; the route itself stays in place. Focus points apply before
+folding the map; the route itself stays in place (but for close legs moved
+apart, below). Focus points apply before
 it (moving the route with them), focus lines after it, both with the
 paper's blend; the damping length does not apply to the route. It takes a few
 seconds more. <i>paper</i>: the paper's model exactly, every focus weighted by the
