@@ -13,15 +13,7 @@
 
 #include <string.h>
 
-/* The role of a source feature in the quality report. */
-static int report_role(const run *r, const layer_job *job, long long fid)
-{
-    return job->src == r->route_layer         ? FL_QUALITY_ROUTE
-           : fl_run_kept_ring_of(r, job, fid) >= 0 ? FL_QUALITY_KEPT
-                                              : FL_QUALITY_FEATURE;
-}
-
-/* Before the warp: made fl_run_linear, counted when invalid, into the working
+/* Before the warp: made linear, counted when invalid, into the working
  * CRS. Returns the geometry (consumed g) and sets *warp when it is to be
  * warped (not empty, transformed), and *before to a copy for the report. */
 static OGRGeometryH before_warp(run *r, const layer_job *job, OGRGeometryH g, int *warp,
@@ -53,9 +45,13 @@ static OGRGeometryH after_warp(run *r, const layer_job *job, OGRGeometryH g,
                                OGRGeometryH before, long long fid)
 {
     if (before) {
-        const int ok = fl_quality_add(r->quality, before, g, report_role(r, job, fid),
-                                      fl_run_kept_ring_of(r, job, fid), OGR_L_GetName(job->dst),
-                                      fid);
+        /* its role in the report: route, a kept roundabout, or a feature */
+        const int ring = job->src == r->route_layer ? -1 : fl_run_kept_ring_of(r, job, fid);
+        const int role = job->src == r->route_layer ? FL_QUALITY_ROUTE
+                         : ring >= 0                ? FL_QUALITY_KEPT
+                                                    : FL_QUALITY_FEATURE;
+        const int ok = fl_quality_add(r->quality, before, g, role, ring,
+                                      OGR_L_GetName(job->dst), fid);
         OGR_G_DestroyGeometry(before);
         if (!ok) {
             OGR_G_DestroyGeometry(g);

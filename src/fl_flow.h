@@ -61,10 +61,7 @@ fl_status fl_sdist_near_init(fl_sdist_near *near, const fl_sdist *field,
                              double cx, double cy, double reach, double r1,
                              double r2, fl_error *err);
 void fl_sdist_near_free(fl_sdist_near *near);
-/* d_s from the listed terms, windowed. */
-double fl_sdist_eval_near(const fl_sdist *field, const fl_sdist_near *near,
-                          double x, double y);
-/* The same d_s in *c and its gradient, from the terms' own gradients (the
+/* d_s from the listed terms, windowed, in *c, and its gradient, from the terms' own gradients (the
  * window's included): *c = 0 and no gradient on the route; returns 0
  * (nothing set but the gradient, 0) where no term reaches (x, y). */
 int fl_sdist_eval_near_grad(const fl_sdist *field, const fl_sdist_near *near,

@@ -26,6 +26,9 @@ typedef struct fl_focus {
     double damping;  /* damping length a */
 } fl_focus;
 
+/* model.c: sets f's ends A, B, its length and unit direction (A != B). */
+void fl_focus_set_ends(fl_focus *f, double ax, double ay, double bx, double by);
+
 struct fl_flow;
 
 struct fl_model {

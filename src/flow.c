@@ -234,16 +234,8 @@ static void pre_map(const fl_flow *f, double *x, double *y)
  * as it was when they meet. */
 static void with_ends(fl_focus *g, double ax, double ay, double bx, double by)
 {
-    const double len = hypot(bx - ax, by - ay);
-    if (!(len > 0.0))
-        return;
-    g->ax = ax;
-    g->ay = ay;
-    g->bx = bx;
-    g->by = by;
-    g->length = len;
-    g->ux = (bx - ax) / len;
-    g->uy = (by - ay) / len;
+    if (ax != bx || ay != by)
+        fl_focus_set_ends(g, ax, ay, bx, by);
 }
 
 void fl_flow_warp_point(const fl_flow *f, double *x, double *y)

@@ -91,12 +91,10 @@ static fl_status push_line(fl_focus **out, size_t *n, size_t *cap,
         *out = g;
         *cap = want;
     }
-    (*out)[(*n)++] = (fl_focus){.kind = FL_FOCUS_LINE,
-                                .ax = ax, .ay = ay, .bx = bx, .by = by,
-                                .ux = (bx - ax) / len, .uy = (by - ay) / len,
-                                .length = len,
-                                .w0 = 0.5 * gap, .w1 = 1.4 * w1,
-                                .damping = 6.0 * w1};
+    fl_focus *f = &(*out)[(*n)++];
+    *f = (fl_focus){.kind = FL_FOCUS_LINE, .w0 = 0.5 * gap, .w1 = 1.4 * w1,
+                    .damping = 6.0 * w1};
+    fl_focus_set_ends(f, ax, ay, bx, by);
     return FL_OK;
 }
 

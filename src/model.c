@@ -181,13 +181,9 @@ static double coord(const double *base, size_t stride, size_t i)
     return *(const double *)(const void *)((const char *)base + i * stride);
 }
 
-static void push_segment(fl_model *model, fl_focus_kind kind, double ax,
-                         double ay, double bx, double by, double w_old,
-                         double w_new, double damping)
+void fl_focus_set_ends(fl_focus *f, double ax, double ay, double bx, double by)
 {
-    fl_focus *f = &model->foci[model->n_foci++];
     const double length = hypot(bx - ax, by - ay);
-    f->kind = kind;
     f->ax = ax;
     f->ay = ay;
     f->bx = bx;
@@ -195,6 +191,15 @@ static void push_segment(fl_model *model, fl_focus_kind kind, double ax,
     f->length = length;
     f->ux = (bx - ax) / length;
     f->uy = (by - ay) / length;
+}
+
+static void push_segment(fl_model *model, fl_focus_kind kind, double ax,
+                         double ay, double bx, double by, double w_old,
+                         double w_new, double damping)
+{
+    fl_focus *f = &model->foci[model->n_foci++];
+    f->kind = kind;
+    fl_focus_set_ends(f, ax, ay, bx, by);
     f->w0 = w_old / 2.0;
     f->w1 = w_new / 2.0;
     f->damping = damping;
@@ -371,11 +376,9 @@ fl_status fl_model_add_kept_line(fl_model *model, const double *x,
         const double bx = coord(x, x_stride, i), by = coord(y, y_stride, i);
         if (ax == bx && ay == by)
             continue;
-        const double length = hypot(bx - ax, by - ay);
-        model->kept[model->n_kept++] =
-            (fl_focus){.kind = FL_FOCUS_ROUTE, .ax = ax, .ay = ay, .bx = bx,
-                       .by = by, .length = length, .ux = (bx - ax) / length,
-                       .uy = (by - ay) / length};
+        fl_focus *k = &model->kept[model->n_kept++];
+        *k = (fl_focus){.kind = FL_FOCUS_ROUTE};
+        fl_focus_set_ends(k, ax, ay, bx, by);
     }
     return FL_OK;
 }

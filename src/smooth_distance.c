@@ -135,40 +135,6 @@ double fl_sdist_route_distance(const fl_sdist *f, double x, double y)
     return best;
 }
 
-double fl_sdist_eval_near(const fl_sdist *f, const fl_sdist_near *near,
-                          double x, double y)
-{
-    double phi = 0.0;
-    const double r2w = near->r2;
-    for (size_t k = 0; k < near->n_seg; k++) {
-        const double *sg = f->seg + FL_SEG * near->seg[k];
-        /* beyond the window's reach of the segment's box: nothing */
-        if (x < sg[7] - r2w || x > sg[9] + r2w || y < sg[8] - r2w ||
-            y > sg[10] + r2w)
-            continue;
-        double d;
-        const double term = segment_term(sg, x, y, &d);
-        const double w = window(d, near->r1, near->r2);
-        if (w > 0.0)
-            phi += w * term;
-    }
-    for (size_t k = 0; k < near->n_vert; k++) {
-        const double *v = f->vert + 3 * near->vert[k];
-        const double r2 = (x - v[0]) * (x - v[0]) + (y - v[1]) * (y - v[1]);
-        if (r2 >= r2w * r2w)
-            continue;
-        const double w = r2 <= near->r1 * near->r1 ? 1.0
-                                                   : window(sqrt(r2), near->r1, near->r2);
-        if (w > 0.0)
-            phi += r2 > 0.0 ? w * v[2] / (r2 * r2) : INFINITY;
-    }
-    if (isinf(phi))
-        return 0.0;
-    if (!(phi > 0.0))
-        return INFINITY;
-    return pow(0.75 * phi, -0.25);
-}
-
 /* The tail of the gradient's integral, int_{|lam|}^inf (t^2 + r2)^-7/2 dt,
  * in the same stable form: q^3 (4/3 - r2 q + r2^2 q^2 / 5). */
 static double tail7(double rho, double lam, double r2)

@@ -230,13 +230,14 @@ def blend_map(tmp_path, blend):
   <Blend>%s</Blend>""" % (rel, blend))
 
 
-def test_blend_flow_equals_ogrfocusline_blend_flow(tmp_path):
-    desc = blend_map(tmp_path, "flow")
+@pytest.mark.parametrize("blend", ["flow", "paper"])
+def test_blend_equals_ogrfocusline_blend(tmp_path, blend):
+    desc = blend_map(tmp_path, blend)
     out = tmp_path / "via_driver.gpkg"
     code, _, err = gdal_program("ogr2ogr", out, desc)
     assert code == 0, err
     ref = tmp_path / "cli.gpkg"
-    ogrfocusline(*TOWN_ARGS, "-blend", "flow", ref, TOWN)
+    ogrfocusline(*TOWN_ARGS, "-blend", blend, ref, TOWN)
     assert_same_map(out, ref)
 
 
@@ -249,16 +250,6 @@ def test_without_blend_the_driver_uses_the_flow_model(tmp_path, town_map):
     ogrfocusline(*TOWN_ARGS, "-blend", "paper", paper, TOWN)
     assert_same_map(out, flow)
     assert largest_move(out, paper) > 1e-3  # and not the paper's model
-
-
-def test_blend_paper_equals_ogrfocusline_blend_paper(tmp_path):
-    desc = blend_map(tmp_path, "paper")
-    out = tmp_path / "via_driver.gpkg"
-    code, _, err = gdal_program("ogr2ogr", out, desc)
-    assert code == 0, err
-    ref = tmp_path / "cli.gpkg"
-    ogrfocusline(*TOWN_ARGS, "-blend", "paper", ref, TOWN)
-    assert_same_map(out, ref)
 
 
 @pytest.mark.parametrize("blend", ["flow", "paper"])

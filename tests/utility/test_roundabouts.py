@@ -4,6 +4,8 @@ route runs along, a ring too large, a ring the route only touches."""
 import json
 import math
 
+import pytest
+
 from conftest import run_ok, write_layers
 
 
@@ -56,51 +58,35 @@ def test_a_ring_drawn_as_three_ways_is_one_roundabout(tmp_path):
     assert r["roundabouts"]["count"] == 0
 
 
-def test_a_square_block_is_no_roundabout(tmp_path):
-    # the route's arc replaced by a square block of 50 m round the centre,
-    # drawn as one closed way that the route runs along on two sides
-    sq = [(499975.0, 5799975.0), (500025.0, 5799975.0), (500025.0, 5800025.0),
-          (499975.0, 5800025.0), (499975.0, 5799975.0)]
-    src = tmp_path / "square.gpkg"
-    write_layers(src, [
-        {"name": "streets", "srs": 25833, "geom": 2, "features": [{"fid": 1, "wkt": wkt(sq)}]},
-        {"name": "route", "srs": 25833, "geom": 2, "features": [{"wkt": wkt(
-            [(500025.0, 5799700.0), (500025.0, 5800025.0), (499975.0, 5800025.0),
-             (499975.0, 5800300.0)])}]},
-    ])
-    assert report(tmp_path, src)["roundabouts"]["count"] == 0
-
-
-def test_a_ring_larger_than_the_new_width_is_no_roundabout(tmp_path):
-    # radius 45 m > W1 = 40 m: a square of houses, not a roundabout
+def no_roundabout_cases():
+    """(streets, route) of maps with a ring that is no roundabout on the
+    route."""
+    ring = ring_points(500000.0, 5800000.0, 25.0)
     big = ring_points(500000.0, 5800000.0, 45.0)
-    src = tmp_path / "big.gpkg"
+    square = [(499975.0, 5799975.0), (500025.0, 5799975.0), (500025.0, 5800025.0),
+              (499975.0, 5800025.0), (499975.0, 5799975.0)]
+    return {
+        # a square block of 50 m drawn as one closed way, the route along
+        # two of its sides: not round
+        "square block": (square, [(500025.0, 5799700.0), (500025.0, 5800025.0),
+                                  (499975.0, 5800025.0), (499975.0, 5800300.0)]),
+        # radius 45 m > W1 = 40 m: a square of houses, not a roundabout
+        "larger than W1": (big, [(500000.0, 5799700.0)] + big[0:7] + [(500300.0, 5800000.0)]),
+        # the route passes the ring's bottom point and goes on straight
+        "only touched": (ring, [(499700.0, 5799975.0), (500000.0, 5799975.0),
+                                (500300.0, 5799975.0)]),
+        # a route once round the ring: nothing of it is left to keep
+        "wholly on the route": (ring, ring),
+    }
+
+
+@pytest.mark.parametrize("case", sorted(no_roundabout_cases()))
+def test_rings_that_are_no_roundabout_on_the_route(tmp_path, case):
+    street, route = no_roundabout_cases()[case]
+    src = tmp_path / "map.gpkg"
     write_layers(src, [
-        {"name": "streets", "srs": 25833, "geom": 2, "features": [{"fid": 1, "wkt": wkt(big)}]},
-        {"name": "route", "srs": 25833, "geom": 2, "features": [{"wkt": wkt(
-            [(500000.0, 5799700.0)] + big[0:7] + [(500300.0, 5800000.0)])}]},
-    ])
-    assert report(tmp_path, src)["roundabouts"]["count"] == 0
-
-
-def test_a_ring_the_route_only_touches_is_no_roundabout(tmp_path):
-    # the route passes the ring's bottom point and goes on straight
-    ring = ring_points(500000.0, 5800000.0, 25.0)
-    src = tmp_path / "touch.gpkg"
-    write_layers(src, [
-        {"name": "streets", "srs": 25833, "geom": 2, "features": [{"fid": 1, "wkt": wkt(ring)}]},
-        {"name": "route", "srs": 25833, "geom": 2, "features": [{"wkt": wkt(
-            [(499700.0, 5799975.0), (500000.0, 5799975.0), (500300.0, 5799975.0)])}]},
-    ])
-    assert report(tmp_path, src)["roundabouts"]["count"] == 0
-
-
-def test_the_whole_ring_on_the_route_is_route_itself(tmp_path):
-    # a route once round the ring: nothing of it is left to keep
-    ring = ring_points(500000.0, 5800000.0, 25.0)
-    src = tmp_path / "all.gpkg"
-    write_layers(src, [
-        {"name": "streets", "srs": 25833, "geom": 2, "features": [{"fid": 1, "wkt": wkt(ring)}]},
-        {"name": "route", "srs": 25833, "geom": 2, "features": [{"wkt": wkt(ring)}]},
+        {"name": "streets", "srs": 25833, "geom": 2,
+         "features": [{"fid": 1, "wkt": wkt(street)}]},
+        {"name": "route", "srs": 25833, "geom": 2, "features": [{"wkt": wkt(route)}]},
     ])
     assert report(tmp_path, src)["roundabouts"]["count"] == 0
