@@ -65,13 +65,20 @@ static void print_summary(const fl_warp_stats *s, const char *dest)
             s->work_srs, s->frame[0], s->frame[1], s->frame[2], s->frame[3],
             s->n_route_segments, s->w_old, s->w_new, s->damping, s->n_free_lines,
             s->n_focus_points, s->densify > 0.0 ? CPLSPrintf("%g", s->densify) : "NONE");
-    if (s->has_report)
+    if (s->has_report) {
         fprintf(stderr,
                 "  quality: %lld corridor intrusions (%.1f %% of the samples between W0/2 "
                 "and W1/2 moved out), %lld folded grid cells, %lld new crossings, %lld "
                 "polygons made invalid\n",
                 s->n_intrusions, 100.0 * s->moved_out_share, s->n_folds, s->n_new_crossings,
                 s->n_made_invalid);
+        if (s->n_new_crossings_close || s->n_made_invalid_close)
+            fprintf(stderr,
+                    "  of these, %lld crossings and %lld invalid polygons come from parts "
+                    "closer than the densify tolerance (%g) before: a smaller -densify "
+                    "keeps them apart\n",
+                    s->n_new_crossings_close, s->n_made_invalid_close, s->densify);
+    }
     if (s->n_invalid || s->n_non_finite)
         fprintf(stderr, "  %lld invalid source polygons, %lld non-finite vertices\n",
                 s->n_invalid, s->n_non_finite);

@@ -85,7 +85,11 @@ typedef struct fl_warp_stats {
     double moved_out_share;     /* of samples between w0 and w1, share moved out */
     long long n_folds;          /* folded grid cells */
     long long n_new_crossings;  /* pairs of lines crossing only after */
+    long long n_new_crossings_close; /* of them, pairs that were closer
+                                 * than the densify tolerance before */
     long long n_made_invalid;   /* polygons valid before, invalid after */
+    long long n_made_invalid_close; /* of them, polygons whose minimum
+                                 * clearance was below the tolerance */
     int blend;                  /* the fl_blend of the model (-blend) */
 } fl_warp_stats;
 

@@ -73,9 +73,11 @@ struct fl_quality {
     /* crossings and polygons */
     line_rec *lines;
     size_t n_lines, lines_cap;
-    long long n_new_crossings;
+    double tolerance;          /* densify tolerance (0: none) */
+    long long n_new_crossings, n_crossings_close;
     long long crossings_listed[MAX_LISTED][2];
-    long long n_polygons, n_valid_before, n_made_invalid;
+    double crossings_gap[MAX_LISTED]; /* their distance before */
+    long long n_polygons, n_valid_before, n_made_invalid, n_invalid_close;
     long long n_not_measured;  /* features GEOS could not read */
     /* junctions */
     street_end *ends;
@@ -152,7 +154,8 @@ static OGRGeometryH to_ogr(fl_quality *q, const GEOSGeometry *g)
     return out;
 }
 
-fl_quality *fl_quality_new(const fl_model *model, double w0, double w1)
+fl_quality *fl_quality_new(const fl_model *model, double w0, double w1,
+                           double tolerance)
 {
     fl_quality *q = CPLCalloc(1, sizeof *q);
     q->ctx = GEOS_init_r();
@@ -160,6 +163,7 @@ fl_quality *fl_quality_new(const fl_model *model, double w0, double w1)
     q->model = model;
     q->w0 = w0;
     q->w1 = w1;
+    q->tolerance = tolerance > 0.0 ? tolerance : 0.0;
     q->step = w0 / 2.0; /* W0 / 4 */
     fl_model_frame(model, &q->frame[0], &q->frame[1], &q->frame[2], &q->frame[3]);
     fl_geom_warper_init(&q->warper, model, w0 / 100.0);
@@ -490,7 +494,16 @@ int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after, int r
         q->n_polygons++;
         if (GEOSisValid_r(q->ctx, b) == 1) {
             q->n_valid_before++;
-            q->n_made_invalid += GEOSisValid_r(q->ctx, a) != 1;
+            if (GEOSisValid_r(q->ctx, a) != 1) {
+                q->n_made_invalid++;
+                /* a ring that came closer to itself (or to another ring)
+                 * than the densify tolerance: the output's accuracy */
+                double clearance;
+                if (q->tolerance > 0.0 &&
+                    GEOSMinimumClearance_r(q->ctx, b, &clearance) == 0 &&
+                    clearance < q->tolerance)
+                    q->n_invalid_close++;
+            }
         }
         GEOSGeom_destroy_r(q->ctx, b);
         GEOSGeom_destroy_r(q->ctx, a);
@@ -585,11 +598,17 @@ static void measure_crossings(fl_quality *q)
             const line_rec *o = &q->lines[c.hits[k]];
             if (GEOSPreparedIntersects_r(q->ctx, prep, o->after) == 1 &&
                 GEOSIntersects_r(q->ctx, q->lines[i].before, o->before) == 0) {
+                double gap = -1.0;
+                if (GEOSDistance_r(q->ctx, q->lines[i].before, o->before, &gap) != 1)
+                    gap = -1.0;
                 if (q->n_new_crossings < MAX_LISTED) {
                     q->crossings_listed[q->n_new_crossings][0] = (long long)i;
                     q->crossings_listed[q->n_new_crossings][1] = (long long)c.hits[k];
+                    q->crossings_gap[q->n_new_crossings] = gap;
                 }
                 q->n_new_crossings++;
+                if (gap >= 0.0 && gap < q->tolerance)
+                    q->n_crossings_close++;
             }
         }
         GEOSPreparedGeom_destroy_r(q->ctx, prep);
@@ -658,7 +677,9 @@ int fl_quality_finish(fl_quality *q, fl_warp_stats *stats)
     stats->n_intrusions = q->n_intrusions;
     stats->n_folds = q->n_folds;
     stats->n_new_crossings = q->n_new_crossings;
+    stats->n_new_crossings_close = q->n_crossings_close;
     stats->n_made_invalid = q->n_made_invalid;
+    stats->n_made_invalid_close = q->n_invalid_close;
     stats->moved_out_share = q->n_band ? (double)q->n_moved_out / (double)q->n_band : 1.0;
     return 1;
 }
@@ -765,8 +786,9 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
         VSIFPrintfL(fp, "%s\n      [%.3f, %.3f]", i ? "," : "", q->folds[i].x, q->folds[i].y);
     VSIFPrintfL(fp, "]\n  },\n");
     VSIFPrintfL(fp, "  \"new_crossings\": {\n    \"line_features\": %zu,\n"
-                    "    \"count\": %lld,\n    \"first\": [",
-                q->n_lines, q->n_new_crossings);
+                    "    \"count\": %lld,\n    \"tolerance\": %.17g,\n"
+                    "    \"closer_than_tolerance\": %lld,\n    \"first\": [",
+                q->n_lines, q->n_new_crossings, q->tolerance, q->n_crossings_close);
     for (long long i = 0; i < q->n_new_crossings && i < MAX_LISTED; i++) {
         const line_rec *a = &q->lines[q->crossings_listed[i][0]];
         const line_rec *b = &q->lines[q->crossings_listed[i][1]];
@@ -774,12 +796,13 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
         json_string(fp, q->layers[a->layer]);
         VSIFPrintfL(fp, ", %lld, ", a->fid);
         json_string(fp, q->layers[b->layer]);
-        VSIFPrintfL(fp, ", %lld]", b->fid);
+        VSIFPrintfL(fp, ", %lld, %.6g]", b->fid, q->crossings_gap[i]);
     }
     VSIFPrintfL(fp, "]\n  },\n");
     VSIFPrintfL(fp, "  \"polygons_made_invalid\": {\n    \"polygons\": %lld,\n"
-                    "    \"valid_before\": %lld,\n    \"count\": %lld\n  },\n",
-                q->n_polygons, q->n_valid_before, q->n_made_invalid);
+                    "    \"valid_before\": %lld,\n    \"count\": %lld,\n"
+                    "    \"closer_than_tolerance\": %lld\n  },\n",
+                q->n_polygons, q->n_valid_before, q->n_made_invalid, q->n_invalid_close);
     /* a roundabout's roundness from all its features' vertices (a ring may
      * be drawn as several ways); rings none of whose features were
      * written are left out */

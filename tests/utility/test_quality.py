@@ -114,7 +114,8 @@ def test_the_demo_town_with_the_paper_model(tmp_path):
     xs = [p[0] for p in r["folds"]["first"]]
     assert 500300 <= min(xs) and max(xs) <= 500800
     assert r["new_crossings"]["count"] == 0
-    assert r["polygons_made_invalid"] == {"polygons": 36, "valid_before": 36, "count": 0}
+    assert r["polygons_made_invalid"] == {"polygons": 36, "valid_before": 36, "count": 0,
+                                          "closer_than_tolerance": 0}
     bands = r["shape"]["displacement_by_distance"]
     assert [b["from"] for b in bands] == [0, 40, 80, 200, 400]
     # the distortion fades with the distance from the route
@@ -148,8 +149,12 @@ def test_munich_with_the_paper_model_has_the_known_weaknesses(tmp_path):
     assert 0.42 <= c["moved_out_share"] <= 0.69
     assert c["count"] == 5820
     assert r["folds"]["count"] == 42
+    # one of the 10 is a real crossing of lines 2.9 m apart; 9 nearly
+    # touched already
     assert r["new_crossings"]["count"] == 10
+    assert r["new_crossings"]["closer_than_tolerance"] == 9
     assert r["polygons_made_invalid"]["count"] == 2
+    assert r["polygons_made_invalid"]["closer_than_tolerance"] == 0
     ja = r["shape"]["junction_angles"]
     assert ja["junctions"] == 236 and ja["max_change_deg"] < 5
 
@@ -172,7 +177,9 @@ def test_helsinki_with_the_paper_model_and_geometries_geos_rejects(tmp_path):
     assert c["count"] == 8432
     assert r["folds"]["count"] == 83
     assert r["new_crossings"]["count"] == 848
+    assert r["new_crossings"]["closer_than_tolerance"] == 10
     assert r["polygons_made_invalid"]["count"] == 7
+    assert r["polygons_made_invalid"]["closer_than_tolerance"] == 0
     # degenerate rings of the extract are left out of the GEOS measures, and
     # do not stop the run
     assert r["features_geos_cannot_read"] == 11

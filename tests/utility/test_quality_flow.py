@@ -8,7 +8,7 @@ import math
 import pytest
 from osgeo import ogr
 
-from conftest import HELSINKI, MUNICH, TOWN, TRAUMPFAD, run, run_ok
+from conftest import HELSINKI, MUNICH, TOWN, TRAUMPFAD, run, run_ok, write_layers
 
 UNIONINKATU = ("name = 'Unioninkatu' AND highway NOT IN "
                "('footway', 'cycleway', 'steps', 'path')")
@@ -99,9 +99,12 @@ def test_munich_with_the_flow_model(tmp_path):
     # 2 polygons made invalid
     assert c["count"] == 90 and c["moved_out"] == 14385
     assert r["folds"]["count"] == 0
-    # the 8 pairs were at most 24 mm apart before the warp (lines that nearly
+    # the 8 pairs were 0.5 to 24 mm apart before the warp (lines that nearly
     # touch in the data): within the densify tolerance of 0.1 m
-    assert r["new_crossings"]["count"] == 8
+    x = r["new_crossings"]
+    assert x["count"] == 8 and x["closer_than_tolerance"] == 8
+    assert x["tolerance"] == 0.1
+    assert max(pair[4] for pair in x["first"]) == pytest.approx(0.0244442, abs=1e-6)
     assert r["polygons_made_invalid"]["count"] == 0
 
 
@@ -116,9 +119,64 @@ def test_helsinki_with_the_flow_model(tmp_path):
     # 7 polygons made invalid
     assert c["count"] == 1600 and c["moved_out"] == 13375
     assert r["folds"]["count"] == 0
+    # all 4 pairs and the polygon (a 2 mm sliver of way 22466181) were
+    # closer than the densify tolerance before
     assert r["new_crossings"]["count"] == 4
+    assert r["new_crossings"]["closer_than_tolerance"] == 4
     assert r["polygons_made_invalid"]["count"] == 1
+    assert r["polygons_made_invalid"]["closer_than_tolerance"] == 1
     assert r["features_geos_cannot_read"] == 11
+
+
+def nearly_touching_paths(path, gap):
+    """A straight route, a path B running obliquely away from it (5 to 45 m,
+    so that the warp bends it), and 38 short paths ending `gap` short of B's
+    inside, on both sides, every twentieth of its length."""
+    ax, ay, bx, by = 500305.0, 5800350.0, 500345.0, 5800450.0
+    length = math.hypot(bx - ax, by - ay)
+    ux, uy = (bx - ax) / length, (by - ay) / length
+    paths = [{"wkt": f"LINESTRING ({ax!r} {ay!r}, {bx!r} {by!r})",
+              "attrs": {"name": "B"}}]
+    for k in range(1, 20):
+        px, py = ax + k / 20 * length * ux, ay + k / 20 * length * uy
+        for side in (1, -1):
+            ex, ey = px - side * gap * uy, py + side * gap * ux
+            fx, fy = ex - side * 3 * uy, ey + side * 3 * ux
+            paths.append({"wkt": f"LINESTRING ({ex!r} {ey!r}, {fx!r} {fy!r})",
+                          "attrs": {"name": f"A{k}{side:+d}"}})
+    return write_layers(path, [
+        {"name": "route", "geom": ogr.wkbLineString, "srs": 25833,
+         "features": [{"wkt": "LINESTRING (500300 5800310, 500300 5800690)"}]},
+        {"name": "paths", "geom": ogr.wkbLineString, "srs": 25833,
+         "fields": [("name", ogr.OFTString)], "features": paths}])
+
+
+def test_lines_closer_than_the_tolerance_are_told_apart(tmp_path):
+    # 5 mm gaps: the chords of the densified B (0.1 m of tolerance) pass
+    # beyond the ends of some of the short paths
+    src = nearly_touching_paths(tmp_path / "near.gpkg", 0.005)
+    r = report(tmp_path, "-route", src, "-route_layer", "route", src)
+    x = r["new_crossings"]
+    assert x["line_features"] == 40 and x["tolerance"] == 0.1
+    assert x["count"] == 16 and x["closer_than_tolerance"] == 16
+    assert all(pair[:3] == ["paths", 1, "paths"] and pair[4] == 0.005
+               for pair in x["first"])
+    _, err = run_ok("-route", src, "-route_layer", "route", "-report",
+                    tmp_path / "r2.json", tmp_path / "out2.gpkg", src)
+    assert ("of these, 16 crossings and 0 invalid polygons come from parts closer "
+            "than the densify tolerance (0.1) before") in err
+    # a tolerance below the gaps keeps them apart
+    r = report(tmp_path, "-route", src, "-route_layer", "route", "-densify", "0.001",
+               "-overwrite", src)
+    assert r["new_crossings"]["count"] == 0
+    assert r["new_crossings"]["closer_than_tolerance"] == 0
+
+
+def test_lines_farther_apart_than_the_tolerance_do_not_cross(tmp_path):
+    src = nearly_touching_paths(tmp_path / "near.gpkg", 0.12)
+    r = report(tmp_path, "-route", src, "-route_layer", "route", src)
+    assert r["new_crossings"]["line_features"] == 40
+    assert r["new_crossings"]["count"] == 0
 
 
 @pytest.mark.parametrize("option", [[], ["-separate_legs"]])

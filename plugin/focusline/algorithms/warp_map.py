@@ -123,3 +123,10 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
             "moved out), %d folded grid cells, %d new crossings, %d polygons made invalid"
             % (c["count"], 100.0 * c["moved_out_share"], r["folds"]["count"],
                r["new_crossings"]["count"], r["polygons_made_invalid"]["count"]))
+        close = (r["new_crossings"]["closer_than_tolerance"],
+                 r["polygons_made_invalid"]["closer_than_tolerance"])
+        if any(close):
+            feedback.pushInfo(
+                "Of these, %d crossings and %d invalid polygons come from parts closer "
+                "than the densify tolerance (%g) before: a smaller tolerance keeps them "
+                "apart" % (close[0], close[1], r["new_crossings"]["tolerance"]))
