@@ -13,6 +13,7 @@ add_library(focusline SHARED
   flow.c
   flow_repair.c
   flow_legs.c
+  flow_mouths.c
   parallel.c
   densify.c
   options.c

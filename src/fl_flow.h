@@ -82,7 +82,10 @@ typedef struct fl_flow_params {
     double kappa;        /* least slope of the level map at the fade end */
     int steps;           /* RK4 steps of the flow */
     double h;            /* node spacing */
-    double sigma;        /* Gaussian of the repair's reference map */
+    double sigma;        /* Gaussian of the repair's reference map in
+                          * its first (gentle) rounds */
+    double sigma_strong; /* and in the rounds after them */
+    int gentle_rounds;
     double r_win, r_in;  /* repair window radius (grows) and full core */
     int repair_iterations;
     double exact_level;  /* below it d_s is evaluated exactly (not gridded) */
@@ -97,7 +100,8 @@ typedef struct fl_flow_node {
     double dx, dy; /* the flow's displacement of the node */
     double cx, cy; /* fl_flow_base at the cell centre (+h/2, +h/2) */
     double tx, ty; /* scratch of the separable smoothing */
-    double sx, sy; /* the smoothed displacement (repair reference) */
+    double rx, ry; /* the displacement smoothed at this round's sigma */
+    double sx, sy; /* the repair's reference displacement */
     double k;      /* repair window weight in [0, 1] */
     double keep;   /* fl_flow_keep at the node */
     double border; /* fl_flow_border at the node */
@@ -172,6 +176,13 @@ double fl_flow_trace_cap(const fl_flow *flow, double x, double y);
 fl_status fl_flow_leg_foci(const fl_focus *route, size_t n, double w0,
                            double w1, fl_focus **out, size_t *n_out,
                            fl_error *err);
+
+/* flow_mouths.c: segments across the mouths of the route's turns sharper
+ * than a right angle, where the arms are W0 (2 w0) apart, at most 4 w0
+ * from the vertex: the flow keeps them like the route. *out is the
+ * caller's (free); NULL, 0 when there are none. */
+fl_status fl_flow_mouths(const fl_focus *route, size_t n, double w0,
+                         fl_focus **out, size_t *n_out, fl_error *err);
 
 /* flow.c: the flow's displacement of (x, y), integrated (no repair), with
  * d_s from the grid or (exact) from fl_flow_sample_exact. */

@@ -269,10 +269,12 @@ static fl_flow_params params_for(double w0, double w1)
     if (h > w1 / 5.0)
         h = w1 / 5.0;
     p.h = h;
-    p.sigma = 1.5 * h;
+    p.sigma = h;
+    p.sigma_strong = 1.5 * h;
+    p.gentle_rounds = 4;
     p.r_win = 3.0 * h;
     p.r_in = 1.5 * h;
-    p.repair_iterations = 8;
+    p.repair_iterations = 12;
     p.exact_level = 6.0 * h;
     p.near_r1 = 2.0 * w1;
     p.near_r2 = 3.0 * w1;
@@ -496,6 +498,27 @@ static fl_status add_kept(const fl_flow *f, const fl_model *model,
     return st;
 }
 
+/* The mouths of the route's acute turns (flow_mouths.c), appended to the
+ * route as it was moved. */
+static fl_status add_mouths(fl_focus **route, size_t *n_route, fl_error *err)
+{
+    fl_focus *mouths = NULL;
+    size_t n = 0;
+    fl_status st = fl_flow_mouths(*route, *n_route, (*route)[0].w0, &mouths, &n, err);
+    if (st != FL_OK || n == 0)
+        return st;
+    fl_focus *all = realloc(*route, (*n_route + n) * sizeof *all);
+    if (!all) {
+        free(mouths);
+        return fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the route's turns");
+    }
+    memcpy(all + *n_route, mouths, n * sizeof *mouths);
+    *route = all;
+    *n_route += n;
+    free(mouths);
+    return FL_OK;
+}
+
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
                         fl_error *err)
 {
@@ -533,6 +556,8 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
         if (st == FL_OK && f->n_legs)
             st = move_route(f, &route, &n_route, f->legs, f->n_legs, err);
     }
+    if (st == FL_OK && n_route && route[0].w1 > route[0].w0)
+        st = add_mouths(&route, &n_route, err);
     if (st == FL_OK && n_route && model->n_kept)
         st = add_kept(f, model, &route, &n_route, err);
     if (st != FL_OK)

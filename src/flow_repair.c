@@ -11,6 +11,11 @@
  * folds are looked for on the node grid, on the grid of cell centres and
  * on cells of 2 h with a node at each corner;
  * each round adds the cells still folded with a radius 1.5 times larger.
+ * The first rounds' Gaussian is narrow (sigma = h): it keeps most of the
+ * displacement, so that what the flow moved out of the corridor stays
+ * out. What they leave folded is repaired as before with a wider one
+ * (1.5 h), from a window of r_win again; the reference moves to it only
+ * across those windows (so it stays continuous).
  * keep (fl_flow_keep) fades S out towards the route and the frame's
  * border, which never move.
  * k and S live on the nodes and are read bilinearly, so the map checked
@@ -53,9 +58,34 @@ static void smooth_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
         n->tx = sx;
         n->ty = sy;
     } else {
-        n->sx = sx;
-        n->sy = sy;
+        n->rx = sx;
+        n->ry = sy;
     }
+}
+
+/* Smooths every node's displacement into (rx, ry) with a Gaussian of
+ * sigma (in metres), truncated at 4 sigma. */
+static fl_status smooth_all(fl_flow *f, double sigma, int n_threads,
+                            fl_error *err)
+{
+    const long radius = (long)(4.0 * sigma / f->p.h + 0.5);
+    double *w = malloc((size_t)(2 * radius + 1) * sizeof *w);
+    if (!w)
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the flow model's repair");
+    double sum = 0.0;
+    const double s = sigma / f->p.h;
+    for (long r = -radius; r <= radius; r++)
+        sum += w[r + radius] = exp(-0.5 * (double)(r * r) / (s * s));
+    for (long r = -radius; r <= radius; r++)
+        w[r + radius] /= sum;
+    smoothing sm = {w, radius, 0};
+    fl_status st = fl_flow_for_nodes(f, NULL, 0, n_threads, smooth_node, &sm, err);
+    sm.pass = 1;
+    if (st == FL_OK)
+        st = fl_flow_for_nodes(f, NULL, 0, n_threads, smooth_node, &sm, err);
+    free(w);
+    return st;
 }
 
 /* The repaired displacement of node (i, j) (0, 0 where missing). */
@@ -203,7 +233,9 @@ static int find_folds(const fl_flow *f, centres *out)
     return 1;
 }
 
-/* k = max(k, smoothstep((R - d) / (R - r_in))) around every centre. */
+/* k = max(k, smoothstep((R - d) / (R - r_in))) around every centre, and
+ * the reference moved towards this round's smoothed copy by the same
+ * weight (the strongest weight of the centres that reach the node). */
 static void widen(fl_flow *f, const centres *c, double radius)
 {
     const double h = f->p.h, r_in = f->p.r_in;
@@ -225,54 +257,80 @@ static void widen(fl_flow *f, const centres *c, double radius)
                 const double k = smoothstep((radius - d) / (radius - r_in));
                 if (k > n->k)
                     n->k = k;
+                if (k > n->tx)
+                    n->tx = k; /* scratch: this round's weight */
             }
     }
 }
 
+/* What reference_node does to a node's reference S. */
+typedef enum {
+    REF_START, /* S = the smoothed copy; clears the scratch */
+    REF_CLEAR, /* clears the scratch (the round's weights) */
+    REF_TAKE   /* S moves towards the round's smoothed copy by the round's
+                * weight (in the scratch tx), which it clears */
+} ref_step;
+
+static void reference_node(fl_flow *f, fl_flow_node *n, long i, long j,
+                           double x, double y, void *arg)
+{
+    (void)f;
+    (void)i;
+    (void)j;
+    (void)x;
+    (void)y;
+    const ref_step step = *(const ref_step *)arg;
+    if (step == REF_START) {
+        n->sx = n->rx;
+        n->sy = n->ry;
+    } else if (step == REF_TAKE) {
+        n->sx += n->tx * (n->rx - n->sx);
+        n->sy += n->tx * (n->ry - n->sy);
+    }
+    n->tx = 0.0;
+}
+
+static fl_status reference_all(fl_flow *f, ref_step step, int n_threads,
+                               fl_error *err)
+{
+    return fl_flow_for_nodes(f, NULL, 0, n_threads, reference_node, &step, err);
+}
+
 fl_status fl_flow_repair(fl_flow *f, int n_threads, fl_error *err)
 {
-    const long radius = (long)(4.0 * f->p.sigma / f->p.h + 0.5);
-    double *w = malloc((size_t)(2 * radius + 1) * sizeof *w);
     centres c = {0};
-    fl_status st = FL_OK;
-    if (!w) {
-        st = fl_set_error(err, FL_ERR_NO_MEMORY,
-                          "out of memory for the flow model's repair");
-        goto done;
-    }
-    double sum = 0.0;
-    const double s = f->p.sigma / f->p.h;
-    for (long r = -radius; r <= radius; r++)
-        sum += w[r + radius] = exp(-0.5 * (double)(r * r) / (s * s));
-    for (long r = -radius; r <= radius; r++)
-        w[r + radius] /= sum;
-    smoothing sm = {w, radius, 0};
-    st = fl_flow_for_nodes(f, NULL, 0, n_threads, smooth_node, &sm, err);
-    sm.pass = 1;
+    fl_status st = smooth_all(f, f->p.sigma, n_threads, err);
     if (st == FL_OK)
-        st = fl_flow_for_nodes(f, NULL, 0, n_threads, smooth_node, &sm, err);
-    if (st != FL_OK)
-        goto done;
-
+        st = reference_all(f, REF_START, n_threads, err);
     double r = f->p.r_win;
     f->repair_rounds = 0;
-    for (;;) {
+    while (st == FL_OK) {
         if (!find_folds(f, &c)) {
             st = fl_set_error(err, FL_ERR_NO_MEMORY,
                               "out of memory for the flow model's repair");
-            goto done;
+            break;
         }
         if (c.n == 0 || f->repair_rounds == f->p.repair_iterations)
             break;
+        /* folds that the gentle rounds left: smoothed more strongly, from
+         * a small window again */
+        if (f->repair_rounds == f->p.gentle_rounds) {
+            st = smooth_all(f, f->p.sigma_strong, n_threads, err);
+            if (st == FL_OK)
+                st = reference_all(f, REF_CLEAR, n_threads, err);
+            if (st != FL_OK)
+                break;
+            r = f->p.r_win;
+        }
         widen(f, &c, r);
+        st = reference_all(f, REF_TAKE, n_threads, err);
         r *= 1.5;
         f->repair_rounds++;
     }
     /* a cell of 2 h can stay flipped by the curvature of a map that is
      * one-to-one (its Jacobian positive): only cells of h count as left */
-    f->folds_left = (long)(c.n - c.n_coarse);
-done:
-    free(w);
+    if (st == FL_OK)
+        f->folds_left = (long)(c.n - c.n_coarse);
     free(c.xy);
     return st;
 }

@@ -97,7 +97,7 @@ def test_munich_with_the_flow_model(tmp_path):
     c = r["corridor_intrusions"]
     # paper: 5820 intrusions, 59.8 % moved out, 42 folds, 10 new crossings,
     # 2 polygons made invalid
-    assert c["count"] == 90 and c["moved_out"] == 14385
+    assert c["count"] == 35 and c["moved_out"] == 14440
     assert r["folds"]["count"] == 0
     # the 8 pairs were 0.5 to 24 mm apart before the warp (lines that nearly
     # touch in the data): within the densify tolerance of 0.1 m
@@ -119,10 +119,10 @@ def test_helsinki_with_the_flow_model(tmp_path):
     # 7 polygons made invalid
     assert c["count"] == 1600 and c["moved_out"] == 13375
     assert r["folds"]["count"] == 0
-    # all 4 pairs and the polygon (a 2 mm sliver of way 22466181) were
+    # all 5 pairs and the polygon (a 2 mm sliver of way 22466181) were
     # closer than the densify tolerance before
-    assert r["new_crossings"]["count"] == 4
-    assert r["new_crossings"]["closer_than_tolerance"] == 4
+    assert r["new_crossings"]["count"] == 5
+    assert r["new_crossings"]["closer_than_tolerance"] == 5
     assert r["polygons_made_invalid"]["count"] == 1
     assert r["polygons_made_invalid"]["closer_than_tolerance"] == 1
     assert r["features_geos_cannot_read"] == 11
