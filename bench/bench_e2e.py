@@ -13,7 +13,9 @@ each with a staircase route of 100 segments through it. One row per data
 set, blend and thread count (GDAL_NUM_THREADS), and the speed-up from one
 thread to all cores. --splits 1,10,100 also times the city with each route
 segment cut into that many collinear pieces (the same route, 100 to 10,000
-foci): how the cost grows with the number of foci alone.
+foci): how the cost grows with the number of foci alone; 100b cuts them with
+the cut points moved 1 cm to alternate sides, so that no two pieces are
+collinear.
 """
 import argparse
 import os
@@ -38,10 +40,12 @@ def timed(cmd):
     return float(last[0]), float(last[1]) / 1024.0, p.stderr
 
 
-def city(path, n_vertices, split=1):
+def city(path, n_vertices, split=1, bent=False):
     """A square city of streets every 50 m, each street with vertices every
     `step` m, chosen so that the total is about n_vertices; and a route of
-    100 segments, each cut into `split` collinear pieces."""
+    100 segments, each cut into `split` pieces: collinear ones, or with
+    bent=True, cut points moved 1 cm to alternate sides (a route of as
+    many distinct segments that lies within 1 cm of the straight one)."""
     side = max(1000.0, 5.0 * n_vertices ** 0.5)
     n_streets = int(side / 50.0) + 1
     step = 2.0 * n_streets * side / n_vertices
@@ -72,8 +76,11 @@ def city(path, n_vertices, split=1):
     corners = [(cx + 50.0 * ((s + 1) // 2), cy + 50.0 * (s // 2)) for s in range(101)]
     g.AddPoint_2D(*corners[0])
     for (ax, ay), (bx, by) in zip(corners, corners[1:]):  # a staircase, 50 m steps
+        nx, ny = -(by - ay) / 50.0, (bx - ax) / 50.0  # unit normal of the step
         for k in range(1, split + 1):
-            g.AddPoint_2D(ax + (bx - ax) * k / split, ay + (by - ay) * k / split)
+            off = 0.01 * (1 if k % 2 else -1) if bent and k < split else 0.0
+            g.AddPoint_2D(ax + (bx - ax) * k / split + off * nx,
+                          ay + (by - ay) * k / split + off * ny)
     f = ogr.Feature(route.GetLayerDefn())
     f.SetGeometry(g)
     route.CreateFeature(f)
@@ -89,7 +96,8 @@ def main(argv):
     ap.add_argument("--blends", default="flow,paper",
                     help="ogrfocusline -blend values to time, one row each")
     ap.add_argument("--splits", default="1",
-                    help="pieces per route segment of the generated cities")
+                    help="pieces per route segment of the generated cities; "
+                         "K: collinear pieces, Kb: bent by 1 cm")
     ap.add_argument("--threads", default="all,1",
                     help="GDAL_NUM_THREADS values to time (all: every core)")
     args = ap.parse_args(argv[1:])
@@ -120,12 +128,12 @@ def main(argv):
             foci = int(err.split(" route segments")[0].split()[-1])
             rows.append(("Munich .pbf, all layers, " + label(blend, t), vin, foci, t_fl,
                          t_o2o, m_fl, m_o2o))
-    cities = [(int(s), int(k)) for s in args.sizes.split(",") if s
-              for k in args.splits.split(",") if k]
-    for n, split in cities:
-        src = os.path.join(work, "city_%d_%d.gpkg" % (n, split))
+    cities = [(int(s), int(k.rstrip("b")), k.endswith("b"))
+              for s in args.sizes.split(",") if s for k in args.splits.split(",") if k]
+    for n, split, bent in cities:
+        src = os.path.join(work, "city_%d_%d%s.gpkg" % (n, split, "b" if bent else ""))
         if not os.path.exists(src):
-            city(src, n, split)
+            city(src, n, split, bent)
         t_o2o, m_o2o, _ = timed(["ogr2ogr", "-overwrite", "-t_srs", "EPSG:4326",
                                  os.path.join(work, "city_%d_o2o.gpkg" % n), src])
         for blend, t in runs:
@@ -137,8 +145,8 @@ def main(argv):
             rows.append(("city, %d vertices, %s" % (n, label(blend, t)), vin, foci, t_fl,
                          t_o2o, m_fl, m_o2o))
             if split > 1:
-                rows[-1] = ("city, %d vertices x %d, %s" % (n, split, label(blend, t)),) + \
-                    rows[-1][1:]
+                rows[-1] = ("city, %d vertices x %d%s, %s" % (
+                    n, split, " bent" if bent else "", label(blend, t)),) + rows[-1][1:]
     print("%-42s %10s %6s %9s %9s %7s %10s %10s %16s" % (
         "data", "vertices", "foci", "focusl s", "ogr2ogr s", "ratio", "focusl MiB",
         "ogr2ogr MiB", "vertex*foci/s"))

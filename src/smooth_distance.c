@@ -329,6 +329,30 @@ static void unit(double *x, double *y)
     *y /= n;
 }
 
+/* Stores a segment A-B in d (FL_SEG doubles). */
+static void put_segment(double *d, double ax, double ay, double bx, double by)
+{
+    const double len = hypot(bx - ax, by - ay);
+    d[0] = ax;
+    d[1] = ay;
+    d[2] = bx;
+    d[3] = by;
+    d[4] = (bx - ax) / len;
+    d[5] = (by - ay) / len;
+    d[6] = len;
+    d[7] = fmin(ax, bx);
+    d[8] = fmin(ay, by);
+    d[9] = fmax(ax, bx);
+    d[10] = fmax(ay, by);
+}
+
+/* Directions this close count as one: a segment cut into collinear
+ * pieces (as a route of many short OpenStreetMap segments along a
+ * straight street can be) is one segment of d_s, whose integral is the
+ * sum of the pieces' (the cut points lie within 1e-12 of its length off
+ * the line). */
+#define FL_COLLINEAR 1e-12
+
 fl_status fl_sdist_init(fl_sdist *f, const fl_focus *foci, size_t n_foci,
                         double w0, double w1, fl_error *err)
 {
@@ -341,68 +365,61 @@ fl_status fl_sdist_init(fl_sdist *f, const fl_focus *foci, size_t n_foci,
     f->seg = malloc(FL_SEG * n * sizeof *f->seg);
     /* at most two vertex terms per segment (both ends of a lone segment) */
     f->vert = malloc(6 * n * sizeof *f->vert);
-    if (!f->seg || !f->vert) {
+    /* per stored segment: joined to the one before it */
+    unsigned char *joined = malloc(n);
+    if (!f->seg || !f->vert || !joined) {
+        free(joined);
         fl_sdist_free(f);
         return fl_set_error(err, FL_ERR_NO_MEMORY,
                             "out of memory for the smooth route distance");
     }
-    const fl_focus **route = malloc(n * sizeof *route);
-    if (!route) {
-        fl_sdist_free(f);
-        return fl_set_error(err, FL_ERR_NO_MEMORY,
-                            "out of memory for the smooth route distance");
-    }
-    for (size_t i = 0, k = 0; i < n_foci; i++) {
+    /* The route's segments, runs of collinear pieces as one. */
+    const fl_focus *last = NULL;
+    for (size_t i = 0; i < n_foci; i++) {
         const fl_focus *s = &foci[i];
         if (s->kind != FL_FOCUS_ROUTE)
             continue;
-        route[k] = s;
-        double *d = f->seg + FL_SEG * k++;
-        d[0] = s->ax;
-        d[1] = s->ay;
-        d[2] = s->bx;
-        d[3] = s->by;
-        d[4] = s->ux;
-        d[5] = s->uy;
-        d[6] = s->length;
-        d[7] = fmin(s->ax, s->bx);
-        d[8] = fmin(s->ay, s->by);
-        d[9] = fmax(s->ax, s->bx);
-        d[10] = fmax(s->ay, s->by);
+        const int join = last && last->bx == s->ax && last->by == s->ay;
+        double *prev = f->n_seg ? f->seg + FL_SEG * (f->n_seg - 1) : NULL;
+        if (join && fabs(prev[4] - s->ux) < FL_COLLINEAR &&
+            fabs(prev[5] - s->uy) < FL_COLLINEAR) {
+            put_segment(prev, prev[0], prev[1], s->bx, s->by);
+        } else {
+            put_segment(f->seg + FL_SEG * f->n_seg, s->ax, s->ay, s->bx, s->by);
+            joined[f->n_seg++] = (unsigned char)join;
+        }
+        last = s;
     }
-    f->n_seg = n;
+    n = f->n_seg;
 
     /* Vertex terms: polylines are runs of segments that share an end. */
     for (size_t k = 0; k < n; k++) {
-        const fl_focus *s = route[k];
-        const int joined_before =
-            k > 0 && route[k - 1]->bx == s->ax && route[k - 1]->by == s->ay;
-        const int joined_after =
-            k + 1 < n && route[k + 1]->ax == s->bx && route[k + 1]->ay == s->by;
+        const double *s = f->seg + FL_SEG * k;
+        const int joined_after = k + 1 < n && joined[k + 1];
         double *v;
-        if (!joined_before) { /* the start of a polyline */
+        if (!joined[k]) { /* the start of a polyline */
             v = f->vert + 3 * f->n_vert++;
-            v[0] = s->ax;
-            v[1] = s->ay;
-            v[2] = vertex_weight(f, s->ax, s->ay, -s->ux, -s->uy, w0, w1);
+            v[0] = s[0];
+            v[1] = s[1];
+            v[2] = vertex_weight(f, s[0], s[1], -s[4], -s[5], w0, w1);
         }
         if (!joined_after) { /* its end */
             v = f->vert + 3 * f->n_vert++;
-            v[0] = s->bx;
-            v[1] = s->by;
-            v[2] = vertex_weight(f, s->bx, s->by, s->ux, s->uy, w0, w1);
+            v[0] = s[2];
+            v[1] = s[3];
+            v[2] = vertex_weight(f, s[2], s[3], s[4], s[5], w0, w1);
         } else { /* a turn at B: outward on the convex side */
-            const fl_focus *t = route[k + 1];
-            double sx = -s->ux + t->ux, sy = -s->uy + t->uy;
+            const double *t = f->seg + FL_SEG * (k + 1);
+            double sx = -s[4] + t[4], sy = -s[5] + t[5];
             if (hypot(sx, sy) < 1e-6)
                 continue; /* straight on */
             unit(&sx, &sy);
             v = f->vert + 3 * f->n_vert++;
-            v[0] = s->bx;
-            v[1] = s->by;
-            v[2] = vertex_weight(f, s->bx, s->by, -sx, -sy, w0, w1);
+            v[0] = s[2];
+            v[1] = s[3];
+            v[2] = vertex_weight(f, s[2], s[3], -sx, -sy, w0, w1);
         }
     }
-    free(route);
+    free(joined);
     return FL_OK;
 }

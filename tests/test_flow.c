@@ -243,6 +243,42 @@ static void test_zigzag_pocket_is_closed(void **state)
     fl_model_free(m);
 }
 
+/* The smooth route distance does not depend on how a straight part of
+ * the route is cut: a route whose legs are cut into 37 collinear pieces
+ * each (as OpenStreetMap cuts a straight street at every crossing) maps
+ * every point as the uncut route does, within 1e-9 m (the pieces' own
+ * windows gave up to 0.45 m of difference before they were joined). */
+static void test_collinear_pieces_are_one_segment(void **state)
+{
+    (void)state;
+    const double x[3] = {0.0, 300.0, 300.0}, y[3] = {0.0, 0.0, 300.0};
+    enum { K = 37 };
+    double cx[2 * K + 1], cy[2 * K + 1];
+    size_t n = 0;
+    cx[n] = x[0], cy[n++] = y[0];
+    for (int leg = 0; leg < 2; leg++)
+        for (int k = 1; k <= K; k++) {
+            cx[n] = x[leg] + (x[leg + 1] - x[leg]) * k / K;
+            cy[n++] = y[leg] + (y[leg + 1] - y[leg]) * k / K;
+        }
+    fl_model *uncut = flow_model(x, y, 3, 1000.0, 1);
+    fl_model *cut = flow_model(cx, cy, n, 1000.0, 1);
+    assert_int_equal(fl_model_focus_count(cut), 2 * K);
+    double worst = 0.0, moved = 0.0;
+    for (double py = -150.0; py <= 450.0; py += 7.3)
+        for (double px = -150.0; px <= 450.0; px += 7.3) {
+            double ax = px, ay = py, bx = px, by = py;
+            fl_warp_xy(uncut, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+            fl_warp_xy(cut, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+            worst = fmax(worst, hypot(ax - bx, ay - by));
+            moved = fmax(moved, hypot(ax - px, ay - py));
+        }
+    assert_true(moved > 10.0);
+    assert_true(worst < 1e-9);
+    fl_model_free(cut);
+    fl_model_free(uncut);
+}
+
 /* Two legs 15 m apart: by default what lies between them stays between
  * them (the route does not move), the ridge line in the middle stays put,
  * and nothing folds. */
@@ -619,6 +655,7 @@ int main(void)
         cmocka_unit_test(test_the_frame_stays_and_nothing_crosses_it),
         cmocka_unit_test(test_hairpin_does_not_fold),
         cmocka_unit_test(test_zigzag_pocket_is_closed),
+        cmocka_unit_test(test_collinear_pieces_are_one_segment),
         cmocka_unit_test(test_parallel_legs_keep_their_order),
         cmocka_unit_test(test_separate_legs_move_apart),
         cmocka_unit_test(test_legs_of_one_piece_move_apart_by_default),
