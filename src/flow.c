@@ -101,10 +101,14 @@ static void velocity(const fl_flow *f, double x, double y, double t,
         w = 0.0;
     if (w > c)
         w = c;
-    for (int it = 0; it < 3; it++) {
-        double sh, sl;
+    /* Newton on H_t(w) = c: at most three steps, fewer once H is within
+     * rounding of 0 (at t = 0 the warm start c is exact) */
+    double sh, sl;
+    for (int it = 0;; it++) {
         psi_shift_slope(p, w, F, &sh, &sl);
         const double H = w + t * rho * sh - c;
+        if (it == 3 || fabs(H) <= 1e-13 * (c + 1.0))
+            break;
         const double dH = 1.0 + t * rho * (sl - 1.0);
         w -= H / dH;
         if (w < 0.0)
@@ -113,8 +117,6 @@ static void velocity(const fl_flow *f, double x, double y, double t,
             w = F;
     }
     *z = w;
-    double sh, sl;
-    psi_shift_slope(p, w, F, &sh, &sl);
     const double u = rho * sh;
     double g2 = gx * gx + gy * gy;
     if (g2 < p->gmin * p->gmin)

@@ -101,7 +101,7 @@ double fl_sdist_eval(const fl_sdist *f, double x, double y)
         return 0.0;
     if (!(phi > 0.0))
         return INFINITY;
-    return pow(0.75 * phi, -0.25);
+    return 1.0 / sqrt(sqrt(0.75 * phi)); /* (3/4 phi)^-1/4 */
 }
 
 /* 1 below r1, 0 beyond r2, smooth in between. */
@@ -250,7 +250,7 @@ int fl_sdist_eval_near_grad(const fl_sdist *f, const fl_sdist_near *near,
     }
     if (!(phi > 0.0))
         return 0;
-    const double ds = pow(0.75 * phi, -0.25);
+    const double ds = 1.0 / sqrt(sqrt(0.75 * phi));
     /* d_s = (3/4 phi)^-1/4: grad d_s = -d_s / (4 phi) grad phi */
     *c = ds;
     *gx = -ds / (4.0 * phi) * px;
