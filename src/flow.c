@@ -466,6 +466,21 @@ static void move_free_lines(fl_flow *f, const fl_model *model)
             f->free_foci[f->n_free++] = moved_line(f, &model->foci[i]);
 }
 
+/* Appends extra[0..n) (the caller's) to the route *route (owned). */
+static fl_status append_route(fl_focus **route, size_t *n_route,
+                              const fl_focus *extra, size_t n, fl_error *err)
+{
+    if (n == 0)
+        return FL_OK;
+    fl_focus *all = realloc(*route, (*n_route + n) * sizeof *all);
+    if (!all)
+        return fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the flow's route");
+    memcpy(all + *n_route, extra, n * sizeof *extra);
+    *route = all;
+    *n_route += n;
+    return FL_OK;
+}
+
 /* The kept lines (fl_model_add_kept_line) with the route's widths, moved
  * by the focus points and the legs' lines as the route was, appended to
  * the route: the flow keeps them and pushes the map away from them. */
@@ -488,14 +503,8 @@ static fl_status add_kept(const fl_flow *f, const fl_model *model,
         st = move_route(f, &kept, &n, f->points, f->n_points, err);
     if (st == FL_OK && f->n_legs)
         st = move_route(f, &kept, &n, f->legs, f->n_legs, err);
-    fl_focus *all = st == FL_OK ? realloc(*route, (*n_route + n) * sizeof *all) : NULL;
-    if (st == FL_OK && !all)
-        st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the kept lines");
-    if (st == FL_OK) {
-        memcpy(all + *n_route, kept, n * sizeof *kept);
-        *route = all;
-        *n_route += n;
-    }
+    if (st == FL_OK)
+        st = append_route(route, n_route, kept, n, err);
     free(kept);
     return st;
 }
@@ -507,18 +516,10 @@ static fl_status add_mouths(fl_focus **route, size_t *n_route, fl_error *err)
     fl_focus *mouths = NULL;
     size_t n = 0;
     fl_status st = fl_flow_mouths(*route, *n_route, (*route)[0].w0, &mouths, &n, err);
-    if (st != FL_OK || n == 0)
-        return st;
-    fl_focus *all = realloc(*route, (*n_route + n) * sizeof *all);
-    if (!all) {
-        free(mouths);
-        return fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the route's turns");
-    }
-    memcpy(all + *n_route, mouths, n * sizeof *mouths);
-    *route = all;
-    *n_route += n;
+    if (st == FL_OK)
+        st = append_route(route, n_route, mouths, n, err);
     free(mouths);
-    return FL_OK;
+    return st;
 }
 
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
