@@ -113,6 +113,7 @@ struct batch {
     pending_geom *geoms;
     size_t n_geoms, cap_geoms;
     size_t n_vertices;
+    fl_geom_warper *warpers; /* the run's, one per thread */
 };
 
 static void drop_batch(struct batch *b)
@@ -126,15 +127,31 @@ static void drop_batch(struct batch *b)
     b->n_geoms = b->n_features = b->n_vertices = 0;
 }
 
+/* Waits until the batch in flight is warped. */
+static void land(run *r)
+{
+    if (r->task) {
+        fl_parallel_finish(r->task);
+        r->task = NULL;
+    }
+}
+
+static void free_one(struct batch **b)
+{
+    if (*b) {
+        drop_batch(*b);
+        CPLFree((*b)->features);
+        CPLFree((*b)->geoms);
+        CPLFree(*b);
+        *b = NULL;
+    }
+}
+
 void fl_run_free_batch(run *r)
 {
-    if (r->batch) {
-        drop_batch(r->batch);
-        CPLFree(r->batch->features);
-        CPLFree(r->batch->geoms);
-        CPLFree(r->batch);
-        r->batch = NULL;
-    }
+    land(r);
+    free_one(&r->batch);
+    free_one(&r->flight);
     for (int i = 0; i < r->n_warpers; i++)
         fl_geom_warper_clear(&r->warpers[i]);
     CPLFree(r->warpers);
@@ -153,21 +170,19 @@ static size_t vertex_count(OGRGeometryH g)
     return n;
 }
 
+/* The warp of one batch reads its geometries and the threads' warpers
+ * only, nothing the reading and writing thread touches meanwhile. */
 static void warp_pending(void *ctx, size_t i, int thread)
 {
-    run *r = ctx;
-    pending_geom *pg = &r->batch->geoms[i];
-    if (pg->warp && !fl_geom_warp(&r->warpers[thread], pg->g))
+    struct batch *b = ctx;
+    pending_geom *pg = &b->geoms[i];
+    if (pg->warp && !fl_geom_warp(&b->warpers[thread], pg->g))
         pg->failed = 1;
 }
 
-/* Warps the batch on every thread, then measures and writes it. */
-int fl_run_flush_batch(run *r)
+/* Measures and writes a warped batch in the order read, and empties it. */
+static int write_batch(run *r, struct batch *b)
 {
-    struct batch *b = r->batch;
-    if (!b || b->n_features == 0)
-        return 1;
-    fl_parallel_for_each_thread(b->n_geoms, r->n_warpers, warp_pending, r);
     int ok = 1;
     size_t done = 0;
     for (; done < b->n_features && ok; done++) {
@@ -205,6 +220,39 @@ int fl_run_flush_batch(run *r)
     }
     drop_batch(b);
     return ok;
+}
+
+/* The batch read is full (or the source at its end): it goes to the
+ * warp, and the one warped before it is written meanwhile. With more than
+ * one thread the warp runs on threads of its own while this thread writes
+ * and reads on, as ogr2ogr would; with one, it runs here. */
+static int send_batch(run *r, int last)
+{
+    land(r);
+    struct batch *full = r->batch;
+    r->batch = r->flight; /* warped, or empty */
+    r->flight = full;
+    int ok = 1;
+    if (full->n_geoms > 0) {
+        full->warpers = r->warpers;
+        if (r->pipelined)
+            r->task = fl_parallel_start(full->n_geoms, r->n_warpers - 1, warp_pending, full);
+        if (!r->task) /* one thread, or no memory for a task: warper 0 */
+            fl_parallel_for_each_thread(full->n_geoms, 1, warp_pending, full);
+    }
+    ok = write_batch(r, r->batch);
+    if (!r->task || last) {
+        land(r);
+        ok = ok && write_batch(r, r->flight);
+    }
+    return ok;
+}
+
+int fl_run_flush_batch(run *r)
+{
+    if (!r->batch)
+        return 1;
+    return send_batch(r, 1);
 }
 
 int fl_run_queue_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
@@ -256,15 +304,18 @@ int fl_run_queue_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
             b->n_vertices += vertex_count(pg->g);
     }
     if (b->n_features >= FL_BATCH_FEATURES || b->n_vertices >= FL_BATCH_VERTICES)
-        return fl_run_flush_batch(r);
+        return send_batch(r, 0);
     return 1;
 }
 
 
 void fl_run_drop_batch(run *r)
 {
+    land(r);
     if (r->batch)
         drop_batch(r->batch);
+    if (r->flight)
+        drop_batch(r->flight);
 }
 
 void fl_run_start_batch(run *r)
@@ -272,7 +323,12 @@ void fl_run_start_batch(run *r)
     if (r->batch)
         return;
     r->batch = CPLCalloc(1, sizeof *r->batch);
-    r->n_warpers = fl_parallel_threads(r->n_threads);
+    r->flight = CPLCalloc(1, sizeof *r->flight);
+    /* more than one thread: that many warp in the background, and this
+     * one (warper 0) joins them once it has read the next batch */
+    const int threads = fl_parallel_threads(r->n_threads);
+    r->pipelined = threads > 1;
+    r->n_warpers = r->pipelined ? threads + 1 : 1;
     r->warpers = CPLCalloc((size_t)r->n_warpers, sizeof *r->warpers);
     for (int i = 0; i < r->n_warpers; i++)
         fl_geom_warper_init(&r->warpers[i], r->model, r->tolerance);

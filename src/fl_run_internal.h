@@ -62,7 +62,10 @@ struct fl_run {
     size_t n_rings;
     int n_ring_ids;
     int n_threads;              /* GDAL_NUM_THREADS (0: every core) */
-    struct batch *batch;        /* features read, waiting to be warped */
+    struct batch *batch;        /* features being read */
+    struct batch *flight;       /* features being warped (r->task) */
+    struct fl_parallel_task *task; /* the background warp of r->flight */
+    int pipelined;              /* warps run in the background */
     fl_geom_warper *warpers;    /* one per thread of the batch warp */
     int n_warpers;
 };
@@ -109,10 +112,11 @@ void fl_run_start_batch(run *r);
  * the run's batch (r->batch, r->warpers set up), warping and writing the
  * batch when it is full. */
 int fl_run_queue_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f);
-/* Warps the queued features on every thread, measures and writes them in
- * the order read. 0 after a CPLError. */
+/* Warps the queued features (and waits for those in flight), measures
+ * and writes them in the order read. 0 after a CPLError. */
 int fl_run_flush_batch(run *r);
-/* Forgets what is queued (after a failure). */
+/* Forgets what is queued or in flight (after a failure), once the
+ * background warp has stopped. */
 void fl_run_drop_batch(run *r);
 /* Releases the batch and the threads' warpers. */
 void fl_run_free_batch(run *r);

@@ -2,11 +2,15 @@
  * parallel.c: a parallel loop over independent work items on POSIX
  * threads. Items are handed out one at a time from a shared counter, so
  * uneven items (tiles near and far from the route) balance themselves.
+ * A loop either runs to its end before the call returns, or is started in
+ * the background and finished later, the caller doing other work (reading
+ * and writing) meanwhile and then taking what is left.
  */
 #include "fl_parallel.h"
 
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 typedef struct loop {
@@ -80,4 +84,46 @@ void fl_parallel_for_each_thread(size_t n, int n_threads,
 {
     loop l = {.fn_t = fn, .ctx = ctx, .n = n};
     run_loop(&l, n_threads);
+}
+
+/* A loop running in the background. */
+struct fl_parallel_task {
+    loop l;
+    pthread_t th[64];
+    seat seats[64];
+    int started;
+};
+
+fl_parallel_task *fl_parallel_start(size_t n, int n_threads,
+                                    void (*fn)(void *ctx, size_t i, int thread),
+                                    void *ctx)
+{
+    fl_parallel_task *t = malloc(sizeof *t);
+    if (!t)
+        return NULL;
+    t->l = (loop){.fn_t = fn, .ctx = ctx, .n = n};
+    atomic_init(&t->l.next, 0);
+    int want = fl_parallel_threads(n_threads);
+    if ((size_t)want > n)
+        want = (int)n;
+    t->started = 0;
+    for (int k = 0; k < want; k++) {
+        t->seats[t->started] = (seat){&t->l, t->started + 1};
+        if (pthread_create(&t->th[t->started], NULL, worker,
+                           &t->seats[t->started]) != 0)
+            break; /* fewer threads: fl_parallel_finish does the rest */
+        t->started++;
+    }
+    return t;
+}
+
+void fl_parallel_finish(fl_parallel_task *t)
+{
+    if (!t)
+        return;
+    const seat self = {&t->l, 0};
+    worker((void *)&self);
+    for (int k = 0; k < t->started; k++)
+        pthread_join(t->th[k], NULL);
+    free(t);
 }

@@ -20,6 +20,8 @@ focusline_c_test(test_model)
 focusline_c_test(test_densify)
 focusline_c_test(test_threads)
 focusline_c_test(test_flow)
+focusline_c_test(test_parallel)
+target_sources(test_parallel PRIVATE ${PROJECT_SOURCE_DIR}/src/parallel.c)
 focusline_c_test(test_reference_cases ${CMAKE_CURRENT_SOURCE_DIR}/data/reference_cases.txt)
 focusline_c_test(test_warp_options ${PROJECT_SOURCE_DIR}/testdata/town.gpkg
                  ${CMAKE_CURRENT_BINARY_DIR}/scratch_warp_options)
