@@ -4,7 +4,7 @@ data to the same output format, side by side, with wall time, peak memory
 (GNU time) and throughput. Not a test.
 
     bench/bench_e2e.py [--build build] [--sizes 200000,2000000] [--blends flow,paper]
-                       [--threads all,1] [--splits 1] [--keep DIR]
+                       [--threads all,1] [--splits 1] [--routes 100,400,1600] [--keep DIR]
 
 Inputs: the Munich OpenStreetMap extract from ../shared/data (when present),
 read from the .pbf with a real route; and generated cities (a street grid
@@ -15,7 +15,10 @@ thread to all cores. --splits 1,10,100 also times the city with each route
 segment cut into that many collinear pieces (the same route, 100 to 10,000
 foci): how the cost grows with the number of foci alone; 100b cuts them with
 the cut points moved 1 cm to alternate sides, so that no two pieces are
-collinear.
+collinear. --routes 100,400,1600 times the set-up alone against the route's
+length: a dataset holding only a route of that many 50 m steps (a staircase
+that turns back every 40 steps, so its pieces are not collinear), for each
+blend, with the time and peak memory per kilometre of route.
 """
 import argparse
 import os
@@ -88,6 +91,28 @@ def city(path, n_vertices, split=1, bent=False):
     return count
 
 
+def long_route(path, n_steps):
+    """A dataset of one route of n_steps steps of 50 m, alternately east and
+    north or south (turning back every 40 steps), and nothing else."""
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(25833)
+    ds = ogr.GetDriverByName("GPKG").CreateDataSource(path)
+    layer = ds.CreateLayer("route", srs, ogr.wkbLineString)
+    g = ogr.Geometry(ogr.wkbLineString)
+    x, y = 500000.0, 5800000.0
+    g.AddPoint_2D(x, y)
+    for k in range(n_steps):
+        if k % 2 == 0:
+            x += 50.0
+        else:
+            y += 50.0 if (k // 40) % 2 == 0 else -50.0
+        g.AddPoint_2D(x, y)
+    f = ogr.Feature(layer.GetLayerDefn())
+    f.SetGeometry(g)
+    layer.CreateFeature(f)
+    ds = None
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
@@ -98,6 +123,9 @@ def main(argv):
     ap.add_argument("--splits", default="1",
                     help="pieces per route segment of the generated cities; "
                          "K: collinear pieces, Kb: bent by 1 cm")
+    ap.add_argument("--routes", default="",
+                    help="route-only datasets of these many 50 m steps: the "
+                         "set-up's cost against the route's length")
     ap.add_argument("--threads", default="all,1",
                     help="GDAL_NUM_THREADS values to time (all: every core)")
     args = ap.parse_args(argv[1:])
@@ -160,6 +188,21 @@ def main(argv):
         if one in seconds:
             print("speed-up from 1 thread to all %d cores, %s: %.2f" % (
                 os.cpu_count() or 1, name, seconds[one] / max(t_all, 1e-3)))
+    routes = [int(n) for n in args.routes.split(",") if n]
+    if routes:
+        print("%-28s %8s %8s %9s %10s %9s %10s" % (
+            "route alone", "segments", "km", "seconds", "MiB", "s / km", "MiB / km"))
+    for n in routes:
+        src = os.path.join(work, "route_%d.gpkg" % n)
+        if not os.path.exists(src):
+            long_route(src, n)
+        for blend in blends:
+            t_fl, m_fl, _ = timed([binary, "-q", "-overwrite", "-blend", blend,
+                                   "-route_layer", "route",
+                                   os.path.join(work, "route_fl.gpkg"), src])
+            km = n * 0.05
+            print("%-28s %8d %8.1f %9.2f %10.1f %9.3f %10.1f" % (
+                "%d steps, %s" % (n, blend), n, km, t_fl, m_fl, t_fl / km, m_fl / km))
     if not args.keep:
         shutil.rmtree(work)
     return 0

@@ -32,18 +32,19 @@ typedef struct fl_sdist {
     size_t n_seg;
     double *vert;   /* 3 per vertex term: x, y, c_v */
     size_t n_vert;
+    double r1, r2;  /* the terms' window: weight 1 up to r1, 0 beyond r2 */
 } fl_sdist;
 
 /* Builds the field from the route foci among foci[0..n) (consecutive
  * segments that share an end form one polyline); w0, w1 are the route's
- * half-widths. Owns its arrays: release with fl_sdist_free. */
+ * half-widths, (r1, r2) the terms' window. Owns its arrays: release with
+ * fl_sdist_free. */
 fl_status fl_sdist_init(fl_sdist *field, const fl_focus *foci, size_t n,
-                        double w0, double w1, fl_error *err);
+                        double w0, double w1, double r1, double r2,
+                        fl_error *err);
 void fl_sdist_free(fl_sdist *field);
 /* The true distance from (x, y) to the nearest segment (+inf without). */
 double fl_sdist_route_distance(const fl_sdist *field, double x, double y);
-/* d_s at (x, y): 0 on the route, +inf without segments. */
-double fl_sdist_eval(const fl_sdist *field, double x, double y);
 
 /* The segments and vertex terms within reach of one tile, for evaluating
  * d_s exactly near the route: each term is weighted by a smooth window of
@@ -61,6 +62,11 @@ fl_status fl_sdist_near_init(fl_sdist_near *near, const fl_sdist *field,
                              double cx, double cy, double reach, double r1,
                              double r2, fl_error *err);
 void fl_sdist_near_free(fl_sdist_near *near);
+/* d_s at (x, y) from the listed terms, each weighted by near's window: 0
+ * on the route, +inf where no term reaches. With near listing the terms
+ * within reach of a tile and the field's own window, this is d_s. */
+double fl_sdist_eval_near(const fl_sdist *field, const fl_sdist_near *near,
+                          double x, double y);
 /* d_s from the listed terms, windowed, in *c, and its gradient, from the terms' own gradients (the
  * window's included): *c = 0 and no gradient on the route; returns 0
  * (nothing set but the gradient, 0) where no term reaches (x, y). */
@@ -90,6 +96,7 @@ typedef struct fl_flow_params {
     int repair_iterations;
     double exact_level;  /* below it d_s is evaluated exactly (not gridded) */
     double near_r1, near_r2; /* window of the exact d_s's terms */
+    double field_r1, field_r2; /* window of d_s's terms (the grid's) */
     double keep_level;   /* the repair's reference reaches full weight here */
 } fl_flow_params;
 

@@ -280,6 +280,9 @@ static fl_flow_params params_for(double w0, double w1)
     p.exact_level = 6.0 * h;
     p.near_r1 = 2.0 * w1;
     p.near_r2 = 3.0 * w1;
+    /* beyond the grid's reach (band + 14 h + a tile's half diagonal) */
+    p.field_r1 = 3.0 * p.fmax;
+    p.field_r2 = 4.0 * p.fmax;
     p.keep_level = 2.0 * h;
     return p;
 }
@@ -577,7 +580,7 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
     if (first && first->w1 > first->w0) {
         f->p = params_for(first->w0, first->w1);
         st = fl_sdist_init(&f->field, route, n_route, first->w0, first->w1,
-                           err);
+                           f->p.field_r1, f->p.field_r2, err);
         if (st != FL_OK)
             goto fail;
         const double h = f->p.h, m = f->p.band + 8.0 * h;

@@ -7,6 +7,7 @@
 #include "fl_flow.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdlib.h>
 
@@ -205,17 +206,41 @@ double fl_flow_bilinear(const fl_flow *f, double x, double y, size_t field,
            t * ((1.0 - s) * field_of(n01, field) + s * field_of(n11, field));
 }
 
-static void fill_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
-                      double y, void *arg)
+/* Filling tiles: each lists the terms within the field's window of it,
+ * then samples d_s at its nodes from them. */
+typedef struct fill_job {
+    fl_flow *flow;
+    const size_t *tiles;
+    atomic_int failed; /* out of memory for a tile's list */
+} fill_job;
+
+static void fill_tile(void *ctx, size_t k)
 {
-    (void)i;
-    (void)j;
-    (void)arg;
+    fill_job *job = ctx;
+    fl_flow *f = job->flow;
+    const size_t t = job->tiles[k];
+    const long a = (long)(t % (size_t)f->ti), b = (long)(t / (size_t)f->ti);
+    const double side = FL_TILE * f->p.h;
+    fl_sdist_near terms;
+    if (fl_sdist_near_init(&terms, &f->field, f->x0 + ((double)a + 0.5) * side,
+                           f->y0 + ((double)b + 0.5) * side,
+                           side * 0.7071067811865476, f->field.r1, f->field.r2,
+                           NULL) != FL_OK) {
+        atomic_store(&job->failed, 1);
+        return;
+    }
     const double cap = 4.0 * f->p.fmax;
-    double d = fl_sdist_eval(&f->field, x, y);
-    if (d > cap)
-        d = cap;
-    *n = (fl_flow_node){.q = d * d, .ell = f->p.fmax};
+    for (long jj = 0; jj < FL_TILE; jj++)
+        for (long ii = 0; ii < FL_TILE; ii++) {
+            double x, y;
+            fl_flow_node_xy(f, a * FL_TILE + ii, b * FL_TILE + jj, &x, &y);
+            double d = fl_sdist_eval_near(&f->field, &terms, x, y);
+            if (d > cap)
+                d = cap;
+            f->tiles[t][jj * FL_TILE + ii] =
+                (fl_flow_node){.q = d * d, .ell = f->p.fmax};
+        }
+    fl_sdist_near_free(&terms);
 }
 
 /* Allocates and fills the listed tiles. */
@@ -229,7 +254,13 @@ static fl_status activate(fl_flow *f, size_t *list, size_t n, int n_threads,
             return fl_set_error(err, FL_ERR_NO_MEMORY,
                                 "out of memory for the flow model's grid");
     }
-    return fl_flow_for_nodes(f, list, n, n_threads, fill_node, NULL, err);
+    fill_job job = {.flow = f, .tiles = list};
+    atomic_init(&job.failed, 0);
+    fl_parallel_for(n, n_threads, fill_tile, &job);
+    if (atomic_load(&job.failed))
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the flow model's grid");
+    return FL_OK;
 }
 
 /* Non-zero when a node of active tile (a, b) within 4 nodes of its side

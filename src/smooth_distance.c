@@ -6,6 +6,15 @@
  * side) and at route ends, keep d_s from exceeding the true distance there.
  * Inside a wedge or between two legs, d_s is a soft minimum of the legs'
  * distances, smooth across the ridge between them.
+ *
+ * Every term is weighted by a smooth window of its distance from P (1 up
+ * to r1, 0 beyond r2, r1 well beyond the levels that move): d_s has finite
+ * reach, so the nodes of a tile sum only the terms within r2 of it, and a
+ * long route's set-up grows with its length, not with its square. What
+ * the window leaves out lies beyond r1: along a route of straight pieces,
+ * at most about 3/8 (c/r1)^4 of Phi at level c, so d_s is at most about
+ * 3/32 (c/r1)^4 c above the unwindowed sum (r1 = 300 m for W1 = 40 m:
+ * 37 um at 20 m, 12 cm at the fade end, 100 m, where nothing moves much).
  */
 #include "fl_flow.h"
 
@@ -75,35 +84,6 @@ static double segment_term(const double *s, double px, double py,
     return isnan(v) || v < 0.0 ? INFINITY : v;
 }
 
-static double segment_phi(const double *s, double px, double py)
-{
-    double d;
-    return segment_term(s, px, py, &d);
-}
-
-static double segments_phi(const fl_sdist *f, double px, double py)
-{
-    double phi = 0.0;
-    for (size_t i = 0; i < f->n_seg; i++)
-        phi += segment_phi(f->seg + FL_SEG * i, px, py);
-    return phi;
-}
-
-double fl_sdist_eval(const fl_sdist *f, double x, double y)
-{
-    double phi = segments_phi(f, x, y);
-    for (size_t i = 0; i < f->n_vert; i++) {
-        const double *v = f->vert + 3 * i;
-        const double r2 = (x - v[0]) * (x - v[0]) + (y - v[1]) * (y - v[1]);
-        phi += r2 > 0.0 ? v[2] / (r2 * r2) : INFINITY;
-    }
-    if (isinf(phi))
-        return 0.0;
-    if (!(phi > 0.0))
-        return INFINITY;
-    return 1.0 / sqrt(sqrt(0.75 * phi)); /* (3/4 phi)^-1/4 */
-}
-
 /* 1 below r1, 0 beyond r2, smooth in between. */
 static double window(double d, double r1, double r2)
 {
@@ -113,6 +93,58 @@ static double window(double d, double r1, double r2)
         return 0.0;
     const double t = (r2 - d) / (r2 - r1);
     return t * t * (3.0 - 2.0 * t);
+}
+
+/* Whether P lies beyond r2 of a segment's box (so beyond r2 of it). */
+static int beyond_box(const double *s, double x, double y, double r2)
+{
+    return x < s[7] - r2 || x > s[9] + r2 || y < s[8] - r2 || y > s[10] + r2;
+}
+
+/* One segment's term at P, windowed by its distance. */
+static double segment_phi(const double *s, double px, double py, double r1,
+                          double r2)
+{
+    if (beyond_box(s, px, py, r2))
+        return 0.0;
+    double d;
+    const double v = segment_term(s, px, py, &d);
+    const double w = window(d, r1, r2);
+    return w > 0.0 ? w * v : 0.0;
+}
+
+/* The segments' part of Phi at P, over all of them (the vertex fits). */
+static double segments_phi(const fl_sdist *f, double px, double py)
+{
+    double phi = 0.0;
+    for (size_t i = 0; i < f->n_seg; i++)
+        phi += segment_phi(f->seg + FL_SEG * i, px, py, f->r1, f->r2);
+    return phi;
+}
+
+double fl_sdist_eval_near(const fl_sdist *f, const fl_sdist_near *near,
+                          double x, double y)
+{
+    double phi = 0.0;
+    for (size_t k = 0; k < near->n_seg; k++)
+        phi += segment_phi(f->seg + FL_SEG * near->seg[k], x, y, near->r1,
+                           near->r2);
+    for (size_t k = 0; k < near->n_vert; k++) {
+        const double *v = f->vert + 3 * near->vert[k];
+        const double r2 = (x - v[0]) * (x - v[0]) + (y - v[1]) * (y - v[1]);
+        if (r2 >= near->r2 * near->r2)
+            continue;
+        if (!(r2 > 0.0))
+            return 0.0;
+        const double w = window(sqrt(r2), near->r1, near->r2);
+        if (w > 0.0)
+            phi += w * (v[2] / (r2 * r2));
+    }
+    if (isinf(phi))
+        return 0.0;
+    if (!(phi > 0.0))
+        return INFINITY;
+    return 1.0 / sqrt(sqrt(0.75 * phi)); /* (3/4 phi)^-1/4 */
 }
 
 /* |P - segment| for a segment stored as in segment_term. */
@@ -206,8 +238,7 @@ int fl_sdist_eval_near_grad(const fl_sdist *f, const fl_sdist_near *near,
     *gx = *gy = 0.0;
     for (size_t k = 0; k < near->n_seg; k++) {
         const double *sg = f->seg + FL_SEG * near->seg[k];
-        if (x < sg[7] - r2w || x > sg[9] + r2w || y < sg[8] - r2w ||
-            y > sg[10] + r2w)
+        if (beyond_box(sg, x, y, r2w))
             continue;
         double term, d, tx, ty, nx, ny;
         if (!segment_term_grad(sg, x, y, &term, &d, &tx, &ty, &nx, &ny)) {
@@ -354,9 +385,10 @@ static void put_segment(double *d, double ax, double ay, double bx, double by)
 #define FL_COLLINEAR 1e-12
 
 fl_status fl_sdist_init(fl_sdist *f, const fl_focus *foci, size_t n_foci,
-                        double w0, double w1, fl_error *err)
+                        double w0, double w1, double r1, double r2,
+                        fl_error *err)
 {
-    *f = (fl_sdist){0};
+    *f = (fl_sdist){.r1 = r1, .r2 = r2};
     size_t n = 0;
     for (size_t i = 0; i < n_foci; i++)
         n += foci[i].kind == FL_FOCUS_ROUTE;

@@ -279,6 +279,43 @@ static void test_collinear_pieces_are_one_segment(void **state)
     fl_model_free(uncut);
 }
 
+/* d_s has finite reach (every term windowed by its distance, 0 beyond
+ * 4 fmax = 400 m): a second route piece 1 km away leaves the map around the
+ * first exactly as it was. The grid's origin is the frame's corner in both
+ * models, so their nodes coincide. */
+static void test_far_route_pieces_change_nothing(void **state)
+{
+    (void)state;
+    const double x[3] = {-900.0, -600.0, -450.0}, y[3] = {-900.0, -900.0, -750.0};
+    const double fx[2] = {300.0, 700.0}, fy[2] = {300.0, 350.0};
+    fl_error err;
+    fl_model *alone = flow_model(x, y, 3, 1000.0, 1);
+    fl_model *both = flow_model(x, y, 3, 1000.0, 0);
+    assert_int_equal(fl_model_add_polyline(both, FL_FOCUS_ROUTE, fx, sizeof fx[0], fy,
+                                           sizeof fy[0], 2, W_OLD, W_NEW, 40.0, NULL,
+                                           &err),
+                     FL_OK);
+    assert_int_equal(fl_model_prepare(both, 0, &err), FL_OK);
+    double worst = 0.0, moved = 0.0;
+    for (double py = -995.0; py <= -600.0; py += 3.7)
+        for (double px = -995.0; px <= -300.0; px += 3.7) {
+            double ax = px, ay = py, bx = px, by = py;
+            fl_warp_xy(alone, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+            fl_warp_xy(both, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+            worst = fmax(worst, hypot(ax - bx, ay - by));
+            moved = fmax(moved, hypot(ax - px, ay - py));
+        }
+    assert_true(moved > 10.0);
+    FL_ASSERT_NEAR(worst, 0.0, 0.0);
+    /* and the far piece moves its own surroundings */
+    FL_ASSERT_WARP(alone, 500.0, 345.0, 500.0, 345.0, 0.0);
+    double wx = 500.0, wy = 345.0;
+    fl_warp_xy(both, &wx, sizeof wx, &wy, sizeof wy, 1, NULL, NULL);
+    assert_true(wy > 350.0);
+    fl_model_free(both);
+    fl_model_free(alone);
+}
+
 /* Two legs 15 m apart: by default what lies between them stays between
  * them (the route does not move), the ridge line in the middle stays put,
  * and nothing folds. */
@@ -656,6 +693,7 @@ int main(void)
         cmocka_unit_test(test_hairpin_does_not_fold),
         cmocka_unit_test(test_zigzag_pocket_is_closed),
         cmocka_unit_test(test_collinear_pieces_are_one_segment),
+        cmocka_unit_test(test_far_route_pieces_change_nothing),
         cmocka_unit_test(test_parallel_legs_keep_their_order),
         cmocka_unit_test(test_separate_legs_move_apart),
         cmocka_unit_test(test_legs_of_one_piece_move_apart_by_default),
