@@ -243,6 +243,25 @@ static void test_zigzag_pocket_is_closed(void **state)
     fl_model_free(m);
 }
 
+/* The largest distance between the warps of a and b over a grid of step
+ * `step` in [x0, x1] x [y0, y1]; *moved: the largest displacement by a. */
+static double largest_difference(const fl_model *a, const fl_model *b, double x0,
+                                 double y0, double x1, double y1, double step,
+                                 double *moved)
+{
+    double worst = 0.0;
+    *moved = 0.0;
+    for (double py = y0; py <= y1; py += step)
+        for (double px = x0; px <= x1; px += step) {
+            double ax = px, ay = py, bx = px, by = py;
+            fl_warp_xy(a, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+            fl_warp_xy(b, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+            worst = fmax(worst, hypot(ax - bx, ay - by));
+            *moved = fmax(*moved, hypot(ax - px, ay - py));
+        }
+    return worst;
+}
+
 /* The smooth route distance does not depend on how a straight part of
  * the route is cut: a route whose legs are cut into 37 collinear pieces
  * each (as OpenStreetMap cuts a straight street at every crossing) maps
@@ -264,15 +283,9 @@ static void test_collinear_pieces_are_one_segment(void **state)
     fl_model *uncut = flow_model(x, y, 3, 1000.0, 1);
     fl_model *cut = flow_model(cx, cy, n, 1000.0, 1);
     assert_int_equal(fl_model_focus_count(cut), 2 * K);
-    double worst = 0.0, moved = 0.0;
-    for (double py = -150.0; py <= 450.0; py += 7.3)
-        for (double px = -150.0; px <= 450.0; px += 7.3) {
-            double ax = px, ay = py, bx = px, by = py;
-            fl_warp_xy(uncut, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
-            fl_warp_xy(cut, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
-            worst = fmax(worst, hypot(ax - bx, ay - by));
-            moved = fmax(moved, hypot(ax - px, ay - py));
-        }
+    double moved;
+    const double worst = largest_difference(uncut, cut, -150.0, -150.0, 450.0, 450.0, 7.3,
+                                            &moved);
     assert_true(moved > 10.0);
     assert_true(worst < 1e-9);
     fl_model_free(cut);
@@ -296,15 +309,9 @@ static void test_far_route_pieces_change_nothing(void **state)
                                            &err),
                      FL_OK);
     assert_int_equal(fl_model_prepare(both, 0, &err), FL_OK);
-    double worst = 0.0, moved = 0.0;
-    for (double py = -995.0; py <= -600.0; py += 3.7)
-        for (double px = -995.0; px <= -300.0; px += 3.7) {
-            double ax = px, ay = py, bx = px, by = py;
-            fl_warp_xy(alone, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
-            fl_warp_xy(both, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
-            worst = fmax(worst, hypot(ax - bx, ay - by));
-            moved = fmax(moved, hypot(ax - px, ay - py));
-        }
+    double moved;
+    const double worst = largest_difference(alone, both, -995.0, -995.0, -300.0, -600.0,
+                                            3.7, &moved);
     assert_true(moved > 10.0);
     FL_ASSERT_NEAR(worst, 0.0, 0.0);
     /* and the far piece moves its own surroundings */
