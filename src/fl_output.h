@@ -36,6 +36,19 @@ int fl_output_open(fl_output *out, const char *dest, const char *format,
  * with nothing left behind. */
 GDALDatasetH fl_output_commit(fl_output *out);
 
+/* The first failure GDAL reports while one call runs (a COMMIT or a
+ * close): the cause, where the later ones are its consequences (an
+ * SQLite database that is full rolls its transaction back, and whatever
+ * follows fails for want of it). Push before the call, pop after it;
+ * the message is f's (fl_first_failure_pop returns "" when there was
+ * none) until the next push. */
+typedef struct fl_first_failure {
+    char msg[512];
+    int failed;
+} fl_first_failure;
+void fl_first_failure_push(fl_first_failure *f);
+const char *fl_first_failure_pop(fl_first_failure *f);
+
 /* Closes and deletes what was written so far and frees out's strings.
  * Safe to call twice, and after fl_output_commit. */
 void fl_output_abandon(fl_output *out);

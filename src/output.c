@@ -14,6 +14,7 @@
 #include <cpl_string.h>
 #include <cpl_vsi.h>
 
+#include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -185,6 +186,36 @@ int fl_output_open(fl_output *out, const char *dest, const char *format,
     return 1;
 }
 
+static void CPL_STDCALL keep_first(CPLErr cls, CPLErrorNum no, const char *msg)
+{
+    (void)no;
+    fl_first_failure *f = CPLGetErrorHandlerUserData();
+    if ((cls == CE_Failure || cls == CE_Fatal) && !f->failed) {
+        f->failed = 1;
+        /* a long one (an SQL statement quoted whole) keeps its start and
+         * its end, where SQLite's reason stands */
+        const size_t n = strlen(msg), keep = 160;
+        if (n <= 2 * keep + 5)
+            snprintf(f->msg, sizeof f->msg, "%s", msg);
+        else
+            snprintf(f->msg, sizeof f->msg, "%.*s ... %s", (int)keep, msg,
+                     msg + n - keep);
+    }
+}
+
+void fl_first_failure_push(fl_first_failure *f)
+{
+    f->failed = 0;
+    f->msg[0] = '\0';
+    CPLPushErrorHandlerEx(keep_first, f);
+}
+
+const char *fl_first_failure_pop(fl_first_failure *f)
+{
+    CPLPopErrorHandler();
+    return f->msg;
+}
+
 GDALDatasetH fl_output_commit(fl_output *out)
 {
     if (out->in_place) {
@@ -192,12 +223,13 @@ GDALDatasetH fl_output_commit(fl_output *out)
         out->ds = NULL;
         return ds;
     }
-    CPLErrorReset();
+    fl_first_failure first;
+    fl_first_failure_push(&first);
     GDALClose(out->ds);
     out->ds = NULL;
-    if (CPLGetLastErrorType() == CE_Failure) {
-        CPLError(CE_Failure, CPLE_FileIO, "writing '%s' failed: %s", out->dest,
-                 fl_last_error());
+    const char *why = fl_first_failure_pop(&first);
+    if (first.failed) {
+        CPLError(CE_Failure, CPLE_FileIO, "writing '%s' failed: %s", out->dest, why);
         fl_output_abandon(out);
         return NULL;
     }

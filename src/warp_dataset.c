@@ -647,8 +647,13 @@ int fl_run_commit_group(run *r, int again)
     if (!r->in_transaction)
         return 1;
     r->in_transaction = 0;
-    if (GDALDatasetCommitTransaction(r->out.ds) != OGRERR_NONE) {
-        CPLError(CE_Failure, CPLE_FileIO, "writing '%s' failed: %s", r->dest, fl_last_error());
+    fl_first_failure first;
+    fl_first_failure_push(&first);
+    const OGRErr e = GDALDatasetCommitTransaction(r->out.ds);
+    const char *why = fl_first_failure_pop(&first);
+    if (e != OGRERR_NONE) {
+        CPLError(CE_Failure, CPLE_FileIO, "writing '%s' failed: %s", r->dest,
+                 first.failed ? why : fl_last_error());
         return 0;
     }
     r->in_transaction = again && GDALDatasetStartTransaction(r->out.ds, FALSE) == OGRERR_NONE;
@@ -669,7 +674,16 @@ static int copy_dataset(run *r, GDALDatasetH ds, OGRLayerH only, int is_source)
     fl_run_start_batch(r);
     int ok = fl_run_for_each_feature(r, ds, only, fl_run_queue_feature, NULL) && fl_run_flush_batch(r);
     fl_run_drop_batch(r); /* what a failure left */
-    ok = fl_run_commit_group(r, 0) && ok;
+    if (ok) {
+        ok = fl_run_commit_group(r, 0);
+    } else if (r->in_transaction) {
+        /* the output is discarded: what the rollback says would only hide
+         * the failure's own message */
+        r->in_transaction = 0;
+        CPLPushErrorHandler(CPLQuietErrorHandler);
+        GDALDatasetRollbackTransaction(r->out.ds);
+        CPLPopErrorHandler();
+    }
     /* these layers are done: forget them, so a later dataset with the same
      * layer handles cannot be confused with them */
     for (size_t i = first; i < r->n_jobs; i++)

@@ -6,8 +6,8 @@ import re
 import pytest
 from osgeo import ogr
 
-from conftest import (TOWN_X0, TOWN_Y0, layer_names, listing, read_features, run, run_ok,
-                      temporaries, write_layers, write_points, xy)
+from conftest import (MUNICH, TOWN_X0, TOWN_Y0, TRAUMPFAD, layer_names, listing, need,
+                      read_features, run, run_ok, temporaries, write_layers, write_points, xy)
 
 ROUTE_ARGS = ("-route_layer", "route")
 
@@ -301,3 +301,24 @@ def test_failed_overwrite_keeps_the_old_output(tmp_path, town):
                 "out.gpkg", town, dest="missing", words=("matching -route_where",))
     assert out.read_bytes() == data
     assert "wrote" not in err
+
+
+# A GeoPackage that cannot grow (SQLite's max_page_count) stands for a full
+# disk: the message names the cause SQLite gives, not what fails after it
+# (a full database rolls its transaction back, so the COMMIT, the ROLLBACK
+# and the triggers after it fail too), and nothing is left behind.
+def test_full_output_while_features_are_written(tmp_path):
+    pbf = need(MUNICH)
+    err = fails(tmp_path, "--config", "OGR_SQLITE_PRAGMA", "max_page_count=500",
+                "-route", pbf, "-route_layer", "multilinestrings", "-route_where", TRAUMPFAD,
+                "out.gpkg", pbf,
+                words=("cannot write feature ", "database or disk is full"))
+    assert "no transaction is active" not in err
+
+
+def test_full_output_when_it_is_closed(tmp_path, town):
+    err = fails(tmp_path, "--config", "OGR_SQLITE_PRAGMA", "max_page_count=60",
+                *ROUTE_ARGS, "out.gpkg", town,
+                words=("writing 'out.gpkg' failed: ", "database or disk is full"))
+    assert "no transaction is active" not in err
+    assert len(err) < 1000
