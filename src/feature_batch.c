@@ -232,7 +232,6 @@ static int send_batch(run *r, int last)
     struct batch *full = r->batch;
     r->batch = r->flight; /* warped, or empty */
     r->flight = full;
-    int ok = 1;
     if (full->n_geoms > 0) {
         full->warpers = r->warpers;
         if (r->pipelined)
@@ -240,7 +239,7 @@ static int send_batch(run *r, int last)
         if (!r->task) /* one thread, or no memory for a task: warper 0 */
             fl_parallel_for_each_thread(full->n_geoms, 1, warp_pending, full);
     }
-    ok = write_batch(r, r->batch);
+    int ok = write_batch(r, r->batch);
     if (!r->task || last) {
         land(r);
         ok = ok && write_batch(r, r->flight);
