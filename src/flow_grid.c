@@ -144,19 +144,23 @@ typedef struct tiles_job {
     void *arg;
 } tiles_job;
 
-static void run_tile(void *ctx, size_t k)
+/* fn on every node of tile t. */
+static void for_tile_nodes(fl_flow *f, size_t t, fl_flow_node_fn fn, void *arg)
 {
-    tiles_job *job = ctx;
-    fl_flow *f = job->flow;
-    const size_t t = job->tiles[k];
     const long a = (long)(t % (size_t)f->ti), b = (long)(t / (size_t)f->ti);
     for (long jj = 0; jj < FL_TILE; jj++)
         for (long ii = 0; ii < FL_TILE; ii++) {
             const long i = a * FL_TILE + ii, j = b * FL_TILE + jj;
             double x, y;
             fl_flow_node_xy(f, i, j, &x, &y);
-            job->fn(f, &f->tiles[t][jj * FL_TILE + ii], i, j, x, y, job->arg);
+            fn(f, &f->tiles[t][jj * FL_TILE + ii], i, j, x, y, arg);
         }
+}
+
+static void run_tile(void *ctx, size_t k)
+{
+    tiles_job *job = ctx;
+    for_tile_nodes(job->flow, job->tiles[k], job->fn, job->arg);
 }
 
 fl_status fl_flow_for_nodes(fl_flow *f, const size_t *tiles, size_t n,
@@ -214,6 +218,18 @@ typedef struct fill_job {
     atomic_int failed; /* out of memory for a tile's list */
 } fill_job;
 
+static void fill_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
+                      double y, void *arg)
+{
+    (void)i;
+    (void)j;
+    const double cap = 4.0 * f->p.fmax;
+    double d = fl_sdist_eval_near(&f->field, arg, x, y);
+    if (d > cap)
+        d = cap;
+    *n = (fl_flow_node){.q = d * d, .ell = f->p.fmax};
+}
+
 static void fill_tile(void *ctx, size_t k)
 {
     fill_job *job = ctx;
@@ -229,17 +245,7 @@ static void fill_tile(void *ctx, size_t k)
         atomic_store(&job->failed, 1);
         return;
     }
-    const double cap = 4.0 * f->p.fmax;
-    for (long jj = 0; jj < FL_TILE; jj++)
-        for (long ii = 0; ii < FL_TILE; ii++) {
-            double x, y;
-            fl_flow_node_xy(f, a * FL_TILE + ii, b * FL_TILE + jj, &x, &y);
-            double d = fl_sdist_eval_near(&f->field, &terms, x, y);
-            if (d > cap)
-                d = cap;
-            f->tiles[t][jj * FL_TILE + ii] =
-                (fl_flow_node){.q = d * d, .ell = f->p.fmax};
-        }
+    for_tile_nodes(f, t, fill_node, &terms);
     fl_sdist_near_free(&terms);
 }
 

@@ -50,43 +50,7 @@ int fl_parallel_threads(int n_threads)
     return cores < 1 ? 1 : (cores > 64 ? 64 : (int)cores);
 }
 
-static void run_loop(loop *l, int n_threads)
-{
-    atomic_init(&l->next, 0);
-    int want = fl_parallel_threads(n_threads);
-    if ((size_t)want > l->n)
-        want = (int)l->n;
-    pthread_t th[64];
-    seat seats[64];
-    int started = 0;
-    for (int t = 1; t < want; t++) {
-        seats[started] = (seat){l, started + 1};
-        if (pthread_create(&th[started], NULL, worker, &seats[started]) != 0)
-            break; /* fewer threads: the others share the work */
-        started++;
-    }
-    const seat self = {l, 0};
-    worker((void *)&self);
-    for (int t = 0; t < started; t++)
-        pthread_join(th[t], NULL);
-}
-
-void fl_parallel_for(size_t n, int n_threads, void (*fn)(void *ctx, size_t i),
-                     void *ctx)
-{
-    loop l = {.fn = fn, .ctx = ctx, .n = n};
-    run_loop(&l, n_threads);
-}
-
-void fl_parallel_for_each_thread(size_t n, int n_threads,
-                                 void (*fn)(void *ctx, size_t i, int thread),
-                                 void *ctx)
-{
-    loop l = {.fn_t = fn, .ctx = ctx, .n = n};
-    run_loop(&l, n_threads);
-}
-
-/* A loop running in the background. */
+/* A loop and the threads that run it besides the caller. */
 struct fl_parallel_task {
     loop l;
     pthread_t th[64];
@@ -94,6 +58,55 @@ struct fl_parallel_task {
     int started;
 };
 
+/* Starts `threads` threads on t's loop (at most one per item), numbered
+ * 1, 2, ...; fewer when a thread cannot start (the others share its work). */
+static void start_threads(fl_parallel_task *t, int threads)
+{
+    atomic_init(&t->l.next, 0);
+    if ((size_t)threads > t->l.n)
+        threads = (int)t->l.n;
+    t->started = 0;
+    for (int k = 0; k < threads; k++) {
+        t->seats[t->started] = (seat){&t->l, t->started + 1};
+        if (pthread_create(&t->th[t->started], NULL, worker,
+                           &t->seats[t->started]) != 0)
+            break;
+        t->started++;
+    }
+}
+
+/* The caller takes what is left (as thread 0), then waits for the others. */
+static void finish_threads(fl_parallel_task *t)
+{
+    const seat self = {&t->l, 0};
+    worker((void *)&self);
+    for (int k = 0; k < t->started; k++)
+        pthread_join(t->th[k], NULL);
+}
+
+static void run_loop(fl_parallel_task *t, int n_threads)
+{
+    start_threads(t, fl_parallel_threads(n_threads) - 1);
+    finish_threads(t);
+}
+
+void fl_parallel_for(size_t n, int n_threads, void (*fn)(void *ctx, size_t i),
+                     void *ctx)
+{
+    fl_parallel_task t = {.l = {.fn = fn, .ctx = ctx, .n = n}};
+    run_loop(&t, n_threads);
+}
+
+void fl_parallel_for_each_thread(size_t n, int n_threads,
+                                 void (*fn)(void *ctx, size_t i, int thread),
+                                 void *ctx)
+{
+    fl_parallel_task t = {.l = {.fn_t = fn, .ctx = ctx, .n = n}};
+    run_loop(&t, n_threads);
+}
+
+/* A loop running in the background: the same, the caller's share taken
+ * later. */
 fl_parallel_task *fl_parallel_start(size_t n, int n_threads,
                                     void (*fn)(void *ctx, size_t i, int thread),
                                     void *ctx)
@@ -102,18 +115,7 @@ fl_parallel_task *fl_parallel_start(size_t n, int n_threads,
     if (!t)
         return NULL;
     t->l = (loop){.fn_t = fn, .ctx = ctx, .n = n};
-    atomic_init(&t->l.next, 0);
-    int want = fl_parallel_threads(n_threads);
-    if ((size_t)want > n)
-        want = (int)n;
-    t->started = 0;
-    for (int k = 0; k < want; k++) {
-        t->seats[t->started] = (seat){&t->l, t->started + 1};
-        if (pthread_create(&t->th[t->started], NULL, worker,
-                           &t->seats[t->started]) != 0)
-            break; /* fewer threads: fl_parallel_finish does the rest */
-        t->started++;
-    }
+    start_threads(t, fl_parallel_threads(n_threads));
     return t;
 }
 
@@ -121,9 +123,6 @@ void fl_parallel_finish(fl_parallel_task *t)
 {
     if (!t)
         return;
-    const seat self = {&t->l, 0};
-    worker((void *)&self);
-    for (int k = 0; k < t->started; k++)
-        pthread_join(t->th[k], NULL);
+    finish_threads(t);
     free(t);
 }
