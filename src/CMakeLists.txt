@@ -13,7 +13,9 @@ add_library(focusline SHARED
   flow.c
   flow_repair.c
   flow_legs.c
+  flow_graph.c
   flow_mouths.c
+  flow_turns.c
   parallel.c
   densify.c
   options.c

@@ -80,6 +80,7 @@ static const element elements[] = {
     {"SeparateLegs", "-separate_legs", {NULL}, TEXT_NONE},
     {"KeepLegs", "-keep_legs", {NULL}, TEXT_NONE},
     {"Roundabouts", "-roundabouts", {NULL}, TEXT_VALUE},
+    {"Turns", "-turns", {NULL}, TEXT_VALUE},
     {"Grid", "-grid", {NULL}, TEXT_VALUE},
 };
 

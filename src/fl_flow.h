@@ -115,6 +115,17 @@ typedef struct fl_flow_node {
     double ckeep;  /* fl_flow_keep at the cell centre */
 } fl_flow_node;
 
+/* A zoom about the apex of an acute turn of the route (flow_turns.c). */
+typedef struct fl_flow_turn {
+    double vx, vy;       /* apex */
+    double bisector;     /* direction of the bisector (radians) */
+    double half;         /* half the opening */
+    double r0, r1;       /* the zoom sends radius r0 to r1 */
+    double ease;         /* length over which its slope eases to 1 */
+    double rf;           /* nothing moves from rf on */
+    double fade_angle;   /* angle over which it fades beyond each arm */
+} fl_flow_turn;
+
 typedef struct fl_flow {
     fl_flow_params p;
     fl_frame frame;
@@ -129,6 +140,9 @@ typedef struct fl_flow {
     fl_focus *legs;        /* focus lines between close legs, applied after
                             * the points and before the route's map */
     size_t n_legs;
+    fl_flow_turn *turns;   /* zooms of acute turns, applied after the legs'
+                            * lines and before the route's map */
+    size_t n_turns;
     fl_focus *free_foci;   /* free focus lines, applied after it, their
                             * geometry moved by the maps before them */
     size_t n_free;
@@ -184,12 +198,63 @@ fl_status fl_flow_leg_foci(const fl_focus *route, size_t n, double w0,
                            double w1, fl_focus **out, size_t *n_out,
                            fl_error *err);
 
+/* flow_graph.c: the route's segment ends as a graph. An end e is segment
+ * e / 2's A (e even) or B (e odd); vertices are ends with exactly the same
+ * coordinates. Borrows seg. */
+#define FL_PI 3.14159265358979323846
+typedef struct fl_route_graph {
+    const fl_focus *seg;
+    size_t *vert_of; /* vertex of each end */
+    size_t *first;   /* ends of vertex v: ends[first[v] .. first[v + 1]) */
+    size_t *ends;
+    size_t n_vert;
+} fl_route_graph;
+/* 1 on success, 0 out of memory (nothing to free then). */
+int fl_route_graph_init(fl_route_graph *g, const fl_focus *seg, size_t n);
+void fl_route_graph_free(fl_route_graph *g);
+size_t fl_route_graph_degree(const fl_route_graph *g, size_t v);
+/* The position of end `end`. */
+void fl_route_graph_end_xy(const fl_route_graph *g, size_t end, double *x,
+                           double *y);
+/* The point at arc length d along the arm leaving by `end`, followed
+ * through vertices of degree 2; the arm's last vertex when it is shorter. */
+void fl_route_graph_arm_point(const fl_route_graph *g, size_t end, double d,
+                              double *x, double *y);
+/* Calls fn for each pair of neighbouring arms (ends a, then b
+ * counter-clockwise) at every vertex of degree >= 2, with the opening
+ * theta in (0, 2 pi) from a to b at the vertex and the vertex's degree;
+ * stops when fn returns 0. Returns 0 when fn did (or out of memory). */
+typedef int (*fl_route_turn_fn)(const fl_route_graph *g, size_t a, size_t b,
+                                double theta, size_t degree, void *arg);
+int fl_route_graph_turns(const fl_route_graph *g, fl_route_turn_fn fn,
+                         void *arg);
+/* The same over the graph of route[0..n), built and released here;
+ * FL_ERR_NO_MEMORY when out of memory or when fn returned 0 (fn returns 0
+ * only when out of memory). */
+fl_status fl_route_visit_turns(const fl_focus *route, size_t n,
+                               fl_route_turn_fn fn, void *arg, fl_error *err);
+
 /* flow_mouths.c: segments across the mouths of the route's turns sharper
  * than a right angle, where the arms are W0 (2 w0) apart, at most 4 w0
  * from the vertex: the flow keeps them like the route. *out is the
  * caller's (free); NULL, 0 when there are none. */
 fl_status fl_flow_mouths(const fl_focus *route, size_t n, double w0,
                          fl_focus **out, size_t *n_out, fl_error *err);
+
+/* flow_turns.c: a zoom about the apex of each acute turn of the route
+ * (both arms leave a vertex of two segments at less than 80 degrees),
+ * applied after the legs' lines and before the route's map. */
+/* The turns of route[0..n) (half-widths w0 < w1) whose zoom keeps the
+ * route's shape and stays inside the frame. *out is the caller's (free);
+ * NULL, 0 when none. */
+fl_status fl_flow_turns(const fl_frame *frame, const fl_focus *route, size_t n,
+                        double w0, double w1, fl_flow_turn **out,
+                        size_t *n_out, fl_error *err);
+/* Applies the zoom of one turn to (x, y). */
+void fl_flow_turn_map(const fl_flow_turn *t, double *x, double *y);
+/* The zoom's radial scale r' / r at the zoomed point (x, y): how much it
+ * widened the neighbourhood of (x, y); 1 beyond its reach. */
+double fl_flow_turn_scale(const fl_flow_turn *t, double x, double y);
 
 /* flow.c: the flow's displacement of (x, y), integrated (no repair), with
  * d_s from the grid or (exact) from fl_flow_sample_exact. */

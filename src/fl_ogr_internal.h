@@ -78,6 +78,8 @@ struct fl_warp_options {
     int separate_legs;      /* -separate_legs 1, -keep_legs 0; -1 unset: on
                              * with the flow blend */
     int roundabouts;        /* -roundabouts auto (1, the default) | none (0) */
+    int zoom_turns;         /* -turns zoom 1 | none 0; -1 unset: on with
+                             * the flow blend */
     char *report;           /* -report: the quality report's JSON file */
     int conflicts;          /* -conflicts: layers conflicts and folds */
     int corridor;           /* -corridor: layer corridor */

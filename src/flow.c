@@ -35,21 +35,21 @@ static double smoothstep(double t)
 
 /* Psi_F(y) - y = F (D(y/F) - y/F) and Psi_F'(y) = D'(y/F), y in [0, F]
  * (y beyond F: 0 and 1). */
-static void psi_shift_slope(const fl_flow_params *p, double y, double fade,
-                            double *shift, double *slope)
+static void psi_shift_slope(const fl_flow_params *p, double c0, double y,
+                            double fade, double *shift, double *slope)
 {
     if (y >= fade) {
         *shift = 0.0;
         *slope = 1.0;
         return;
     }
-    fl_distortion_shift_slope(y < 0.0 ? 0.0 : y / fade, p->c0 / fade,
+    fl_distortion_shift_slope(y < 0.0 ? 0.0 : y / fade, c0 / fade,
                               p->c1 / fade, shift, slope);
     *shift *= fade;
 }
 
 /* Fade length F and motion weight rho at (x, y), level c. */
-static void fade_at(const fl_flow *f, double x, double y, double c,
+static void fade_at(const fl_flow *f, double x, double y, double c, double c0,
                     double *fade, double *rho)
 {
     const fl_flow_params *p = &f->p;
@@ -68,7 +68,7 @@ static void fade_at(const fl_flow *f, double x, double y, double c,
                        ((p->room1 - p->room0) * p->c1));
         /* the level map's slope at the fade end, 1 - r + r / hh, stays
          * at least kappa */
-        const double s0 = p->c0 / F, s1 = p->c1 / F;
+        const double s0 = c0 / F, s1 = p->c1 / F;
         const double hh = 2.0 * (1.0 - s0) / (1.0 - s1) - 1.0;
         double den = 1.0 - 1.0 / hh;
         if (den < 1e-12)
@@ -92,8 +92,15 @@ static void velocity(const fl_flow *f, double x, double y, double t,
     if (!(exact ? fl_flow_sample_exact(f, x, y, &c, &gx, &gy)
                 : fl_flow_sample(f, x, y, &c, &gx, &gy)))
         return;
+    /* where a turn's zoom widened the map by m, the level c0 m is what
+     * the route's information reaches: the level map starts there */
+    double c0 = p->c0;
+    for (size_t k = 0; k < f->n_turns; k++)
+        c0 *= fl_flow_turn_scale(&f->turns[k], x, y);
+    if (c0 > p->c1)
+        c0 = p->c1;
     double F, rho;
-    fade_at(f, x, y, c, &F, &rho);
+    fade_at(f, x, y, c, c0, &F, &rho);
     if (c >= F || rho == 0.0)
         return;
     double w = *z;
@@ -105,7 +112,7 @@ static void velocity(const fl_flow *f, double x, double y, double t,
      * rounding of 0 (at t = 0 the warm start c is exact) */
     double sh, sl;
     for (int it = 0;; it++) {
-        psi_shift_slope(p, w, F, &sh, &sl);
+        psi_shift_slope(p, c0, w, F, &sh, &sl);
         const double H = w + t * rho * sh - c;
         if (it == 3 || fabs(H) <= 1e-13 * (c + 1.0))
             break;
@@ -222,14 +229,23 @@ static void route_map(const fl_flow *f, double *x, double *y)
     *y += dy;
 }
 
+/* The zooms of the acute turns, one after the other. */
+static void turns_map(const fl_flow *f, double *x, double *y)
+{
+    for (size_t k = 0; k < f->n_turns; k++)
+        fl_flow_turn_map(&f->turns[k], x, y);
+}
+
 /* What comes before the route's map: the focus points, then the legs'
- * focus lines (each group with the paper's blend). */
+ * focus lines (each group with the paper's blend), then the turns'
+ * zooms. */
 static void pre_map(const fl_flow *f, double *x, double *y)
 {
     if (f->n_points)
         fl_blend_foci(&f->frame, f->points, f->n_points, x, y);
     if (f->n_legs)
         fl_blend_foci(&f->frame, f->legs, f->n_legs, x, y);
+    turns_map(f, x, y);
 }
 
 /* Gives line g the ends A, B (and its direction and length); leaves it
@@ -341,6 +357,7 @@ void fl_flow_free(fl_flow *f)
     free(f->free_foci);
     free(f->points);
     free(f->legs);
+    free(f->turns);
     fl_sdist_free(&f->field);
     free(f);
 }
@@ -384,12 +401,16 @@ static int push_piece(pieces *p, const fl_focus *like, double ax, double ay,
     return 1;
 }
 
-/* Maps the piece t0..t1 of segment g (ends already mapped: a, b) by the
- * paper blend of foci, split until the images of its quarter points lie
- * within tol of the chord (at most 12 halvings), so that the moved route
- * follows the image of the route. */
-static int move_piece(const fl_flow *f, const fl_focus *g, const fl_focus *foci,
-                      size_t n, double t0, double t1, const double a[2],
+/* A map of points that moves the route before the flow. */
+typedef void (*route_map_fn)(const fl_flow *f, const void *arg, double *x,
+                             double *y);
+
+/* Maps the piece t0..t1 of segment g (ends already mapped: a, b) by map,
+ * split until the images of its quarter points lie within tol of the
+ * chord (at most 12 halvings), so that the moved route follows the image
+ * of the route. */
+static int move_piece(const fl_flow *f, const fl_focus *g, route_map_fn map,
+                      const void *arg, double t0, double t1, const double a[2],
                       const double b[2], double tol, int depth, pieces *out)
 {
     double worst = 0.0, mid[2] = {0.0, 0.0};
@@ -398,7 +419,7 @@ static int move_piece(const fl_flow *f, const fl_focus *g, const fl_focus *foci,
     for (int q = 1; q <= 3; q++) {
         const double t = t0 + (t1 - t0) * q / 4.0;
         double p[2] = {g->ax + t * (g->bx - g->ax), g->ay + t * (g->by - g->ay)};
-        fl_blend_foci(&f->frame, foci, n, &p[0], &p[1]);
+        map(f, arg, &p[0], &p[1]);
         if (q == 2) {
             mid[0] = p[0];
             mid[1] = p[1];
@@ -412,22 +433,23 @@ static int move_piece(const fl_flow *f, const fl_focus *g, const fl_focus *foci,
     if (worst <= tol || depth >= 12)
         return push_piece(out, g, a[0], a[1], b[0], b[1]);
     const double tm = 0.5 * (t0 + t1);
-    return move_piece(f, g, foci, n, t0, tm, a, mid, tol, depth + 1, out) &&
-           move_piece(f, g, foci, n, tm, t1, mid, b, tol, depth + 1, out);
+    return move_piece(f, g, map, arg, t0, tm, a, mid, tol, depth + 1, out) &&
+           move_piece(f, g, map, arg, tm, t1, mid, b, tol, depth + 1, out);
 }
 
-/* The route segments moved by the paper blend of foci[0..n), densified
- * where the map bends them; replaces *route (owned) on success. */
-static fl_status move_route(const fl_flow *f, fl_focus **route, size_t *n_route,
-                            const fl_focus *foci, size_t n, fl_error *err)
+/* The route segments moved by map, densified where it bends them;
+ * replaces *route (owned) on success. */
+static fl_status move_route_by(const fl_flow *f, fl_focus **route,
+                               size_t *n_route, route_map_fn map,
+                               const void *arg, fl_error *err)
 {
     pieces out = {0};
     for (size_t k = 0; k < *n_route; k++) {
         const fl_focus *g = &(*route)[k];
         double a[2] = {g->ax, g->ay}, b[2] = {g->bx, g->by};
-        fl_blend_foci(&f->frame, foci, n, &a[0], &a[1]);
-        fl_blend_foci(&f->frame, foci, n, &b[0], &b[1]);
-        if (!move_piece(f, g, foci, n, 0.0, 1.0, a, b, g->w0 / 800.0, 0, &out)) {
+        map(f, arg, &a[0], &a[1]);
+        map(f, arg, &b[0], &b[1]);
+        if (!move_piece(f, g, map, arg, 0.0, 1.0, a, b, g->w0 / 800.0, 0, &out)) {
             free(out.seg);
             return fl_set_error(err, FL_ERR_NO_MEMORY,
                                 "out of memory for the moved route");
@@ -437,6 +459,31 @@ static fl_status move_route(const fl_flow *f, fl_focus **route, size_t *n_route,
     *route = out.seg;
     *n_route = out.n;
     return FL_OK;
+}
+
+typedef struct foci_arg {
+    const fl_focus *foci;
+    size_t n;
+} foci_arg;
+
+static void map_by_foci(const fl_flow *f, const void *arg, double *x, double *y)
+{
+    const foci_arg *a = arg;
+    fl_blend_foci(&f->frame, a->foci, a->n, x, y);
+}
+
+static void map_by_turns(const fl_flow *f, const void *arg, double *x, double *y)
+{
+    (void)arg;
+    turns_map(f, x, y);
+}
+
+/* The route segments moved by the paper blend of foci[0..n). */
+static fl_status move_route(const fl_flow *f, fl_focus **route, size_t *n_route,
+                            const fl_focus *foci, size_t n, fl_error *err)
+{
+    const foci_arg a = {foci, n};
+    return move_route_by(f, route, n_route, map_by_foci, &a, err);
 }
 
 /* The focus points (applied first, with the paper's blend among them: a
@@ -506,6 +553,8 @@ static fl_status add_kept(const fl_flow *f, const fl_model *model,
         st = move_route(f, &kept, &n, f->points, f->n_points, err);
     if (st == FL_OK && f->n_legs)
         st = move_route(f, &kept, &n, f->legs, f->n_legs, err);
+    if (st == FL_OK && f->n_turns)
+        st = move_route_by(f, &kept, &n, map_by_turns, NULL, err);
     if (st == FL_OK)
         st = append_route(route, n_route, kept, n, err);
     free(kept);
@@ -561,6 +610,13 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
                               &f->legs, &f->n_legs, err);
         if (st == FL_OK && f->n_legs)
             st = move_route(f, &route, &n_route, f->legs, f->n_legs, err);
+    }
+    /* acute turns zoomed next (found on the route as the legs left it) */
+    if (st == FL_OK && model->zoom_turns && n_route) {
+        st = fl_flow_turns(&f->frame, route, n_route, route[0].w0, route[0].w1,
+                           &f->turns, &f->n_turns, err);
+        if (st == FL_OK && f->n_turns)
+            st = move_route_by(f, &route, &n_route, map_by_turns, NULL, err);
     }
     if (st == FL_OK && n_route && route[0].w1 > route[0].w0)
         st = add_mouths(&route, &n_route, err);

@@ -218,6 +218,22 @@ FL_API fl_status fl_model_set_separate_legs(fl_model *model, int on,
                                             fl_error *err);
 
 /**
+ * For FL_BLEND_FLOW: when on, every turn of the route sharper than 80
+ * degrees (two route segments meeting at a vertex of their own) is zoomed
+ * about its apex before the flow, by W1 / W0 near the apex and fading out
+ * within a few new widths, so that what lies between its arms moves out
+ * of the overlap of their corridors. Straight arms stay on their lines
+ * (their points slide along them), the turn keeps its angle, and the
+ * corner near the apex keeps its shape, magnified; a turn whose zoom
+ * would move route points lying off the arms' lines (an arm that bends
+ * within its reach, the route coming back) is left to the flow. On by default (a new model); 0 leaves every turn to
+ * the flow. Drops what fl_model_prepare built.
+ * Fails with FL_ERR_INVALID_ARGUMENT on a NULL model.
+ */
+FL_API fl_status fl_model_set_zoom_turns(fl_model *model, int on,
+                                         fl_error *err);
+
+/**
  * For FL_BLEND_FLOW: adds a polyline of n >= 2 vertices (strided as in
  * fl_model_add_polyline) that the flow treats as part of the route: it
  * stays where it is, and the map is pushed away from it to the route's new

@@ -47,6 +47,7 @@ fl_model *fl_model_new(double xmin, double ymin, double xmax, double ymax,
     model->frame.xmax = xmax;
     model->frame.ymax = ymax;
     model->separate_legs = 1;
+    model->zoom_turns = 1;
     return model;
 }
 
@@ -90,6 +91,17 @@ fl_status fl_model_set_separate_legs(fl_model *model, int on, fl_error *err)
     if ((on != 0) != model->separate_legs)
         unprepare(model);
     model->separate_legs = on != 0;
+    return FL_OK;
+}
+
+fl_status fl_model_set_zoom_turns(fl_model *model, int on, fl_error *err)
+{
+    if (!model)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "fl_model_set_zoom_turns: NULL model");
+    if ((on != 0) != model->zoom_turns)
+        unprepare(model);
+    model->zoom_turns = on != 0;
     return FL_OK;
 }
 

@@ -149,7 +149,7 @@ static int option_arity(const char *arg)
         {"-frame", 4},      {"-coord_srs", 1},   {"-densify", 1},
         {"-blend", 1},      {"-grid", 1},        {"-report", 1},
         {"-conflicts", 0},  {"-corridor", 0},    {"-separate_legs", 0},
-        {"-keep_legs", 0},  {"-roundabouts", 1},
+        {"-keep_legs", 0},  {"-roundabouts", 1}, {"-turns", 1},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
         if (EQUAL(arg, table[i].name))
@@ -286,6 +286,16 @@ static int apply(fl_warp_options *o, fl_warp_options_for_binary *b,
                      "-roundabouts: unknown value '%s' (known: auto, none)", a[0]);
             return 0;
         }
+    } else if (EQUAL(opt, "-turns")) {
+        if (EQUAL(a[0], "zoom")) {
+            o->zoom_turns = 1;
+        } else if (EQUAL(a[0], "none")) {
+            o->zoom_turns = 0;
+        } else {
+            CPLError(CE_Failure, CPLE_IllegalArg,
+                     "-turns: unknown value '%s' (known: zoom, none)", a[0]);
+            return 0;
+        }
     } else if (EQUAL(opt, "-conflicts")) {
         o->conflicts = 1;
     } else if (EQUAL(opt, "-corridor")) {
@@ -352,6 +362,7 @@ fl_warp_options *fl_warp_options_new(char **argv,
     o->blend = FL_BLEND_FLOW;
     o->separate_legs = -1;
     o->roundabouts = 1;
+    o->zoom_turns = -1;
 
     const int argc = CSLCount(argv);
     for (int i = 0; i < argc; i++) {
@@ -394,6 +405,14 @@ fl_warp_options *fl_warp_options_new(char **argv,
     }
     if (o->separate_legs < 0)
         o->separate_legs = o->blend == FL_BLEND_FLOW;
+    if (o->zoom_turns == 1 && o->blend != FL_BLEND_FLOW) {
+        CPLError(CE_Failure, CPLE_IllegalArg,
+                 "-turns zoom: only the flow blend zooms acute turns "
+                 "(not -blend paper)");
+        goto fail;
+    }
+    if (o->zoom_turns < 0)
+        o->zoom_turns = o->blend == FL_BLEND_FLOW;
     if (b && (!b->dest || !b->sources)) {
         CPLError(CE_Failure, CPLE_IllegalArg,
                  "%s", !b->dest ? "No destination and no source datasource "

@@ -813,6 +813,7 @@ static int build(run *r, int n_src, GDALDatasetH *src)
     fl_error err;
     if (fl_model_set_blend(r->model, (fl_blend)r->o->blend, &err) != FL_OK ||
         fl_model_set_separate_legs(r->model, r->o->separate_legs, &err) != FL_OK ||
+        fl_model_set_zoom_turns(r->model, r->o->zoom_turns, &err) != FL_OK ||
         fl_model_prepare(r->model, r->n_threads, &err) != FL_OK) {
         CPLError(CE_Failure, CPLE_AppDefined, "%s", err.message);
         return 0;

@@ -537,8 +537,10 @@ static void test_route_vertices_in_awkward_coordinates_stay(void **state)
                                            sizeof y[0], 17, 8.0, 40.0, 40.0, NULL, &err),
                      FL_OK);
     assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
-    /* its acute turn would move legs apart: the flow alone here */
+    /* its acute turn would move legs apart and be zoomed (which slides the
+     * route along itself): the flow alone here */
     assert_int_equal(fl_model_set_separate_legs(m, 0, &err), FL_OK);
+    assert_int_equal(fl_model_set_zoom_turns(m, 0, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     for (int k = 0; k + 1 < 17; k++)
         for (int q = 0; q <= 100; q++) {
@@ -548,6 +550,97 @@ static void test_route_vertices_in_awkward_coordinates_stay(void **state)
             FL_ASSERT_WARP(m, px, py, px, py, 1e-6);
         }
     fl_model_free(m);
+}
+
+#define FL_TEST_PI 3.14159265358979323846
+
+/* A turn of 45 degrees at (0, 0), arms of 200 m at +-22.5 degrees from
+ * the x axis (the bisector); zoom as given. */
+static fl_model *acute_turn(int zoom)
+{
+    const double h = 22.5 * FL_TEST_PI / 180.0;
+    const double x[3] = {200.0 * cos(h), 0.0, 200.0 * cos(h)};
+    const double y[3] = {200.0 * sin(h), 0.0, -200.0 * sin(h)};
+    fl_error err;
+    fl_model *m = flow_model(x, y, 3, 1000.0, 0);
+    assert_int_equal(fl_model_set_zoom_turns(m, zoom, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    return m;
+}
+
+/* Inside the turn the arms' new corridors overlap out to w1 / sin(22.5)
+ * = 52.3 m from the apex, and what lies farther than w0 from both arms
+ * starts at w0 / sin(22.5) = 10.5 m. The zoom about the apex moves all of
+ * it out of both corridors (the flow alone leaves most of it there, its
+ * gradient lines meeting head on at the bisector), keeps the route on
+ * its lines and the apex where it is, and folds nothing on a grid of
+ * 1 m. */
+static void test_acute_turn_is_zoomed_clear(void **state)
+{
+    (void)state;
+    const double h = 22.5 * FL_TEST_PI / 180.0;
+    const double x[3] = {200.0 * cos(h), 0.0, 200.0 * cos(h)};
+    const double y[3] = {200.0 * sin(h), 0.0, -200.0 * sin(h)};
+    fl_model *zoomed = acute_turn(1), *flow = acute_turn(0);
+    long samples = 0, inside_zoomed = 0, inside_flow = 0;
+    for (double py = -25.0; py <= 25.0; py += 0.5)
+        for (double px = 5.0; px <= 60.0; px += 0.5) {
+            /* distances to the two arms' lines (inside the turn) */
+            const double da = px * sin(h) - py * cos(h);
+            const double db = px * sin(h) + py * cos(h);
+            /* in the overlap, farther than w0 from both arms */
+            if (!(da > 4.0 && db > 4.0 && da < 20.0 && db < 20.0))
+                continue;
+            double zx = px, zy = py, fx = px, fy = py;
+            fl_warp_xy(zoomed, &zx, sizeof zx, &zy, sizeof zy, 1, NULL, NULL);
+            fl_warp_xy(flow, &fx, sizeof fx, &fy, sizeof fy, 1, NULL, NULL);
+            samples++;
+            inside_zoomed += polyline_distance(x, y, 3, zx, zy) < 20.0 - 1e-6;
+            inside_flow += polyline_distance(x, y, 3, fx, fy) < 20.0 - 1e-6;
+        }
+    assert_true(samples > 1000);
+    assert_int_equal(inside_zoomed, 0);
+    assert_true(inside_flow > samples / 2);
+    /* the route stays on its lines, the apex in place */
+    FL_ASSERT_WARP(zoomed, 0.0, 0.0, 0.0, 0.0, 1e-12);
+    for (int k = 0; k < 2; k++)
+        for (int q = 0; q <= 400; q++) {
+            double px = x[k] + (x[k + 1] - x[k]) * q / 400.0;
+            double py = y[k] + (y[k + 1] - y[k]) * q / 400.0;
+            fl_warp_xy(zoomed, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
+            assert_true(polyline_distance(x, y, 3, px, py) < 1e-9);
+        }
+    /* a route point 5 m from the apex slides out along its arm by the
+     * zoom's w1 / w0 = 5 */
+    double px = 5.0 * cos(h), py = 5.0 * sin(h);
+    fl_warp_xy(zoomed, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
+    assert_true(fabs(hypot(px, py) - 25.0) < 1e-9);
+    assert_int_equal(folded_triangles(zoomed, -100.0, -150.0, 250.5, 150.5, 1.0), 0);
+    fl_model_free(zoomed);
+    fl_model_free(flow);
+}
+
+/* An arm that bends within the zoom's reach (by 30 degrees, 40 m from the
+ * apex) would be moved across itself: that turn is left to the flow, and
+ * the map is the flow's alone. */
+static void test_a_turn_with_a_bent_arm_is_left_to_the_flow(void **state)
+{
+    (void)state;
+    const double h = 22.5 * FL_TEST_PI / 180.0, bend = h + 30.0 * FL_TEST_PI / 180.0;
+    const double x[4] = {40.0 * cos(h) + 160.0 * cos(bend), 40.0 * cos(h), 0.0,
+                         200.0 * cos(h)};
+    const double y[4] = {40.0 * sin(h) + 160.0 * sin(bend), 40.0 * sin(h), 0.0,
+                         -200.0 * sin(h)};
+    fl_error err;
+    fl_model *a = flow_model(x, y, 4, 1000.0, 1);
+    fl_model *b = flow_model(x, y, 4, 1000.0, 0);
+    assert_int_equal(fl_model_set_zoom_turns(b, 0, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(b, 0, &err), FL_OK);
+    double moved;
+    assert_true(largest_difference(a, b, -50.0, -100.0, 150.0, 150.0, 2.5, &moved) == 0.0);
+    assert_true(moved > 10.0);
+    fl_model_free(a);
+    fl_model_free(b);
 }
 
 /* The model is prepared after the last change and before warping. */
@@ -707,6 +800,8 @@ int main(void)
         cmocka_unit_test(test_kept_line_stays_like_the_route),
         cmocka_unit_test(test_curved_route_stays_put),
         cmocka_unit_test(test_route_vertices_in_awkward_coordinates_stay),
+        cmocka_unit_test(test_acute_turn_is_zoomed_clear),
+        cmocka_unit_test(test_a_turn_with_a_bent_arm_is_left_to_the_flow),
         cmocka_unit_test(test_prepare_is_required),
         cmocka_unit_test(test_free_foci_after_the_route),
         cmocka_unit_test(test_focus_points_before_the_route),

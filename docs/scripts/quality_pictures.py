@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Draws the pictures of docs/quality.md: the demo town before the warp,
 with the paper's model and with the flow model (and the flow with
--keep_legs for the parallel legs), zoomed on a route end, on the roundabout and on the
+-keep_legs for the parallel legs, with -turns none for the acute turn),
+zoomed on a route end, on the acute turn, on the roundabout and on the
 parallel legs. Runs ogrfocusline from a build tree.
 
     quality_pictures.py <ogrfocusline> <town.gpkg> <work folder> <images folder>
@@ -23,6 +24,7 @@ from before_after import draw  # noqa: E402
 # name, route layer, zoom box (EPSG:25833), what it shows
 VIEWS = [
     ("turn", "route", (500230, 5800240, 500470, 5800450), "a turn of the route"),
+    ("acute_turn", "route", (500520, 5800560, 500790, 5800790), "the 45-degree turn"),
     ("roundabout", "route", (500590, 5800390, 500810, 5800610), "the roundabout on the route"),
     ("parallel_legs", "route_parallel", (500800, 5800250, 501040, 5800450),
      "parallel legs 35 m apart"),
@@ -33,6 +35,8 @@ VIEWS = [
 PANELS = [("-blend paper", ["-blend", "paper"]),
           ("-blend flow (default)", ["-blend", "flow"])]
 LEGS_PANEL = ("-blend flow -keep_legs", ["-blend", "flow", "-keep_legs"])
+TURNS_PANEL = ("-blend flow -turns none", ["-blend", "flow", "-turns", "none"])
+EXTRA = {"parallel_legs": LEGS_PANEL, "acute_turn": TURNS_PANEL}
 
 
 def warp(exe, town, out, route_layer, options):
@@ -47,11 +51,11 @@ def main(argv):
     exe, town, work, images = argv[1:]
     os.makedirs(work, exist_ok=True)
     for name, layer, box, what in VIEWS:
-        panels = PANELS if name != "parallel_legs" else [PANELS[0], LEGS_PANEL, PANELS[1]]
+        panels = PANELS if name not in EXTRA else [PANELS[0], EXTRA[name], PANELS[1]]
         fig, axes = plt.subplots(1, 1 + len(panels), figsize=(4.5 * (1 + len(panels)), 4.8))
         draw(axes[0], town, "before", False)
         for k, (label, options) in enumerate(panels):
-            out = os.path.join(work, f"town_{layer}_{k}.gpkg")
+            out = os.path.join(work, f"town_{name}_{k}.gpkg")
             warp(exe, town, out, layer, options)
             draw(axes[k + 1], out, label, True)
         for ax in axes:

@@ -316,14 +316,29 @@ def test_roundabouts_none_equals_ogrfocusline_roundabouts_none(tmp_path):
     ogrfocusline(*args, "-roundabouts", "none", ref, TOWN)
     ogrfocusline(*args, kept, TOWN)
     assert_same_map(out, ref)
-    # the default keeps Station Circle (radius 25 m) in place; without it
-    # the flow pushes the ring off the route's arc
+    # the default keeps Station Circle (radius 25 m) in place (within the
+    # 3 cm that the far end of the 45-degree turn's zoom moves it); without
+    # it the flow pushes the ring off the route's arc
 
     def radii(path):
         return [((x - 500700.0) ** 2 + (y - 5800500.0) ** 2) ** 0.5
                 for x, y in features(path, "streets")[68][1]]
-    assert max(abs(r - 25.0) for r in radii(kept)) < 0.01
+    assert max(abs(r - 25.0) for r in radii(kept)) < 0.05
     assert max(radii(out)) > 28.0
+
+
+def test_turns_none_equals_ogrfocusline_turns_none(tmp_path):
+    out = valid_map_through_ogr2ogr(tmp_path, """<Route layer="route"/>
+  <Width old="8m" new="40m"/>
+  <Grid>50</Grid>
+  <Turns>none</Turns>""")
+    ref, zoomed = tmp_path / "cli.gpkg", tmp_path / "zoomed.gpkg"
+    args = ("-route_layer", "route", "-width", "8m", "40m", "-grid", "50")
+    ogrfocusline(*args, "-turns", "none", ref, TOWN)
+    ogrfocusline(*args, zoomed, TOWN)
+    assert_same_map(out, ref)
+    # the zoom of the 45-degree turn moves the footway inside it by metres
+    assert largest_move(out, zoomed, "streets") > 5.0
 
 
 def test_an_unknown_blend_fails_to_open_with_the_message(tmp_path):

@@ -377,15 +377,36 @@ def test_warp_map_roundabouts_off_equals_ogrfocusline_roundabouts_none(qgis_app,
     ref = cli_reference(tmp_path, "none.gpkg", "-grid", "100.0m", "-roundabouts", "none")
     for n in WARP_MAP_LAYERS + ["route", "grid"]:
         assert assert_same_layer(out, n, ref, n) > 0, n
-    # with them found (the default) Station Circle stays where it is; here
+    # with them found (the default) Station Circle stays where it is (within
+    # the 3 cm that the far end of the 45-degree turn's zoom moves it); here
     # the flow pushes its ring off the route's arc
     default = cli_reference(tmp_path, "default.gpkg", "-grid", "100.0m")
 
     def radii(path):
         ring = features(path, "streets")[68][1]
         return [((x - 500700.0) ** 2 + (y - 5800500.0) ** 2) ** 0.5 for x, y in ring]
-    assert max(abs(r - 25.0) for r in radii(default)) < 0.01
+    assert max(abs(r - 25.0) for r in radii(default)) < 0.05
     assert max(radii(out)) > 28.0
+
+
+def test_warp_map_turns_off_equals_ogrfocusline_turns_none(qgis_app, town_layer, tmp_path):
+    from qgis.core import QgsApplication
+    for alg in QgsApplication.processingRegistry().providerById("focusline").algorithms():
+        param = alg.parameterDefinition("TURNS")
+        assert param is not None and param.defaultValue() is True, alg.id()
+        assert "-turns none" in alg.shortHelpString(), alg.id()
+    out = str(tmp_path / "plugin.gpkg")
+    run("focusline:warpmap", {
+        "INPUTS": [town_layer(n) for n in WARP_MAP_LAYERS], "ROUTE": town_layer("route"),
+        "GRID": 100, "TURNS": False, "OUTPUT": out})
+    ref = cli_reference(tmp_path, "none.gpkg", "-grid", "100.0m", "-turns", "none")
+    for n in WARP_MAP_LAYERS + ["route", "grid"]:
+        assert assert_same_layer(out, n, ref, n) > 0, n
+    # the default zooms the 45-degree turn: a POI on its arm slides along it
+    default = cli_reference(tmp_path, "default.gpkg", "-grid", "100.0m")
+    a, b = features(out, "pois"), features(default, "pois")
+    assert max(max(abs(p[0] - q[0]), abs(p[1] - q[1]))
+               for fid in a for p, q in zip(a[fid][1], b[fid][1])) > 5.0
 
 
 def warped_buildings(layer):

@@ -250,8 +250,16 @@ def test_pois_on_the_route_stay_and_pois_beside_it_move_away(tmp_path, town):
     on = [k for k, (_, p) in before.items() if dist(p) < 1e-9]
     beside = [k for k, (_, p) in before.items() if 1.0 < dist(p) < 3.5]
     assert len(on) >= 10 and len(beside) >= 3
+    # every POI on the route stays on it; those within reach of the zoom of
+    # the 45-degree turn at (500700, 5800690) slide along it, the rest stay
+    slid = 0
     for k in on:
-        assert max_diff([after[k]], [before[k][1]]) < 1e-6
+        assert dist(after[k]) < 1e-6
+        if max_diff([after[k]], [before[k][1]]) >= 1e-6:
+            x, y = before[k][1]
+            assert math.hypot(x - 500700.0, y - 5800690.0) < 170.0, k
+            slid += 1
+    assert 1 <= slid < len(on)
     for k in beside:
         d0, d1 = dist(before[k][1]), dist(after[k])
         assert d1 > 2.5 * d0, (k, d0, d1)  # the 4 m half-corridor became 20 m

@@ -22,41 +22,90 @@ def report(tmp_path, *args, timeout=60):
         return json.load(fh)
 
 
-def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
-    r = report(tmp_path, "-route_layer", "route", TOWN)
-    assert r["blend"] == "flow" and r["route_segments"] == 16
-    c = r["corridor_intrusions"]
-    # the paper's model: 69 intrusions, 775 of 844 moved out, 95 folds (the
-    # roundabout's samples are route information in both)
-    assert c["samples"] == 14017 and c["count"] == 19
-    assert c["moved_out"] == 825 and c["samples_between_w_old_and_w_new"] == 844
-    # Station Circle stays round: the flow keeps the part of its ring that
-    # the route does not run along (the paper's model: spread 0.099)
-    rb = r["roundabouts"]
-    assert rb["count"] == 1
-    assert rb["kept"][0]["features"] == [{"layer": "streets", "fid": 68}]
-    assert rb["max_spread_after"] < 1e-4
-    assert r["folds"]["count"] == 0
-    assert r["new_crossings"]["count"] == 0
-    assert r["polygons_made_invalid"]["count"] == 0
-    # junctions away from the route keep their angles
-    assert r["shape"]["junction_angles"]["max_change_deg"] < 0.5
+def ring_shift(tmp_path, fid=68):
+    """The largest move of a vertex of streets/fid (Station Circle's ring)
+    and the vertex counts before and after."""
     ds = ogr.Open(str(tmp_path / "out.gpkg"))
     layer = ds.GetLayerByName("streets")
     before_ds = ogr.Open(str(TOWN))
     before_layer = before_ds.GetLayerByName("streets")
     # (the features stay referenced while their geometries are read)
-    f_before, f_after = before_layer.GetFeature(68), layer.GetFeature(68)
+    f_before, f_after = before_layer.GetFeature(fid), layer.GetFeature(fid)
     ring_before = f_before.GetGeometryRef().GetPoints()
     ring_after = f_after.GetGeometryRef().GetPoints()
-    # every vertex of the ring where it was (the warp densifies, nothing
-    # to add on a ring of 25 m kept in place)
-    assert len(ring_after) == len(ring_before)
-    assert max(math.hypot(a[0] - b[0], a[1] - b[1])
-               for a, b in zip(ring_before, ring_after)) < 1e-6
+    shift = max(math.hypot(a[0] - b[0], a[1] - b[1])
+                for a, b in zip(ring_before, ring_after))
+    return shift, len(ring_before), len(ring_after)
+
+
+def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
+    r = report(tmp_path, "-route_layer", "route", TOWN)
+    assert r["blend"] == "flow" and r["route_segments"] == 16
+    c = r["corridor_intrusions"]
+    # the paper's model: 69 intrusions, 775 of 844 moved out, 95 folds (the
+    # roundabout's samples are route information in both); the flow without
+    # the zoom of the 45-degree turn (-turns none): 19, all inside that turn
+    assert c["samples"] == 14017 and c["count"] == 0
+    assert c["moved_out"] == 844 and c["samples_between_w_old_and_w_new"] == 844
+    # Station Circle stays round: the flow keeps the part of its ring that
+    # the route does not run along (the paper's model: spread 0.099); the
+    # far end of the turn's zoom, 165 m away, moves it by 3 cm
+    rb = r["roundabouts"]
+    assert rb["count"] == 1
+    assert rb["kept"][0]["features"] == [{"layer": "streets", "fid": 68}]
+    assert rb["max_spread_after"] < 2e-3
+    assert r["folds"]["count"] == 0
+    assert r["new_crossings"]["count"] == 0
+    assert r["polygons_made_invalid"]["count"] == 0
+    # junctions away from the route keep their angles
+    assert r["shape"]["junction_angles"]["max_change_deg"] < 1.0
+    # the ring's vertices where they were, within the zoom's 3 cm (the warp
+    # densifies, nothing to add on a ring of 25 m kept in place)
+    shift, n_before, n_after = ring_shift(tmp_path)
+    assert n_after == n_before and shift < 0.05
     bands = r["shape"]["displacement_by_distance"]
     # nothing beyond the fade length (5 W1/2 = 100 m plus its soft end) moves
     assert [b["max"] for b in bands if b["from"] >= 200] == [0.0, 0.0]
+
+
+def test_turns_none_leaves_the_acute_turn_to_the_flow(tmp_path):
+    r = report(tmp_path, "-route_layer", "route", "-turns", "none", TOWN)
+    c = r["corridor_intrusions"]
+    # the footway inside the 45-degree turn at Station Road stays in both
+    # arms' corridors: the flow's gradient lines meet head on there
+    assert c["samples"] == 14017 and c["count"] == 19 and c["moved_out"] == 825
+    assert all(p["layer"] == "streets" for p in c["first"])
+    assert {p["fid"] for p in c["first"]} == {71}
+    assert all(math.hypot(p["x"] - 500700.0, p["y"] - 5800690.0) < 65.0 for p in c["first"])
+    assert r["roundabouts"]["max_spread_after"] < 1e-4
+    assert r["folds"]["count"] == 0
+    assert r["shape"]["junction_angles"]["max_change_deg"] < 0.5
+    # every vertex of the ring exactly where it was
+    shift, n_before, n_after = ring_shift(tmp_path)
+    assert n_after == n_before and shift < 1e-6
+
+
+def test_an_unknown_turns_value_fails(tmp_path):
+    rc, _, err = run("-route_layer", "route", "-turns", "round", tmp_path / "out.gpkg", TOWN)
+    assert rc == 1
+    assert "-turns: unknown value 'round' (known: zoom, none)" in err
+    assert not (tmp_path / "out.gpkg").exists()
+
+
+def test_turns_zoom_needs_the_flow_blend(tmp_path):
+    rc, _, err = run("-route_layer", "route", "-turns", "zoom", "-blend", "paper",
+                     tmp_path / "out.gpkg", TOWN)
+    assert rc == 1
+    assert "-turns zoom: only the flow blend zooms acute turns" in err
+    assert not (tmp_path / "out.gpkg").exists()
+    # none with the paper blend is the paper model
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    a = report(tmp_path / "a", "-route_layer", "route", "-blend", "paper", TOWN)
+    b = report(tmp_path / "b", "-route_layer", "route", "-blend", "paper", "-turns", "none",
+               TOWN)
+    assert a["corridor_intrusions"] == b["corridor_intrusions"]
+    assert a["corridor_intrusions"]["count"] == 69
 
 
 def test_parallel_legs_with_the_flow_model_kept_in_place(tmp_path):
@@ -96,8 +145,10 @@ def test_munich_with_the_flow_model(tmp_path):
     assert r["route_segments"] == 86
     c = r["corridor_intrusions"]
     # paper: 5820 intrusions, 59.8 % moved out, 42 folds, 10 new crossings,
-    # 2 polygons made invalid
-    assert c["count"] == 35 and c["moved_out"] == 14440
+    # 2 polygons made invalid; without the zoom of its 77-degree turn
+    # (-turns none): 35 and 14440 (its 89-degree turn has an arm that bends
+    # within the zoom's reach: left to the flow)
+    assert c["count"] == 29 and c["moved_out"] == 14446
     assert r["folds"]["count"] == 0
     # the 8 pairs were 0.5 to 24 mm apart before the warp (lines that nearly
     # touch in the data): within the densify tolerance of 0.1 m
@@ -220,7 +271,7 @@ def test_keep_legs_with_the_paper_blend_is_the_paper_model(tmp_path):
 def test_roundabouts_none_lets_the_flow_push_the_ring_off_the_route(tmp_path):
     r = report(tmp_path, "-route_layer", "route", "-roundabouts", "none", TOWN)
     c = r["corridor_intrusions"]
-    assert c["samples"] == 14114 and c["count"] == 19 and c["moved_out"] == 845
+    assert c["samples"] == 14114 and c["count"] == 0 and c["moved_out"] == 864
     assert r["roundabouts"]["count"] == 0
     ds = ogr.Open(str(tmp_path / "out.gpkg"))
     layer = ds.GetLayerByName("streets")

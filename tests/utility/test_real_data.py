@@ -113,7 +113,7 @@ def route_in(path, srs_to):
     return geom
 
 
-def test_munich_route_itself_does_not_move(munich_plain):
+def test_munich_route_stays_but_for_its_zoomed_turn(munich_plain):
     pbf = need(MUNICH)
     out, _ = munich_plain
     before = osm_features(pbf, "multilinestrings", where=TRAUMPFAD)
@@ -122,7 +122,28 @@ def test_munich_route_itself_does_not_move(munich_plain):
     (_, g0), = before.values()
     (_, g1), = after.values()
     assert g0.GetGeometryCount() == g1.GetGeometryCount() == 27
-    assert max_diff(vertices(g1), vertices(g0)) < 1e-9
+    v0, v1 = vertices(g0), vertices(g1)
+    assert len(v0) == len(v1)
+    # every vertex stays (1e-9 degrees: 0.1 mm) but those within reach of
+    # the zoom of the 77-degree turn (docs/quality.md, "Acute turns"): they
+    # move out along the route, its corner magnified, and stay within 5 m
+    # of its line
+    route = route_in(pbf, 25832)
+    to_utm = transformer(4326, 25832)
+    pt = ogr.Geometry(ogr.wkbPoint)
+    moved = []
+    for a, b in zip(v0, v1):
+        if max_diff([a], [b]) < 1e-9:
+            continue
+        xa, ya, _ = to_utm.TransformPoint(a[0], a[1])
+        xb, yb, _ = to_utm.TransformPoint(b[0], b[1])
+        pt.AddPoint_2D(xb, yb)
+        moved.append(((xa, ya), route.Distance(pt)))
+    assert 5 <= len(moved) <= 20
+    assert max(d for _, d in moved) < 5.0
+    # all near one apex: within 120 m of each other
+    xs, ys = [p[0] for p, _ in moved], [p[1] for p, _ in moved]
+    assert max(xs) - min(xs) < 120.0 and max(ys) - min(ys) < 120.0
 
 
 def test_munich_the_corridor_opens_and_far_streets_stay(munich_plain):

@@ -66,7 +66,13 @@ street) keep their places.
 <b>Keep roundabouts on the route round</b> (as -roundabouts auto; off is
 -roundabouts none): closed, round lines of the inputs that the route runs
 along are found; the flow keeps the rest of their ring in place like the
-route, and the quality report counts them as route information.</p>
+route, and the quality report counts them as route information.
+<b>Zoom acute turns of the route</b> (flow only, as -turns zoom, on by
+default; off is -turns none): each turn sharper than 80 degrees is enlarged
+about its apex by the new width over the old one, fading out within a few
+new widths, so that what lies between its arms moves out of both corridors;
+straight arms stay on their lines (their points near the apex slide along
+them) and the corner is magnified with its shape.</p>
 <p>The same library and options as the ogrfocusline utility; see its manual
 page for the model.</p>
 """
@@ -89,6 +95,7 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
     BLEND = "BLEND"
     SEPARATE_LEGS = "SEPARATE_LEGS"
     ROUNDABOUTS = "ROUNDABOUTS"
+    TURNS = "TURNS"
 
     def group(self):
         return ""
@@ -138,6 +145,8 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
             defaultValue=True))
         self.addParameter(QgsProcessingParameterBoolean(
             self.ROUNDABOUTS, "Keep roundabouts on the route round", defaultValue=True))
+        self.addParameter(QgsProcessingParameterBoolean(
+            self.TURNS, "Zoom acute turns of the route (flow)", defaultValue=True))
 
     # -- inputs ---------------------------------------------------------
 
@@ -211,6 +220,9 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
             # the paper's blend never moves legs: the parameter is moot there
             separate = self.parameterAsBoolean(parameters, self.SEPARATE_LEGS, context)
             args += ["-separate_legs" if separate else "-keep_legs"]
+            # the paper's blend zooms nothing either
+            if not self.parameterAsBoolean(parameters, self.TURNS, context):
+                args += ["-turns", "none"]
         if not self.parameterAsBoolean(parameters, self.ROUNDABOUTS, context):
             args += ["-roundabouts", "none"]
         return args

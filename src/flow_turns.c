@@ -1,0 +1,259 @@
+/*
+ * flow_turns.c: acute turns of the route zoomed about their apex, for the
+ * flow model (docs/quality.md, "Acute turns").
+ *
+ * Inside a turn sharper than a right angle the new corridors of the two
+ * arms overlap out to w1 / sin(h) from the apex (h: half the opening),
+ * while what lies farther than w0 from both arms starts at w0 / sin(h).
+ * A flow that pushes the map away from each arm cannot clear that overlap
+ * (its gradient lines meet head on at the bisector), and no map that keeps
+ * every route point in place can clear it without shearing the arms'
+ * W0 / 2 bands by (w1 - w0) / tan(h) or more. A zoom about the apex can:
+ * each arm is a ray from the apex, so a radial map keeps a straight arm on
+ * its line (its points slide along it) and keeps the turn's angle, and
+ * scaling the neighbourhood of the apex by w1 / w0 widens the route
+ * information there to the new width exactly as the flow does elsewhere.
+ *
+ * The zoom moves a point at distance r from the apex radially by
+ * omega(phi) psi(r): psi(r) = (w1 / w0 - 1) r up to r0 = w0 / sin(h) (a
+ * uniform zoom: r0 goes to r1 = w1 / sin(h), the end of the overlap), then
+ * a quadratic easing of the slope to 0 over w0 and a cubic fade to 0 at
+ * rf, slow enough that the map's radial slope stays at least 0.5; omega
+ * is 1 inside the turn and fades out over a right angle beyond each arm.
+ * In polar coordinates the map is (r, phi) -> (r + omega psi, phi) with a
+ * positive radial slope: one-to-one. The flow then runs on the zoomed map
+ * with its level map widened by the zoom's local scale (flow.c), so that
+ * what the zoom already widened is not pushed a second time.
+ *
+ * Turns of less than 80 degrees are zoomed, measured between the arms'
+ * chords from the apex to arc length w1 (which see past a short first
+ * segment); right angles, common in street grids and a hair either side
+ * of 90 degrees after a reprojection, stay with the flow, which leaves
+ * little inside them. A turn is zoomed only where the zoom keeps the
+ * route's shape: a route point beyond the uniform part that it moves by
+ * more than w0 / 4 and that lies more than 10 degrees off the arms'
+ * chords (an arm that bends, the route coming back) leaves the turn to
+ * the flow, and so does a turn whose zoom would reach the frame's border.
+ */
+#include "fl_flow.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+static double ease(double t)
+{
+    if (t <= 0.0)
+        return 0.0;
+    if (t >= 1.0)
+        return 1.0;
+    return t * t * (3.0 - 2.0 * t);
+}
+
+/* The radial shift psi(r) and its slope. */
+static double turn_psi(const fl_flow_turn *t, double r, double *slope)
+{
+    const double k = t->r1 / t->r0 - 1.0;
+    if (r <= t->r0) {
+        *slope = k;
+        return k * r;
+    }
+    const double x = r - t->r0;
+    if (x <= t->ease) {
+        *slope = k * (1.0 - x / t->ease);
+        return k * (t->r0 + x - 0.5 * x * x / t->ease);
+    }
+    if (r >= t->rf) {
+        *slope = 0.0;
+        return 0.0;
+    }
+    const double top = k * (t->r0 + 0.5 * t->ease);
+    const double len = t->rf - t->r0 - t->ease;
+    const double u = (x - t->ease) / len;
+    *slope = top * 6.0 * u * (u - 1.0) / len;
+    return top * (2.0 * u * u * u - 3.0 * u * u + 1.0);
+}
+
+/* The angular weight omega at offset (dx, dy) from the apex. */
+static double turn_weight(const fl_flow_turn *t, double dx, double dy)
+{
+    double a = atan2(dy, dx) - t->bisector;
+    while (a > FL_PI)
+        a -= 2.0 * FL_PI;
+    while (a < -FL_PI)
+        a += 2.0 * FL_PI;
+    const double beyond = fabs(a) - t->half;
+    return beyond <= 0.0 ? 1.0 : 1.0 - ease(beyond / t->fade_angle);
+}
+
+void fl_flow_turn_map(const fl_flow_turn *t, double *x, double *y)
+{
+    const double dx = *x - t->vx, dy = *y - t->vy;
+    const double r2 = dx * dx + dy * dy;
+    if (!(r2 > 0.0) || r2 >= t->rf * t->rf)
+        return;
+    const double om = turn_weight(t, dx, dy);
+    if (!(om > 0.0))
+        return;
+    const double r = sqrt(r2);
+    double slope;
+    const double k = om * turn_psi(t, r, &slope) / r;
+    *x += k * dx;
+    *y += k * dy;
+}
+
+double fl_flow_turn_scale(const fl_flow_turn *t, double x, double y)
+{
+    const double dx = x - t->vx, dy = y - t->vy;
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= t->rf * t->rf)
+        return 1.0;
+    const double k = t->r1 / t->r0 - 1.0;
+    if (!(r2 > 0.0))
+        return 1.0 + k;
+    const double om = turn_weight(t, dx, dy);
+    if (!(om > 0.0))
+        return 1.0;
+    /* the radius r before the zoom: r + om psi(r) = rp, increasing in r
+     * (slope >= 0.5), psi(r) <= k r; bracketed Newton */
+    const double rp = sqrt(r2);
+    double lo = rp / (1.0 + om * k), hi = rp, r = lo;
+    for (int it = 0; it < 60; it++) {
+        double slope;
+        const double g = r + om * turn_psi(t, r, &slope) - rp;
+        if (g > 0.0)
+            hi = r;
+        else
+            lo = r;
+        double next = r - g / (1.0 + om * slope);
+        if (!(next > lo && next < hi))
+            next = 0.5 * (lo + hi);
+        const double step = fabs(next - r);
+        r = next;
+        if (step <= 1e-12 * rp)
+            break;
+    }
+    return r > 0.0 ? rp / r : 1.0 + k;
+}
+
+typedef struct turns_ctx {
+    const fl_frame *frame;
+    const fl_focus *route;
+    size_t n;
+    double w0, w1;
+    fl_flow_turn *out;
+    size_t n_out, cap;
+} turns_ctx;
+
+/* The angle between the direction of (dx, dy) and angle a, in [0, pi]. */
+static double angle_off(double dx, double dy, double a)
+{
+    double d = atan2(dy, dx) - a;
+    while (d > FL_PI)
+        d -= 2.0 * FL_PI;
+    while (d < -FL_PI)
+        d += 2.0 * FL_PI;
+    return fabs(d);
+}
+
+/* Whether the zoom keeps the route's shape: near the apex (up to
+ * r0 + ease) it is a uniform zoom, and farther out every route point that
+ * it moves by more than w0 / 4 lies within 10 degrees of an arm's chord
+ * (seen from the apex), so that the zoom slides it along the arm. */
+static int keeps_route(const fl_flow_turn *t, const turns_ctx *c)
+{
+    const double step = 0.25 * c->w0, small = 0.25 * c->w0;
+    const double near = t->r0 + t->ease, off_max = 10.0 * FL_PI / 180.0;
+    for (size_t k = 0; k < c->n; k++) {
+        const fl_focus *s = &c->route[k];
+        /* segments wholly beyond the zoom's reach */
+        double lam = (t->vx - s->ax) * s->ux + (t->vy - s->ay) * s->uy;
+        lam = lam < 0.0 ? 0.0 : (lam > s->length ? s->length : lam);
+        if (hypot(s->ax + lam * s->ux - t->vx, s->ay + lam * s->uy - t->vy) >= t->rf)
+            continue;
+        const int m = 1 + (int)(s->length / step);
+        for (int j = 0; j <= m; j++) {
+            const double px = s->ax + (s->bx - s->ax) * j / m;
+            const double py = s->ay + (s->by - s->ay) * j / m;
+            double qx = px, qy = py;
+            fl_flow_turn_map(t, &qx, &qy);
+            const double dx = px - t->vx, dy = py - t->vy;
+            if (hypot(qx - px, qy - py) <= small || hypot(dx, dy) <= near)
+                continue;
+            const double off = fmin(angle_off(dx, dy, t->bisector - t->half),
+                                    angle_off(dx, dy, t->bisector + t->half));
+            if (off > off_max) {
+                return 0;
+            }
+        }
+    }
+    return 1;
+}
+
+static int turn_at(const fl_route_graph *g, size_t a, size_t b, double theta,
+                   size_t degree, void *arg)
+{
+    turns_ctx *c = arg;
+    const double open_max = 80.0 * FL_PI / 180.0;
+    if (degree != 2 || theta >= FL_PI)
+        return 1;
+    /* the opening between the arms' chords from the apex to their points
+     * at arc length w1 */
+    double vx, vy, ax, ay, bx, by;
+    fl_route_graph_end_xy(g, a, &vx, &vy);
+    fl_route_graph_arm_point(g, a, c->w1, &ax, &ay);
+    fl_route_graph_arm_point(g, b, c->w1, &bx, &by);
+    const double ua = atan2(ay - vy, ax - vx), ub = atan2(by - vy, bx - vx);
+    double open = ub - ua;
+    if (open <= 0.0)
+        open += 2.0 * FL_PI;
+    if (!(open > 1e-6 && open < open_max))
+        return 1;
+    fl_flow_turn t;
+    t.vx = vx;
+    t.vy = vy;
+    t.half = 0.5 * open;
+    t.bisector = ua + t.half;
+    t.r0 = c->w0 / sin(t.half);
+    t.r1 = c->w1 / sin(t.half);
+    t.ease = c->w0;
+    const double k = t.r1 / t.r0 - 1.0;
+    /* the cubic fade's steepest slope is -1.5 top / len: -0.5 */
+    t.rf = t.r0 + t.ease + 3.0 * k * (t.r0 + 0.5 * t.ease);
+    t.fade_angle = 0.5 * FL_PI;
+    /* the frame's border does not move: the zoom's reach stays inside */
+    const fl_frame *fr = c->frame;
+    if (!(vx - t.rf > fr->xmin && vx + t.rf < fr->xmax && vy - t.rf > fr->ymin &&
+          vy + t.rf < fr->ymax) ||
+        !keeps_route(&t, c))
+        return 1;
+    if (c->n_out == c->cap) {
+        const size_t want = c->cap ? 2 * c->cap : 8;
+        fl_flow_turn *grown = realloc(c->out, want * sizeof *grown);
+        if (!grown)
+            return 0;
+        c->out = grown;
+        c->cap = want;
+    }
+    c->out[c->n_out++] = t;
+
+    return 1;
+}
+
+fl_status fl_flow_turns(const fl_frame *frame, const fl_focus *route, size_t n,
+                        double w0, double w1, fl_flow_turn **out,
+                        size_t *n_out, fl_error *err)
+{
+    *out = NULL;
+    *n_out = 0;
+    if (n < 2 || !(w1 > w0))
+        return FL_OK;
+    turns_ctx c = {frame, route, n, w0, w1, NULL, 0, 0};
+    const fl_status st = fl_route_visit_turns(route, n, turn_at, &c, err);
+    if (st != FL_OK) {
+        free(c.out);
+        return st;
+    }
+    *out = c.out;
+    *n_out = c.n_out;
+    return FL_OK;
+}
