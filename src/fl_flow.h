@@ -126,6 +126,15 @@ typedef struct fl_flow_turn {
     double fade_angle;   /* angle over which it fades beyond each arm */
 } fl_flow_turn;
 
+/* The turns by bucket of a uniform grid (flow_turns.c): each bucket lists,
+ * in increasing order, the turns whose reach meets it. */
+typedef struct fl_flow_turn_index {
+    double x0, y0, cell;
+    long nx, ny;
+    size_t *first; /* bucket b: items[first[b] .. first[b + 1]) */
+    size_t *items;
+} fl_flow_turn_index;
+
 typedef struct fl_flow {
     fl_flow_params p;
     fl_frame frame;
@@ -143,6 +152,7 @@ typedef struct fl_flow {
     fl_flow_turn *turns;   /* zooms of acute turns, applied after the legs'
                             * lines and before the route's map */
     size_t n_turns;
+    fl_flow_turn_index turn_index;
     fl_focus *free_foci;   /* free focus lines, applied after it, their
                             * geometry moved by the maps before them */
     size_t n_free;
@@ -255,6 +265,16 @@ void fl_flow_turn_map(const fl_flow_turn *t, double *x, double *y);
 /* The zoom's radial scale r' / r at the zoomed point (x, y): how much it
  * widened the neighbourhood of (x, y); 1 beyond its reach. */
 double fl_flow_turn_scale(const fl_flow_turn *t, double x, double y);
+/* Builds the index of turns t[0..n) (borrowed); release with
+ * fl_flow_turn_index_free. */
+fl_status fl_flow_turn_index_build(fl_flow_turn_index *ix,
+                                   const fl_flow_turn *t, size_t n,
+                                   fl_error *err);
+void fl_flow_turn_index_free(fl_flow_turn_index *ix);
+/* The turns (indices, increasing) whose reach may contain (x, y); NULL and
+ * *count = 0 when none. */
+const size_t *fl_flow_turn_index_query(const fl_flow_turn_index *ix, double x,
+                                       double y, size_t *count);
 
 /* flow.c: the flow's displacement of (x, y), integrated (no repair), with
  * d_s from the grid or (exact) from fl_flow_sample_exact. */

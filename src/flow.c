@@ -95,8 +95,10 @@ static void velocity(const fl_flow *f, double x, double y, double t,
     /* where a turn's zoom widened the map by m, the level c0 m is what
      * the route's information reaches: the level map starts there */
     double c0 = p->c0;
-    for (size_t k = 0; k < f->n_turns; k++)
-        c0 *= fl_flow_turn_scale(&f->turns[k], x, y);
+    size_t n_near;
+    const size_t *near = fl_flow_turn_index_query(&f->turn_index, x, y, &n_near);
+    for (size_t k = 0; k < n_near; k++)
+        c0 *= fl_flow_turn_scale(&f->turns[near[k]], x, y);
     if (c0 > p->c1)
         c0 = p->c1;
     double F, rho;
@@ -232,8 +234,25 @@ static void route_map(const fl_flow *f, double *x, double *y)
 /* The zooms of the acute turns, one after the other. */
 static void turns_map(const fl_flow *f, double *x, double *y)
 {
-    for (size_t k = 0; k < f->n_turns; k++)
-        fl_flow_turn_map(&f->turns[k], x, y);
+    /* as applying every zoom in turn (each is the identity beyond its
+     * reach): the next one that may reach the point where it is now */
+    size_t done = 0; /* zooms [0, done) are behind */
+    for (;;) {
+        size_t n_near;
+        const size_t *near = fl_flow_turn_index_query(&f->turn_index, *x, *y, &n_near);
+        size_t k = 0;
+        while (k < n_near && near[k] < done)
+            k++;
+        if (k == n_near)
+            return;
+        const double px = *x, py = *y;
+        for (; k < n_near; k++) {
+            fl_flow_turn_map(&f->turns[near[k]], x, y);
+            done = near[k] + 1;
+            if (*x != px || *y != py)
+                break; /* moved: look again where it is */
+        }
+    }
 }
 
 /* What comes before the route's map: the focus points, then the legs'
@@ -358,6 +377,7 @@ void fl_flow_free(fl_flow *f)
     free(f->points);
     free(f->legs);
     free(f->turns);
+    fl_flow_turn_index_free(&f->turn_index);
     fl_sdist_free(&f->field);
     free(f);
 }
@@ -615,6 +635,8 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
     if (st == FL_OK && model->zoom_turns && n_route) {
         st = fl_flow_turns(&f->frame, route, n_route, route[0].w0, route[0].w1,
                            &f->turns, &f->n_turns, err);
+        if (st == FL_OK)
+            st = fl_flow_turn_index_build(&f->turn_index, f->turns, f->n_turns, err);
         if (st == FL_OK && f->n_turns)
             st = move_route_by(f, &route, &n_route, map_by_turns, NULL, err);
     }

@@ -620,6 +620,52 @@ static void test_acute_turn_is_zoomed_clear(void **state)
     fl_model_free(flow);
 }
 
+/* A sawtooth of five 60-degree turns 150 m apart, arms of 300 m: the
+ * zooms of neighbouring turns overlap (each reaches 111 m) and apply one
+ * after the other. Inside every tooth the overlap of the arms' corridors
+ * is cleared, the route stays on its lines, and nothing folds. */
+static void test_neighbouring_turns_are_zoomed_in_turn(void **state)
+{
+    (void)state;
+    const double a = 30.0 * FL_TEST_PI / 180.0, arm = 300.0;
+    double x[6], y[6];
+    for (int k = 0; k < 6; k++) {
+        x[k] = k * arm * sin(a);
+        y[k] = k % 2 ? arm * cos(a) : 0.0;
+    }
+    fl_model *m = flow_model(x, y, 6, 2000.0, 1);
+    long samples = 0, inside = 0;
+    /* the teeth pointing down (apexes at y = 0, x = 300 and 600) */
+    for (int t = 1; t <= 2; t++) {
+        const double ax = 2.0 * t * arm * sin(a);
+        for (double py = 5.0; py <= 50.0; py += 0.5)
+            for (double px = ax - 30.0; px <= ax + 30.0; px += 0.5) {
+                /* distances to the two arms' lines, 30 degrees either
+                 * side of the vertical through the apex */
+                const double d1 = fabs(-(px - ax) * cos(a) + py * sin(a));
+                const double d2 = fabs((px - ax) * cos(a) + py * sin(a));
+                if (!(d1 > 4.0 && d2 > 4.0 && d1 < 20.0 && d2 < 20.0) ||
+                    fabs(px - ax) >= py * tan(a))
+                    continue;
+                double wx = px, wy = py;
+                fl_warp_xy(m, &wx, sizeof wx, &wy, sizeof wy, 1, NULL, NULL);
+                samples++;
+                inside += polyline_distance(x, y, 6, wx, wy) < 20.0 - 1e-6;
+            }
+    }
+    assert_true(samples > 500);
+    assert_int_equal(inside, 0);
+    for (int k = 0; k < 5; k++)
+        for (int q = 0; q <= 300; q++) {
+            double px = x[k] + (x[k + 1] - x[k]) * q / 300.0;
+            double py = y[k] + (y[k + 1] - y[k]) * q / 300.0;
+            fl_warp_xy(m, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
+            assert_true(polyline_distance(x, y, 6, px, py) < 1e-9);
+        }
+    assert_int_equal(folded_triangles(m, 150.0, -150.0, 750.5, 400.5, 1.0), 0);
+    fl_model_free(m);
+}
+
 /* An arm that bends within the zoom's reach (by 30 degrees, 40 m from the
  * apex) would be moved across itself: that turn is left to the flow, and
  * the map is the flow's alone. */
@@ -801,6 +847,7 @@ int main(void)
         cmocka_unit_test(test_curved_route_stays_put),
         cmocka_unit_test(test_route_vertices_in_awkward_coordinates_stay),
         cmocka_unit_test(test_acute_turn_is_zoomed_clear),
+        cmocka_unit_test(test_neighbouring_turns_are_zoomed_in_turn),
         cmocka_unit_test(test_a_turn_with_a_bent_arm_is_left_to_the_flow),
         cmocka_unit_test(test_prepare_is_required),
         cmocka_unit_test(test_free_foci_after_the_route),
