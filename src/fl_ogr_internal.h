@@ -75,8 +75,8 @@ struct fl_warp_options {
     int has_grid;           /* -grid given */
     fl_length grid;         /* -grid spacing */
     int blend;              /* -blend: an fl_blend */
-    int separate_legs;      /* -separate_legs 1, -keep_legs 0; -1 unset: on
-                             * with the flow blend */
+    int separate_legs;      /* -separate_legs 1, -keep_legs 0; -1 unset:
+                             * off (kept) */
     int roundabouts;        /* -roundabouts auto (1, the default) | none (0) */
     int zoom_turns;         /* -turns zoom 1 | none 0; -1 unset: on with
                              * the flow blend */

@@ -209,9 +209,10 @@ FL_API fl_status fl_model_set_blend(fl_model *model, fl_blend blend,
  * ridge between them, so that both corridors fit; the route moves with
  * them. Only legs of one piece of the route pair up (consecutive route
  * segments that share their ends): separate pieces side by side, such as
- * the two carriageways of one street, keep their places. On by default
- * (a new model); 0 keeps every leg where it is. Drops what
- * fl_model_prepare built.
+ * the two carriageways of one street, keep their places. Off by default
+ * (a new model keeps every leg where it is: on real routes the legs'
+ * lines can fold the map where paired legs end at turns,
+ * docs/quality.md); 1 moves them. Drops what fl_model_prepare built.
  * Fails with FL_ERR_INVALID_ARGUMENT on a NULL model.
  */
 FL_API fl_status fl_model_set_separate_legs(fl_model *model, int on,

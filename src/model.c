@@ -46,7 +46,7 @@ fl_model *fl_model_new(double xmin, double ymin, double xmax, double ymax,
     model->frame.ymin = ymin;
     model->frame.xmax = xmax;
     model->frame.ymax = ymax;
-    model->separate_legs = 1;
+    model->separate_legs = 0;
     model->zoom_turns = 1;
     return model;
 }

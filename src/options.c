@@ -404,7 +404,7 @@ fl_warp_options *fl_warp_options_new(char **argv,
         goto fail;
     }
     if (o->separate_legs < 0)
-        o->separate_legs = o->blend == FL_BLEND_FLOW;
+        o->separate_legs = 0;
     if (o->zoom_turns == 1 && o->blend != FL_BLEND_FLOW) {
         CPLError(CE_Failure, CPLE_IllegalArg,
                  "-turns zoom: only the flow blend zooms acute turns "

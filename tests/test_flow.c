@@ -380,9 +380,10 @@ static void test_separate_legs_move_apart(void **state)
     fl_model_free(m);
 }
 
-/* A new model moves legs apart; separate pieces of the route side by side
+/* A new model keeps its legs where they are; asked to, it moves the legs
+ * of one piece apart, while separate pieces of the route side by side
  * (two carriageways) stay where they are. */
-static void test_legs_of_one_piece_move_apart_by_default(void **state)
+static void test_legs_of_one_piece_move_apart_when_asked(void **state)
 {
     (void)state;
     fl_error err;
@@ -394,6 +395,10 @@ static void test_legs_of_one_piece_move_apart_by_default(void **state)
                                            &err),
                      FL_OK);
     assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, 0.0, 1e-9);
+    FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 15.0, 1e-9);
+    assert_int_equal(fl_model_set_separate_legs(m, 1, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, -20.5, 1e-6);
     FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 35.5, 1e-6);
@@ -409,6 +414,7 @@ static void test_legs_of_one_piece_move_apart_by_default(void **state)
                                                NULL, &err),
                          FL_OK);
     assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    assert_int_equal(fl_model_set_separate_legs(m, 1, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, 0.0, 1e-9);
     FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 15.0, 1e-9);
@@ -842,7 +848,7 @@ int main(void)
         cmocka_unit_test(test_far_route_pieces_change_nothing),
         cmocka_unit_test(test_parallel_legs_keep_their_order),
         cmocka_unit_test(test_separate_legs_move_apart),
-        cmocka_unit_test(test_legs_of_one_piece_move_apart_by_default),
+        cmocka_unit_test(test_legs_of_one_piece_move_apart_when_asked),
         cmocka_unit_test(test_kept_line_stays_like_the_route),
         cmocka_unit_test(test_curved_route_stays_put),
         cmocka_unit_test(test_route_vertices_in_awkward_coordinates_stay),

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Draws the pictures of docs/quality.md: the demo town before the warp,
 with the paper's model and with the flow model (and the flow with
--keep_legs for the parallel legs, with -turns none for the acute turn),
+-separate_legs for the parallel legs, with -turns none for the acute turn),
 zoomed on a route end, on the acute turn, on the roundabout and on the
 parallel legs. Runs ogrfocusline from a build tree.
 
@@ -34,7 +34,7 @@ VIEWS = [
 # the panels after "before": label and the options that make them
 PANELS = [("-blend paper", ["-blend", "paper"]),
           ("-blend flow (default)", ["-blend", "flow"])]
-LEGS_PANEL = ("-blend flow -keep_legs", ["-blend", "flow", "-keep_legs"])
+LEGS_PANEL = ("-blend flow -separate_legs", ["-blend", "flow", "-separate_legs"])
 TURNS_PANEL = ("-blend flow -turns none", ["-blend", "flow", "-turns", "none"])
 EXTRA = {"parallel_legs": LEGS_PANEL, "acute_turn": TURNS_PANEL}
 
@@ -51,7 +51,9 @@ def main(argv):
     exe, town, work, images = argv[1:]
     os.makedirs(work, exist_ok=True)
     for name, layer, box, what in VIEWS:
-        panels = PANELS if name not in EXTRA else [PANELS[0], EXTRA[name], PANELS[1]]
+        panels = PANELS if name not in EXTRA else (
+            [PANELS[0], PANELS[1], EXTRA[name]] if name == "parallel_legs"
+            else [PANELS[0], EXTRA[name], PANELS[1]])
         fig, axes = plt.subplots(1, 1 + len(panels), figsize=(4.5 * (1 + len(panels)), 4.8))
         draw(axes[0], town, "before", False)
         for k, (label, options) in enumerate(panels):

@@ -339,7 +339,7 @@ def test_warp_map_keep_legs_equals_ogrfocusline_keep_legs(qgis_app, town_layer,
     from qgis.core import QgsApplication
     for alg in QgsApplication.processingRegistry().providerById("focusline").algorithms():
         param = alg.parameterDefinition("SEPARATE_LEGS")
-        assert param is not None and param.defaultValue() is True, alg.id()
+        assert param is not None and param.defaultValue() is False, alg.id()
         assert "-separate_legs" in alg.shortHelpString(), alg.id()
         assert "-keep_legs" in alg.shortHelpString(), alg.id()
     layers = ["streets", "pois", "buildings"]

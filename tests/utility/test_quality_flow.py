@@ -108,10 +108,11 @@ def test_turns_zoom_needs_the_flow_blend(tmp_path):
     assert a["corridor_intrusions"]["count"] == 69
 
 
-def test_parallel_legs_with_the_flow_model_kept_in_place(tmp_path):
-    r = report(tmp_path, "-route_layer", "route_parallel", "-keep_legs", TOWN)
+@pytest.mark.parametrize("option", [[], ["-keep_legs"]])
+def test_parallel_legs_with_the_flow_model_kept_in_place(tmp_path, option):
+    r = report(tmp_path, "-route_layer", "route_parallel", *option, TOWN)
     c = r["corridor_intrusions"]
-    # paper: 37 intrusions, 386 folds; legs moved apart (the default): 6
+    # paper: 37 intrusions, 386 folds; legs moved apart (-separate_legs): 6
     assert c["count"] == 13 and c["moved_out"] == 229
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
@@ -123,7 +124,7 @@ def test_an_acute_turn_is_not_a_pair_of_legs(tmp_path):
     # the route's 45-degree turn at Station Road: its legs are closer than
     # W1 for 50 m but not parallel, and stay where they are
     a = report(tmp_path / "a", "-route_layer", "route", "-keep_legs", TOWN)
-    b = report(tmp_path / "b", "-route_layer", "route", TOWN)
+    b = report(tmp_path / "b", "-route_layer", "route", "-separate_legs", TOWN)
     assert a["corridor_intrusions"] == b["corridor_intrusions"]
     assert a["shape"] == b["shape"]
 
@@ -230,12 +231,11 @@ def test_lines_farther_apart_than_the_tolerance_do_not_cross(tmp_path):
     assert r["new_crossings"]["count"] == 0
 
 
-@pytest.mark.parametrize("option", [[], ["-separate_legs"]])
-def test_separate_legs_moves_close_legs_apart(tmp_path, option):
+def test_separate_legs_moves_close_legs_apart(tmp_path):
     from osgeo import ogr
-    r = report(tmp_path, "-route_layer", "route_parallel", *option, TOWN)
+    r = report(tmp_path, "-route_layer", "route_parallel", "-separate_legs", TOWN)
     c = r["corridor_intrusions"]
-    # with -keep_legs: 13 intrusions, legs 35 m apart
+    # with -keep_legs (the default): 13 intrusions, legs 35 m apart
     assert c["count"] == 6
     assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
     ds = ogr.Open(str(tmp_path / "out.gpkg"))

@@ -58,11 +58,12 @@ seconds more. <i>paper</i>: the paper's model exactly, every focus weighted by t
 inverse square of its distance; it opens the corridor only partly around
 turns and can fold the map at sharp turns.
 <b>Move route legs apart</b> (flow only, as ogrfocusline's -separate_legs,
-on by default; off is -keep_legs): legs of one piece of the route that run
+off by default, which is -keep_legs): legs of one piece of the route that run
 side by side closer than the new width (a U-turn, an out-and-back stretch)
 are first moved apart to 1.4 times it, so that both corridors fit; the route
 moves with them. Separate pieces side by side (the two carriageways of one
-street) keep their places.
+street) keep their places. Off by default because on some real routes the
+legs' lines fold the map where paired legs end at turns.
 <b>Keep roundabouts on the route round</b> (as -roundabouts auto; off is
 -roundabouts none): closed, round lines of the inputs that the route runs
 along are found; the flow keeps the rest of their ring in place like the
@@ -142,7 +143,7 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
             self.BLEND, "Blend", BLENDS, defaultValue=BLENDS[0], usesStaticStrings=True))
         self.addParameter(QgsProcessingParameterBoolean(
             self.SEPARATE_LEGS, "Move route legs closer than the new width apart (flow)",
-            defaultValue=True))
+            defaultValue=False))
         self.addParameter(QgsProcessingParameterBoolean(
             self.ROUNDABOUTS, "Keep roundabouts on the route round", defaultValue=True))
         self.addParameter(QgsProcessingParameterBoolean(
