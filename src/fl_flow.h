@@ -219,10 +219,6 @@ typedef struct fl_route_graph {
     size_t *ends;
     size_t n_vert;
 } fl_route_graph;
-/* 1 on success, 0 out of memory (nothing to free then). */
-int fl_route_graph_init(fl_route_graph *g, const fl_focus *seg, size_t n);
-void fl_route_graph_free(fl_route_graph *g);
-size_t fl_route_graph_degree(const fl_route_graph *g, size_t v);
 /* The position of end `end`. */
 void fl_route_graph_end_xy(const fl_route_graph *g, size_t end, double *x,
                            double *y);
@@ -230,17 +226,13 @@ void fl_route_graph_end_xy(const fl_route_graph *g, size_t end, double *x,
  * through vertices of degree 2; the arm's last vertex when it is shorter. */
 void fl_route_graph_arm_point(const fl_route_graph *g, size_t end, double d,
                               double *x, double *y);
-/* Calls fn for each pair of neighbouring arms (ends a, then b
- * counter-clockwise) at every vertex of degree >= 2, with the opening
- * theta in (0, 2 pi) from a to b at the vertex and the vertex's degree;
- * stops when fn returns 0. Returns 0 when fn did (or out of memory). */
+/* Builds the graph of route[0..n) and calls fn for each pair of
+ * neighbouring arms (ends a, then b counter-clockwise) at every vertex of
+ * degree >= 2, with the opening theta in (0, 2 pi) from a to b at the
+ * vertex and the vertex's degree, until fn returns 0 (fn does so only out
+ * of memory); releases the graph. FL_ERR_NO_MEMORY when out of memory. */
 typedef int (*fl_route_turn_fn)(const fl_route_graph *g, size_t a, size_t b,
                                 double theta, size_t degree, void *arg);
-int fl_route_graph_turns(const fl_route_graph *g, fl_route_turn_fn fn,
-                         void *arg);
-/* The same over the graph of route[0..n), built and released here;
- * FL_ERR_NO_MEMORY when out of memory or when fn returned 0 (fn returns 0
- * only when out of memory). */
 fl_status fl_route_visit_turns(const fl_focus *route, size_t n,
                                fl_route_turn_fn fn, void *arg, fl_error *err);
 

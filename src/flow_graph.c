@@ -37,7 +37,7 @@ static int by_angle(const void *pa, const void *pb)
     return a->angle < b->angle ? -1 : (a->angle > b->angle);
 }
 
-void fl_route_graph_free(fl_route_graph *g)
+static void route_graph_free(fl_route_graph *g)
 {
     free(g->vert_of);
     free(g->first);
@@ -45,7 +45,8 @@ void fl_route_graph_free(fl_route_graph *g)
     g->vert_of = g->first = g->ends = NULL;
 }
 
-int fl_route_graph_init(fl_route_graph *g, const fl_focus *seg, size_t n)
+/* 1 on success, 0 out of memory (nothing to free then). */
+static int route_graph_init(fl_route_graph *g, const fl_focus *seg, size_t n)
 {
     *g = (fl_route_graph){seg, NULL, NULL, NULL, 0};
     end_rec *rec = malloc((2 * n + 1) * sizeof *rec);
@@ -54,7 +55,7 @@ int fl_route_graph_init(fl_route_graph *g, const fl_focus *seg, size_t n)
     g->ends = malloc((2 * n + 1) * sizeof *g->ends);
     if (!rec || !g->vert_of || !g->first || !g->ends) {
         free(rec);
-        fl_route_graph_free(g);
+        route_graph_free(g);
         return 0;
     }
     for (size_t k = 0; k < n; k++) {
@@ -73,7 +74,7 @@ int fl_route_graph_init(fl_route_graph *g, const fl_focus *seg, size_t n)
     return 1;
 }
 
-size_t fl_route_graph_degree(const fl_route_graph *g, size_t v)
+static size_t degree(const fl_route_graph *g, size_t v)
 {
     return g->first[v + 1] - g->first[v];
 }
@@ -95,7 +96,7 @@ void fl_route_graph_arm_point(const fl_route_graph *g, size_t end, double d,
         const double sx = from_b ? s->bx : s->ax, sy = from_b ? s->by : s->ay;
         const double ux = from_b ? -s->ux : s->ux, uy = from_b ? -s->uy : s->uy;
         const size_t far = end ^ 1, w = g->vert_of[far];
-        if (d <= s->length || fl_route_graph_degree(g, w) != 2) {
+        if (d <= s->length || degree(g, w) != 2) {
             const double t = d < s->length ? d : s->length;
             *x = sx + t * ux;
             *y = sy + t * uy;
@@ -109,19 +110,21 @@ void fl_route_graph_arm_point(const fl_route_graph *g, size_t end, double d,
     fl_route_graph_end_xy(g, end, x, y);
 }
 
-int fl_route_graph_turns(const fl_route_graph *g, fl_route_turn_fn fn,
-                         void *arg)
+/* Calls fn for each pair of neighbouring arms at every vertex of degree
+ * >= 2; 0 when fn returned 0 or out of memory. */
+static int route_graph_turns(const fl_route_graph *g, fl_route_turn_fn fn,
+                             void *arg)
 {
     size_t max_degree = 0;
     for (size_t v = 0; v < g->n_vert; v++)
-        if (fl_route_graph_degree(g, v) > max_degree)
-            max_degree = fl_route_graph_degree(g, v);
+        if (degree(g, v) > max_degree)
+            max_degree = degree(g, v);
     arm *arms = malloc((max_degree ? max_degree : 1) * sizeof *arms);
     if (!arms)
         return 0;
     int ok = 1;
     for (size_t v = 0; ok && v < g->n_vert; v++) {
-        const size_t nd = fl_route_graph_degree(g, v);
+        const size_t nd = degree(g, v);
         if (nd < 2)
             continue;
         for (size_t i = 0; i < nd; i++) {
@@ -150,10 +153,10 @@ fl_status fl_route_visit_turns(const fl_focus *route, size_t n,
                                fl_route_turn_fn fn, void *arg, fl_error *err)
 {
     fl_route_graph g;
-    int ok = fl_route_graph_init(&g, route, n);
+    int ok = route_graph_init(&g, route, n);
     if (ok) {
-        ok = fl_route_graph_turns(&g, fn, arg);
-        fl_route_graph_free(&g);
+        ok = route_graph_turns(&g, fn, arg);
+        route_graph_free(&g);
     }
     return ok ? FL_OK
               : fl_set_error(err, FL_ERR_NO_MEMORY,

@@ -560,6 +560,22 @@ static void test_route_vertices_in_awkward_coordinates_stay(void **state)
 
 #define FL_TEST_PI 3.14159265358979323846
 
+/* The largest distance from the route x, y (n vertices) of the warps of
+ * per_segment + 1 points along each of its segments. */
+static double route_points_off_route(const fl_model *m, const double *x,
+                                     const double *y, size_t n, int per_segment)
+{
+    double worst = 0.0;
+    for (size_t k = 0; k + 1 < n; k++)
+        for (int q = 0; q <= per_segment; q++) {
+            double px = x[k] + (x[k + 1] - x[k]) * q / (double)per_segment;
+            double py = y[k] + (y[k + 1] - y[k]) * q / (double)per_segment;
+            fl_warp_xy(m, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
+            worst = fmax(worst, polyline_distance(x, y, n, px, py));
+        }
+    return worst;
+}
+
 /* A turn of 45 degrees at (0, 0), arms of 200 m at +-22.5 degrees from
  * the x axis (the bisector); zoom as given. */
 static fl_model *acute_turn(int zoom)
@@ -609,13 +625,7 @@ static void test_acute_turn_is_zoomed_clear(void **state)
     assert_true(inside_flow > samples / 2);
     /* the route stays on its lines, the apex in place */
     FL_ASSERT_WARP(zoomed, 0.0, 0.0, 0.0, 0.0, 1e-12);
-    for (int k = 0; k < 2; k++)
-        for (int q = 0; q <= 400; q++) {
-            double px = x[k] + (x[k + 1] - x[k]) * q / 400.0;
-            double py = y[k] + (y[k + 1] - y[k]) * q / 400.0;
-            fl_warp_xy(zoomed, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
-            assert_true(polyline_distance(x, y, 3, px, py) < 1e-9);
-        }
+    assert_true(route_points_off_route(zoomed, x, y, 3, 400) < 1e-9);
     /* a route point 5 m from the apex slides out along its arm by the
      * zoom's w1 / w0 = 5 */
     double px = 5.0 * cos(h), py = 5.0 * sin(h);
@@ -661,13 +671,7 @@ static void test_neighbouring_turns_are_zoomed_in_turn(void **state)
     }
     assert_true(samples > 500);
     assert_int_equal(inside, 0);
-    for (int k = 0; k < 5; k++)
-        for (int q = 0; q <= 300; q++) {
-            double px = x[k] + (x[k + 1] - x[k]) * q / 300.0;
-            double py = y[k] + (y[k + 1] - y[k]) * q / 300.0;
-            fl_warp_xy(m, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
-            assert_true(polyline_distance(x, y, 6, px, py) < 1e-9);
-        }
+    assert_true(route_points_off_route(m, x, y, 6, 300) < 1e-9);
     assert_int_equal(folded_triangles(m, 150.0, -150.0, 750.5, 400.5, 1.0), 0);
     fl_model_free(m);
 }
