@@ -15,6 +15,7 @@ add_library(focusline SHARED
   flow_legs.c
   flow_graph.c
   flow_mouths.c
+  flow_rings.c
   flow_turns.c
   parallel.c
   densify.c

@@ -126,6 +126,17 @@ typedef struct fl_flow_turn {
     double fade_angle;   /* angle over which it fades beyond each arm */
 } fl_flow_turn;
 
+/* A roundabout enlarged about its centre (flow_rings.c). */
+typedef struct fl_flow_ring {
+    double cx, cy;   /* centre of the fitted circle */
+    double a;        /* nothing moves up to this radius */
+    double r_lo;     /* the ring's vertices lie between r_lo and r_hi */
+    double r_hi;
+    double delta;    /* the ring moves out by delta */
+    double w0;       /* width of the inner band widened */
+    double fade;     /* the shift fades from r_hi to r_hi + fade */
+} fl_flow_ring;
+
 /* The turns by bucket of a uniform grid (flow_turns.c): each bucket lists,
  * in increasing order, the turns whose reach meets it. */
 typedef struct fl_flow_turn_index {
@@ -149,6 +160,9 @@ typedef struct fl_flow {
     fl_focus *legs;        /* focus lines between close legs, applied after
                             * the points and before the route's map */
     size_t n_legs;
+    fl_flow_ring *rings;   /* roundabouts enlarged, applied after the
+                            * turns' zooms and before the route's map */
+    size_t n_rings;
     fl_flow_turn *turns;   /* zooms of acute turns, applied after the legs'
                             * lines and before the route's map */
     size_t n_turns;
@@ -242,6 +256,17 @@ fl_status fl_route_visit_turns(const fl_focus *route, size_t n,
  * caller's (free); NULL, 0 when there are none. */
 fl_status fl_flow_mouths(const fl_focus *route, size_t n, double w0,
                          fl_focus **out, size_t *n_out, fl_error *err);
+
+/* flow_rings.c: roundabouts enlarged about their centre. */
+/* The enlargement of the ring whose vertices lie between r_lo and r_hi
+ * from (cx, cy), for half-widths w0 < w1: 0 (out untouched) when the ring
+ * has no inside beyond w0 or the map would reach the frame's border. */
+int fl_flow_ring_make(const fl_frame *frame, double cx, double cy, double r_lo,
+                      double r_hi, double w0, double w1, fl_flow_ring *out);
+/* Applies the enlargement to (x, y). */
+void fl_flow_ring_map(const fl_flow_ring *g, double *x, double *y);
+/* Whether (x, y), after the map, lies inside the moved ring. */
+int fl_flow_ring_inside(const fl_flow_ring *g, double x, double y);
 
 /* flow_turns.c: a zoom about the apex of each acute turn of the route
  * (both arms leave a vertex of two segments at less than 80 degrees),

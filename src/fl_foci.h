@@ -26,6 +26,8 @@ typedef struct fl_foci {
     fl_foci_line *kept;  /* lines the flow keeps like the route (the rest of
                           * a roundabout's ring), kind FL_FOCUS_ROUTE */
     size_t n_kept;
+    fl_foci_line *rings; /* roundabouts' whole rings, to be enlarged */
+    size_t n_rings;
     fl_foci_point *points;
     size_t n_points;
 } fl_foci;
@@ -48,6 +50,9 @@ void fl_foci_add_point(fl_foci *foci, double x, double y, double r_old,
 
 /* Adds a kept line (copies x, y[0..n)). */
 void fl_foci_add_kept(fl_foci *foci, const double *x, const double *y, size_t n);
+
+/* Adds a roundabout's ring to enlarge (copies x, y[0..n)). */
+void fl_foci_add_ring(fl_foci *foci, const double *x, const double *y, size_t n);
 
 /* The bounding box of the foci (of the route lines only when route_only).
  * Returns 0 when there is nothing of that kind. */

@@ -31,6 +31,18 @@ void fl_focus_set_ends(fl_focus *f, double ax, double ay, double bx, double by);
 
 struct fl_flow;
 
+/* A roundabout's ring as fitted: centre and the least and greatest
+ * distance of its vertices from it. */
+typedef struct fl_ring {
+    double cx, cy, r_lo, r_hi;
+} fl_ring;
+
+/* roundabout.c: the circle fitted to (x, y)[0..n) in least squares (Kasa):
+ * its centre, and the least, greatest and mean distance of the points from
+ * it. 0 for fewer than 3 points or collinear ones. */
+int fl_ring_fit(const double *x, const double *y, size_t n, double *cx,
+                double *cy, double *r_lo, double *r_hi, double *r_mean);
+
 struct fl_model {
     fl_frame frame;
     fl_focus *foci;
@@ -43,6 +55,9 @@ struct fl_model {
                            * (fl_model_add_kept_line), kind FL_FOCUS_ROUTE,
                            * widths taken from the route when built */
     size_t n_kept, kept_capacity;
+    fl_ring *rings;       /* FL_BLEND_FLOW: roundabouts to enlarge
+                           * (fl_model_add_roundabout) */
+    size_t n_rings;
     struct fl_flow *flow; /* FL_BLEND_FLOW: built by fl_model_prepare,
                            * dropped by every change of the model */
 };

@@ -77,7 +77,8 @@ struct fl_warp_options {
     int blend;              /* -blend: an fl_blend */
     int separate_legs;      /* -separate_legs 1, -keep_legs 0; -1 unset:
                              * off (kept) */
-    int roundabouts;        /* -roundabouts auto (1, the default) | none (0) */
+    int roundabouts;        /* -roundabouts enlarge (2) | keep or auto (1, the default) |
+                             * none (0) */
     int zoom_turns;         /* -turns zoom 1 | none 0; -1 unset: on with
                              * the flow blend */
     char *report;           /* -report: the quality report's JSON file */

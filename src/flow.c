@@ -99,6 +99,9 @@ static void velocity(const fl_flow *f, double x, double y, double t,
     const size_t *near = fl_flow_turn_index_query(&f->turn_index, x, y, &n_near);
     for (size_t k = 0; k < n_near; k++)
         c0 *= fl_flow_turn_scale(&f->turns[near[k]], x, y);
+    for (size_t k = 0; k < f->n_rings; k++)
+        if (fl_flow_ring_inside(&f->rings[k], x, y))
+            c0 = p->c1; /* an enlarged roundabout's inside stays */
     if (c0 > p->c1)
         c0 = p->c1;
     double F, rho;
@@ -255,9 +258,16 @@ static void turns_map(const fl_flow *f, double *x, double *y)
     }
 }
 
+/* The enlargements of the roundabouts, one after the other. */
+static void rings_map(const fl_flow *f, double *x, double *y)
+{
+    for (size_t k = 0; k < f->n_rings; k++)
+        fl_flow_ring_map(&f->rings[k], x, y);
+}
+
 /* What comes before the route's map: the focus points, then the legs'
- * focus lines (each group with the paper's blend), then the turns'
- * zooms. */
+ * focus lines (each group with the paper's blend), then the turns' zooms
+ * and the roundabouts' enlargements. */
 static void pre_map(const fl_flow *f, double *x, double *y)
 {
     if (f->n_points)
@@ -265,6 +275,7 @@ static void pre_map(const fl_flow *f, double *x, double *y)
     if (f->n_legs)
         fl_blend_foci(&f->frame, f->legs, f->n_legs, x, y);
     turns_map(f, x, y);
+    rings_map(f, x, y);
 }
 
 /* Gives line g the ends A, B (and its direction and length); leaves it
@@ -377,6 +388,7 @@ void fl_flow_free(fl_flow *f)
     free(f->points);
     free(f->legs);
     free(f->turns);
+    free(f->rings);
     fl_flow_turn_index_free(&f->turn_index);
     fl_sdist_free(&f->field);
     free(f);
@@ -492,6 +504,12 @@ static void map_by_foci(const fl_flow *f, const void *arg, double *x, double *y)
     fl_blend_foci(&f->frame, a->foci, a->n, x, y);
 }
 
+static void map_by_rings(const fl_flow *f, const void *arg, double *x, double *y)
+{
+    (void)arg;
+    rings_map(f, x, y);
+}
+
 static void map_by_turns(const fl_flow *f, const void *arg, double *x, double *y)
 {
     (void)arg;
@@ -575,6 +593,8 @@ static fl_status add_kept(const fl_flow *f, const fl_model *model,
         st = move_route(f, &kept, &n, f->legs, f->n_legs, err);
     if (st == FL_OK && f->n_turns)
         st = move_route_by(f, &kept, &n, map_by_turns, NULL, err);
+    if (st == FL_OK && f->n_rings)
+        st = move_route_by(f, &kept, &n, map_by_rings, NULL, err);
     if (st == FL_OK)
         st = append_route(route, n_route, kept, n, err);
     free(kept);
@@ -592,6 +612,47 @@ static fl_status add_mouths(fl_focus **route, size_t *n_route, fl_error *err)
         st = append_route(route, n_route, mouths, n, err);
     free(mouths);
     return st;
+}
+
+/* Drops the turns whose apex lies on an enlarged roundabout or within w1
+ * of it (where the route enters or leaves it): the enlargement made room
+ * there, and a zoom would bend the ring. */
+static void drop_turns_at_rings(fl_flow *f, double w1)
+{
+    size_t kept = 0;
+    for (size_t t = 0; t < f->n_turns; t++) {
+        int at_ring = 0;
+        for (size_t k = 0; k < f->n_rings && !at_ring; k++) {
+            const fl_flow_ring *g = &f->rings[k];
+            at_ring = hypot(f->turns[t].vx - g->cx, f->turns[t].vy - g->cy) <
+                      g->r_hi + g->delta + w1;
+        }
+        if (!at_ring)
+            f->turns[kept++] = f->turns[t];
+    }
+    f->n_turns = kept;
+}
+
+/* The enlargements of the model's roundabouts that apply. */
+static fl_status make_rings(fl_flow *f, const fl_model *model, double w0,
+                            double w1, fl_error *err)
+{
+    f->rings = malloc(model->n_rings * sizeof *f->rings);
+    if (!f->rings)
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the roundabouts");
+    for (size_t i = 0; i < model->n_rings; i++) {
+        const fl_ring *g = &model->rings[i];
+        double cx = g->cx, cy = g->cy;
+        if (f->n_points)
+            fl_blend_foci(&f->frame, f->points, f->n_points, &cx, &cy);
+        if (f->n_legs)
+            fl_blend_foci(&f->frame, f->legs, f->n_legs, &cx, &cy);
+        f->n_rings += (size_t)fl_flow_ring_make(&f->frame, cx, cy, g->r_lo,
+                                                g->r_hi, w0, w1,
+                                                &f->rings[f->n_rings]);
+    }
+    return FL_OK;
 }
 
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
@@ -631,15 +692,28 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
         if (st == FL_OK && f->n_legs)
             st = move_route(f, &route, &n_route, f->legs, f->n_legs, err);
     }
-    /* acute turns zoomed next (found on the route as the legs left it) */
+    /* the roundabouts to enlarge (centres as the points and legs moved
+     * them) */
+    if (st == FL_OK && model->n_rings && n_route)
+        st = make_rings(f, model, route[0].w0, route[0].w1, err);
+    /* acute turns zoomed next (found on the route as the legs left it),
+     * but for those the roundabouts make room at */
     if (st == FL_OK && model->zoom_turns && n_route) {
         st = fl_flow_turns(&f->frame, route, n_route, route[0].w0, route[0].w1,
                            &f->turns, &f->n_turns, err);
+        if (st == FL_OK)
+            drop_turns_at_rings(f, route[0].w1);
         if (st == FL_OK)
             st = fl_flow_turn_index_build(&f->turn_index, f->turns, f->n_turns, err);
         if (st == FL_OK && f->n_turns)
             st = move_route_by(f, &route, &n_route, map_by_turns, NULL, err);
     }
+    /* the roundabouts enlarged last, about their centres as the turns
+     * left them */
+    for (size_t k = 0; st == FL_OK && k < f->n_rings; k++)
+        turns_map(f, &f->rings[k].cx, &f->rings[k].cy);
+    if (st == FL_OK && f->n_rings)
+        st = move_route_by(f, &route, &n_route, map_by_rings, NULL, err);
     if (st == FL_OK && n_route && route[0].w1 > route[0].w0)
         st = add_mouths(&route, &n_route, err);
     if (st == FL_OK && n_route && model->n_kept)

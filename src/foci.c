@@ -21,6 +21,11 @@ void fl_foci_clear(fl_foci *foci)
         CPLFree(foci->kept[i].y);
     }
     CPLFree(foci->kept);
+    for (size_t i = 0; i < foci->n_rings; i++) {
+        CPLFree(foci->rings[i].x);
+        CPLFree(foci->rings[i].y);
+    }
+    CPLFree(foci->rings);
     CPLFree(foci->points);
     memset(foci, 0, sizeof *foci);
 }
@@ -36,10 +41,12 @@ static fl_foci_line *new_line(fl_foci *foci, size_t n)
     return l;
 }
 
-void fl_foci_add_kept(fl_foci *foci, const double *x, const double *y, size_t n)
+/* A copy of (x, y)[0..n) appended to *lines. */
+static void append_copy(fl_foci_line **lines, size_t *n_lines, const double *x,
+                        const double *y, size_t n)
 {
-    foci->kept = CPLRealloc(foci->kept, (foci->n_kept + 1) * sizeof *foci->kept);
-    fl_foci_line *l = &foci->kept[foci->n_kept++];
+    *lines = CPLRealloc(*lines, (*n_lines + 1) * sizeof **lines);
+    fl_foci_line *l = &(*lines)[(*n_lines)++];
     memset(l, 0, sizeof *l);
     l->kind = FL_FOCUS_ROUTE;
     l->n = n;
@@ -47,6 +54,16 @@ void fl_foci_add_kept(fl_foci *foci, const double *x, const double *y, size_t n)
     l->y = CPLMalloc(n * sizeof *l->y);
     memcpy(l->x, x, n * sizeof *x);
     memcpy(l->y, y, n * sizeof *y);
+}
+
+void fl_foci_add_kept(fl_foci *foci, const double *x, const double *y, size_t n)
+{
+    append_copy(&foci->kept, &foci->n_kept, x, y, n);
+}
+
+void fl_foci_add_ring(fl_foci *foci, const double *x, const double *y, size_t n)
+{
+    append_copy(&foci->rings, &foci->n_rings, x, y, n);
 }
 
 size_t fl_foci_add_lines(fl_foci *foci, OGRGeometryH g, fl_focus_kind kind,
@@ -160,6 +177,15 @@ fl_model *fl_foci_build_model(const fl_foci *foci, const double frame[4])
         const fl_foci_line *l = &foci->kept[i];
         if (fl_model_add_kept_line(m, l->x, sizeof(double), l->y, sizeof(double), l->n,
                                    &err) != FL_OK) {
+            CPLError(CE_Failure, CPLE_IllegalArg, "%s", err.message);
+            fl_model_free(m);
+            return NULL;
+        }
+    }
+    for (size_t i = 0; i < foci->n_rings; i++) {
+        const fl_foci_line *l = &foci->rings[i];
+        if (fl_model_add_roundabout(m, l->x, sizeof(double), l->y, sizeof(double), l->n,
+                                    &err) != FL_OK) {
             CPLError(CE_Failure, CPLE_IllegalArg, "%s", err.message);
             fl_model_free(m);
             return NULL;

@@ -250,6 +250,29 @@ FL_API fl_status fl_model_add_kept_line(fl_model *model, const double *x,
                                         size_t y_stride, size_t n,
                                         fl_error *err);
 
+/**
+ * For FL_BLEND_FLOW: a roundabout that the route runs along, to be
+ * enlarged: given its ring as n >= 3 vertices (strided as in
+ * fl_model_add_polyline; closed or not), the flow fits a circle to it and
+ * moves the ring out by W1/2 - W0/2 about its centre, keeping what lies
+ * farther than W0/2 inside it as it is, so that the ring, drawn W1 wide,
+ * leaves its inside free (docs/quality.md, "Roundabouts"). Add the part of
+ * the ring off the route with fl_model_add_kept_line too, so that it stays
+ * round. A ring whose radius is at most W0/2, or whose enlargement would
+ * reach the frame's border, is left as it is. ogrfocusline finds the
+ * roundabouts itself (-roundabouts). The paper blend ignores it. Copies
+ * nothing but the fitted circle; drops what fl_model_prepare built. Fails,
+ * adding nothing, on a NULL model or array, fewer than 3 vertices,
+ * collinear ones or a non-finite vertex.
+ */
+FL_API fl_status fl_model_add_roundabout(fl_model *model, const double *x,
+                                         size_t x_stride, const double *y,
+                                         size_t y_stride, size_t n,
+                                         fl_error *err);
+
+/** Roundabouts added by fl_model_add_roundabout (0 for NULL). */
+FL_API size_t fl_model_roundabout_count(const fl_model *model);
+
 /** Segments added by fl_model_add_kept_line (0 for NULL). */
 FL_API size_t fl_model_kept_count(const fl_model *model);
 

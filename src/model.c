@@ -58,6 +58,7 @@ void fl_model_free(fl_model *model)
     fl_flow_free(model->flow);
     free(model->foci);
     free(model->kept);
+    free(model->rings);
     free(model);
 }
 
@@ -393,6 +394,68 @@ fl_status fl_model_add_kept_line(fl_model *model, const double *x,
         fl_focus_set_ends(k, ax, ay, bx, by);
     }
     return FL_OK;
+}
+
+fl_status fl_model_add_roundabout(fl_model *model, const double *x,
+                                  size_t x_stride, const double *y,
+                                  size_t y_stride, size_t n, fl_error *err)
+{
+    if (!model || !x || !y)
+        return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                            "fl_model_add_roundabout: NULL model or array");
+    double *px = malloc((n ? n : 1) * sizeof *px);
+    double *py = malloc((n ? n : 1) * sizeof *py);
+    if (!px || !py) {
+        free(px);
+        free(py);
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for a roundabout");
+    }
+    fl_status st = FL_OK;
+    for (size_t i = 0; i < n && st == FL_OK; i++) {
+        px[i] = coord(x, x_stride, i);
+        py[i] = coord(y, y_stride, i);
+        if (!isfinite(px[i]) || !isfinite(py[i]))
+            st = fl_set_error(err, FL_ERR_NON_FINITE,
+                              "roundabout: vertex %zu is not finite (%g %g)",
+                              i, px[i], py[i]);
+    }
+    fl_ring ring;
+    double mean;
+    if (st == FL_OK &&
+        (n < 3 || !fl_ring_fit(px, py, n, &ring.cx, &ring.cy, &ring.r_lo,
+                               &ring.r_hi, &mean)))
+        st = fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
+                          "roundabout: a ring needs at least 3 vertices "
+                          "not on one line, got %zu", n);
+    /* the ring's segments, not only its vertices, lie from r_lo out (their
+     * chords dip inside the circle) */
+    for (size_t i = 1; i < n && st == FL_OK; i++) {
+        const double dx = px[i] - px[i - 1], dy = py[i] - py[i - 1];
+        const double len2 = dx * dx + dy * dy;
+        double t = len2 > 0.0 ? ((ring.cx - px[i - 1]) * dx + (ring.cy - py[i - 1]) * dy) / len2
+                              : 0.0;
+        t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+        const double d = hypot(px[i - 1] + t * dx - ring.cx, py[i - 1] + t * dy - ring.cy);
+        ring.r_lo = d < ring.r_lo ? d : ring.r_lo;
+    }
+    free(px);
+    free(py);
+    if (st != FL_OK)
+        return st;
+    fl_ring *grown = realloc(model->rings, (model->n_rings + 1) * sizeof *grown);
+    if (!grown)
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for a roundabout");
+    unprepare(model);
+    model->rings = grown;
+    model->rings[model->n_rings++] = ring;
+    return FL_OK;
+}
+
+size_t fl_model_roundabout_count(const fl_model *model)
+{
+    return model ? model->n_rings : 0;
 }
 
 size_t fl_model_kept_count(const fl_model *model)

@@ -277,13 +277,16 @@ static int apply(fl_warp_options *o, fl_warp_options_for_binary *b,
     } else if (EQUAL(opt, "-keep_legs")) {
         o->separate_legs = 0;
     } else if (EQUAL(opt, "-roundabouts")) {
-        if (EQUAL(a[0], "auto")) {
+        if (EQUAL(a[0], "enlarge")) {
+            o->roundabouts = 2;
+        } else if (EQUAL(a[0], "keep") || EQUAL(a[0], "auto")) {
             o->roundabouts = 1;
         } else if (EQUAL(a[0], "none")) {
             o->roundabouts = 0;
         } else {
             CPLError(CE_Failure, CPLE_IllegalArg,
-                     "-roundabouts: unknown value '%s' (known: auto, none)", a[0]);
+                     "-roundabouts: unknown value '%s' (known: keep, enlarge, none)",
+                     a[0]);
             return 0;
         }
     } else if (EQUAL(opt, "-turns")) {

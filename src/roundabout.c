@@ -9,6 +9,7 @@
  * (fl_model_add_kept_line), the rest of the ring stays too, and the map is
  * pushed away from the whole ring.
  */
+#include "fl_internal.h"
 #include "fl_roundabout.h"
 
 #include <math.h>
@@ -76,10 +77,11 @@ static double ring_area2(const double *x, const double *y, size_t n,
     return a2;
 }
 
-double fl_ring_spread(const double *x, const double *y, size_t n)
+int fl_ring_fit(const double *x, const double *y, size_t n, double *cx,
+                double *cy, double *r_lo, double *r_hi, double *r_mean)
 {
     if (n < 3)
-        return 0.0;
+        return 0;
     /* x^2 + y^2 + D x + E y + F = 0 in least squares, coordinates taken
      * from their mean for precision */
     double mx = 0.0, my = 0.0;
@@ -89,7 +91,7 @@ double fl_ring_spread(const double *x, const double *y, size_t n)
     }
     mx /= (double)n;
     my /= (double)n;
-    double sxx = 0.0, sxy = 0.0, syy = 0.0, sxz = 0.0, syz = 0.0, sz = 0.0;
+    double sxx = 0.0, sxy = 0.0, syy = 0.0, sxz = 0.0, syz = 0.0;
     for (size_t i = 0; i < n; i++) {
         const double u = x[i] - mx, v = y[i] - my, z = u * u + v * v;
         sxx += u * u;
@@ -97,25 +99,35 @@ double fl_ring_spread(const double *x, const double *y, size_t n)
         syy += v * v;
         sxz += u * z;
         syz += v * z;
-        sz += z;
     }
     /* with centred coordinates the normal equations give D, E from a 2x2
      * system (sum u = sum v = 0) */
     const double det = sxx * syy - sxy * sxy;
     if (!(fabs(det) > 0.0))
-        return 0.0;
+        return 0;
     const double d = -(sxz * syy - syz * sxy) / det;
     const double e = -(syz * sxx - sxz * sxy) / det;
-    (void)sz;
-    const double cx = -0.5 * d, cy = -0.5 * e;
+    const double ux = -0.5 * d, uy = -0.5 * e;
     double lo = INFINITY, hi = 0.0, sum = 0.0;
     for (size_t i = 0; i < n; i++) {
-        const double r = hypot(x[i] - mx - cx, y[i] - my - cy);
+        const double r = hypot(x[i] - mx - ux, y[i] - my - uy);
         lo = r < lo ? r : lo;
         hi = r > hi ? r : hi;
         sum += r;
     }
-    const double mean = sum / (double)n;
+    *cx = mx + ux;
+    *cy = my + uy;
+    *r_lo = lo;
+    *r_hi = hi;
+    *r_mean = sum / (double)n;
+    return 1;
+}
+
+double fl_ring_spread(const double *x, const double *y, size_t n)
+{
+    double cx, cy, lo, hi, mean;
+    if (!fl_ring_fit(x, y, n, &cx, &cy, &lo, &hi, &mean))
+        return 0.0;
     return mean > 0.0 ? (hi - lo) / mean : 0.0;
 }
 

@@ -71,8 +71,11 @@ static void consider_ring(run *r, const double *x, const double *y, size_t n,
         if (memcmp(r->rings[i].key, key, sizeof key) == 0)
             ring = r->rings[i].ring;
     if (ring < 0 && fl_roundabout_runs(x, y, n, &r->foci, r->w_old, r->w_new,
-                                       add_kept_run, &r->foci))
+                                       add_kept_run, &r->foci)) {
         ring = r->n_ring_ids++;
+        if (r->o->roundabouts == 2)
+            fl_foci_add_ring(&r->foci, x, y, n);
+    }
     if (ring < 0)
         return;
     for (int k = 0; k < n_of; k++) {

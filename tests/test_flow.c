@@ -421,23 +421,18 @@ static void test_legs_of_one_piece_move_apart_when_asked(void **state)
     fl_model_free(m);
 }
 
-/* A route that runs along a quarter of a roundabout (radius 25 m) between
- * two arms, the rest of the ring given as a kept line: every vertex of
- * the ring, on the route's arc or not, stays where it is, a point beside
- * the far side of the ring is pushed away from it, and the paper blend
- * ignores the kept line. */
-static void test_kept_line_stays_like_the_route(void **state)
+/* A 24-gon ring of radius 25 m about the origin, (rx, ry)[0..25) from
+ * its bottom point counter-clockwise, and a model whose route comes up a
+ * south arm, runs along the ring to its east point and leaves east
+ * (route[0..9) receives it), the rest of the ring a kept line. */
+static fl_model *ring_model(double *rx, double *ry, double *x, double *y)
 {
-    (void)state;
     fl_error err;
     const double r = 25.0, step = 8.0 * atan(1.0) / 24.0; /* 2 pi / 24 */
-    double rx[25], ry[25];
     for (int k = 0; k <= 24; k++) {
         rx[k] = r * cos(-2.0 * atan(1.0) + k * step); /* from the bottom */
         ry[k] = r * sin(-2.0 * atan(1.0) + k * step);
     }
-    /* route: up the south arm, along the ring to its east point, out east */
-    double x[9], y[9];
     size_t n = 0;
     x[n] = 0.0, y[n++] = -300.0;
     for (int k = 0; k <= 6; k++)
@@ -453,6 +448,21 @@ static void test_kept_line_stays_like_the_route(void **state)
     assert_int_equal(fl_model_add_kept_line(m, rx + 6, sizeof rx[0], ry + 6,
                                             sizeof ry[0], 19, &err),
                      FL_OK);
+    return m;
+}
+
+/* A route that runs along a quarter of a roundabout (radius 25 m) between
+ * two arms, the rest of the ring given as a kept line: every vertex of
+ * the ring, on the route's arc or not, stays where it is, a point beside
+ * the far side of the ring is pushed away from it, and the paper blend
+ * ignores the kept line. */
+static void test_kept_line_stays_like_the_route(void **state)
+{
+    (void)state;
+    fl_error err;
+    double rx[25], ry[25], x[9], y[9];
+    const size_t n = 9;
+    fl_model *m = ring_model(rx, ry, x, y);
     assert_int_equal(fl_model_kept_count(m), 18);
     assert_int_equal(fl_model_focus_count(m), n - 1);
     assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
@@ -490,6 +500,57 @@ static void test_kept_line_stays_like_the_route(void **state)
                     err, FL_ERR_NON_FINITE, "vertex 1 is not finite");
     assert_int_equal(fl_model_kept_count(m), 18);
     fl_model_free(plain);
+    fl_model_free(m);
+}
+
+/* The same roundabout, enlarged (fl_model_add_roundabout): the ring moves
+ * out by w1 - w0 = 16 m about its centre, what lies farther than w0
+ * inside it stays exactly, the band of w0 along its inner side widens by
+ * psi(r) = r + 16 ((r - a) / 4)^2 (a = the ring's least radius, 25 cos
+ * 7.5 degrees for its chords, minus 4), nothing folds. */
+static void test_roundabout_is_enlarged(void **state)
+{
+    (void)state;
+    fl_error err;
+    const double r = 25.0, step = 8.0 * atan(1.0) / 24.0;
+    double rx[25], ry[25], x[9], y[9];
+    fl_model *m = ring_model(rx, ry, x, y);
+    assert_int_equal(fl_model_add_roundabout(m, rx, sizeof rx[0], ry, sizeof ry[0],
+                                             25, &err),
+                     FL_OK);
+    assert_int_equal(fl_model_roundabout_count(m), 1);
+    assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    const double delta = 0.5 * (W_NEW - W_OLD), w0 = 0.5 * W_OLD;
+    for (int k = 7; k <= 24; k++) /* the kept part, its vertices */
+        FL_ASSERT_WARP(m, rx[k], ry[k], rx[k] * (r + delta) / r,
+                       ry[k] * (r + delta) / r, 1e-6);
+    const double a = r * cos(0.5 * step) - w0;
+    FL_ASSERT_WARP(m, -10.0, 0.0, -10.0, 0.0, 0.0);
+    FL_ASSERT_WARP(m, 0.0, a - 0.5, 0.0, a - 0.5, 0.0);
+    FL_ASSERT_WARP(m, -(a + 2.0), 0.0, -(a + 2.0 + delta * 0.25), 0.0, 1e-6);
+    /* 2 m outside the ring's west point: out of the new ring's corridor */
+    double px = -27.0, py = 0.0;
+    fl_warp_xy(m, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
+    assert_true(px < -(r + delta) - 0.5 * W_NEW && fabs(py) < 1.0);
+    long left = -1;
+    fl_model_flow_stats(m, &left, NULL);
+    assert_int_equal(left, 0);
+
+    /* bad input: nothing added */
+    FL_ASSERT_ERROR(fl_model_add_roundabout(NULL, rx, sizeof rx[0], ry, sizeof ry[0], 3,
+                                            &err),
+                    err, FL_ERR_INVALID_ARGUMENT, "NULL model");
+    FL_ASSERT_ERROR(fl_model_add_roundabout(m, rx, sizeof rx[0], ry, sizeof ry[0], 2, &err),
+                    err, FL_ERR_INVALID_ARGUMENT, "at least 3 vertices");
+    const double line_x[3] = {0.0, 1.0, 2.0}, line_y[3] = {0.0, 1.0, 2.0};
+    FL_ASSERT_ERROR(fl_model_add_roundabout(m, line_x, sizeof line_x[0], line_y,
+                                            sizeof line_y[0], 3, &err),
+                    err, FL_ERR_INVALID_ARGUMENT, "not on one line");
+    const double bad[3] = {0.0, NAN, 1.0};
+    FL_ASSERT_ERROR(fl_model_add_roundabout(m, rx, sizeof rx[0], bad, sizeof bad[0], 3, &err),
+                    err, FL_ERR_NON_FINITE, "vertex 1 is not finite");
+    assert_int_equal(fl_model_roundabout_count(m), 1);
     fl_model_free(m);
 }
 
@@ -854,6 +915,7 @@ int main(void)
         cmocka_unit_test(test_separate_legs_move_apart),
         cmocka_unit_test(test_legs_of_one_piece_move_apart_when_asked),
         cmocka_unit_test(test_kept_line_stays_like_the_route),
+        cmocka_unit_test(test_roundabout_is_enlarged),
         cmocka_unit_test(test_curved_route_stays_put),
         cmocka_unit_test(test_route_vertices_in_awkward_coordinates_stay),
         cmocka_unit_test(test_acute_turn_is_zoomed_clear),

@@ -327,6 +327,21 @@ def test_roundabouts_none_equals_ogrfocusline_roundabouts_none(tmp_path):
     assert max(radii(out)) > 28.0
 
 
+def test_roundabouts_enlarge_equals_ogrfocusline_roundabouts_enlarge(tmp_path):
+    out = valid_map_through_ogr2ogr(tmp_path, """<Route layer="route"/>
+  <Width old="8m" new="40m"/>
+  <Grid>50</Grid>
+  <Roundabouts>enlarge</Roundabouts>""")
+    ref = tmp_path / "cli.gpkg"
+    ogrfocusline("-route_layer", "route", "-width", "8m", "40m", "-grid", "50",
+                 "-roundabouts", "enlarge", ref, TOWN)
+    assert_same_map(out, ref)
+    # Station Circle moved out from 25 m to 25 + (40 - 8) / 2 = 41 m
+    radii = [((x - 500700.0) ** 2 + (y - 5800500.0) ** 2) ** 0.5
+             for x, y in features(out, "streets")[68][1]]
+    assert 40.5 < min(radii) and max(radii) < 41.7
+
+
 def test_turns_none_equals_ogrfocusline_turns_none(tmp_path):
     out = valid_map_through_ogr2ogr(tmp_path, """<Route layer="route"/>
   <Width old="8m" new="40m"/>

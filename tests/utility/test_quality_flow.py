@@ -287,7 +287,7 @@ def test_an_unknown_roundabouts_value_fails(tmp_path):
     rc, _, err = run("-route_layer", "route", "-roundabouts", "round", tmp_path / "out.gpkg",
                      TOWN)
     assert rc == 1
-    assert "-roundabouts: unknown value 'round' (known: auto, none)" in err
+    assert "-roundabouts: unknown value 'round' (known: keep, enlarge, none)" in err
     assert not (tmp_path / "out.gpkg").exists()
 
 
@@ -318,3 +318,44 @@ def test_munich_gaertnerplatz_drawn_as_two_ways(tmp_path, blend):
         assert r["corridor_intrusions"]["count"] == 367
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
+
+
+def ring_radii(path, layer_name, fids, centre):
+    ds = ogr.Open(str(path))
+    layer = ds.GetLayerByName(layer_name)
+    radii = []
+    for fid in fids:
+        feature = layer.GetFeature(fid)
+        for p in feature.GetGeometryRef().GetPoints():
+            radii.append(math.hypot(p[0] - centre[0], p[1] - centre[1]))
+    return radii
+
+
+def test_roundabouts_enlarge_moves_the_town_ring_out(tmp_path):
+    """-roundabouts enlarge: Station Circle (radius 25 m, nothing inside)
+    moves out by (W1 - W0) / 2 = 16 m and stays round; its empty inside
+    gains nothing, and the flow folds 2 cells in the wedge of the 45-degree
+    turn 180 m away (0 with keep): why it is not the default."""
+    r = report(tmp_path, "-route_layer", "route", "-roundabouts", "enlarge", TOWN)
+    assert r["corridor_intrusions"]["count"] == 0
+    assert r["folds"]["count"] == 2
+    assert r["roundabouts"]["count"] == 1
+    assert r["roundabouts"]["max_spread_after"] < 0.02
+    radii = ring_radii(tmp_path / "out.gpkg", "streets", [68], (500700.0, 5800500.0))
+    assert min(radii) > 40.5 and max(radii) < 41.7
+
+
+def test_munich_gaertnerplatz_enlarged(tmp_path):
+    """The Gärtnerplatz ring enlarged: its island's paths and lawns, inside
+    the corridor when the ring keeps its radius (535 samples), leave it but
+    for 34; the ring moves out by 16 m and is rounder than before."""
+    if not MUNICH.exists():
+        pytest.skip("no shared Munich data")
+    r = report(tmp_path, "-route", MUNICH, "-route_layer", "lines", "-route_where",
+               GAERTNERPLATZ_HALF, "-roundabouts", "enlarge", MUNICH, timeout=300)
+    assert r["corridor_intrusions"]["count"] == 34
+    assert r["folds"]["count"] == 0
+    assert r["new_crossings"]["count"] == 0
+    assert r["polygons_made_invalid"]["count"] == 0
+    rb = r["roundabouts"]["kept"][0]
+    assert rb["spread_after"] < rb["spread_before"]

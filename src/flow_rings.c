@@ -1,0 +1,84 @@
+/*
+ * flow_rings.c: roundabouts on the route enlarged about their centre, for
+ * the flow model (docs/quality.md, "Roundabouts").
+ *
+ * The flow keeps the route where it is, so a roundabout the route runs
+ * along keeps its radius R while its ring is drawn W1 wide: the widened
+ * ring covers its inside up to R - w1 from the centre, and what lies
+ * inside (a park, a fountain, paths) cannot leave it; the gradient lines
+ * of d_s meet at the centre, where d_s is only about 0.68 R, so the flow
+ * has no room to push it. The paper's answer (section 5) is a focus point
+ * that enlarges the roundabout. Here every roundabout found on the route
+ * (fl_model_add_roundabout) is enlarged by a radial map about the centre
+ * of its fitted circle that keeps its inside as it is and widens the
+ * band of route information along the inner side of the ring by
+ * w1 / w0, as the flow widens it elsewhere:
+ *   r <= a = R_lo - w0:   psi(r) = r
+ *   a < r <= R_lo:        psi(r) = r + delta (r - a)^2 / w0^2
+ *   R_lo < r <= R_hi:     psi(r) = r + delta
+ *   R_hi < r:             psi(r) = r + delta (1 - 3 u^2 + 2 u^3),
+ *                         u = (r - R_hi) / L, up to u = 1
+ * with delta = w1 - w0, R_lo and R_hi the least and greatest distance of
+ * the ring's vertices from the centre (the ring moves out by delta
+ * exactly, as round as it was) and L = 3 delta (the radial slope stays at
+ * least 0.5). The slope inside the band rises from 1 to 1 + 2 delta / w0,
+ * the slope of the flow's own level map at the route. psi is increasing:
+ * the map is one-to-one and keeps every ray from the centre, so roads
+ * entering the roundabout radially stay on their lines. Inside the moved
+ * ring the flow then does nothing (its level map starts at c1 there,
+ * flow.c): what lies inside is already w1 from the ring.
+ */
+#include "fl_flow.h"
+
+#include <math.h>
+
+int fl_flow_ring_make(const fl_frame *frame, double cx, double cy, double r_lo,
+                      double r_hi, double w0, double w1, fl_flow_ring *out)
+{
+    const double delta = w1 - w0;
+    if (!(delta > 0.0) || !(r_lo > w0) || !(r_hi >= r_lo))
+        return 0; /* no inside beyond the ring's route information */
+    const fl_flow_ring g = {cx, cy, r_lo - w0, r_lo, r_hi, delta, w0,
+                            3.0 * delta};
+    const double reach = r_hi + g.fade;
+    if (cx - reach <= frame->xmin || cx + reach >= frame->xmax ||
+        cy - reach <= frame->ymin || cy + reach >= frame->ymax)
+        return 0; /* the frame's border does not move */
+    *out = g;
+    return 1;
+}
+
+/* The radial shift psi(r) - r. */
+static double ring_shift(const fl_flow_ring *g, double r)
+{
+    if (r <= g->a)
+        return 0.0;
+    if (r <= g->r_lo) {
+        const double x = (r - g->a) / g->w0;
+        return g->delta * x * x;
+    }
+    if (r <= g->r_hi)
+        return g->delta;
+    const double u = (r - g->r_hi) / g->fade;
+    if (u >= 1.0)
+        return 0.0;
+    return g->delta * (1.0 - u * u * (3.0 - 2.0 * u));
+}
+
+void fl_flow_ring_map(const fl_flow_ring *g, double *x, double *y)
+{
+    const double dx = *x - g->cx, dy = *y - g->cy;
+    const double r = hypot(dx, dy);
+    if (!(r > g->a) || r >= g->r_hi + g->fade)
+        return;
+    const double k = ring_shift(g, r) / r;
+    *x += k * dx;
+    *y += k * dy;
+}
+
+int fl_flow_ring_inside(const fl_flow_ring *g, double x, double y)
+{
+    const double rr = g->r_lo + g->delta;
+    const double dx = x - g->cx, dy = y - g->cy;
+    return dx * dx + dy * dy < rr * rr;
+}
