@@ -42,6 +42,9 @@ typedef struct fl_ring {
  * it. 0 for fewer than 3 points or collinear ones. */
 int fl_ring_fit(const double *x, const double *y, size_t n, double *cx,
                 double *cy, double *r_lo, double *r_hi, double *r_mean);
+/* The same circle as a ring of the model: r_lo the least distance of the
+ * ring's segments (chords) from the centre, r_hi that of its vertices. */
+int fl_ring_circle(const double *x, const double *y, size_t n, fl_ring *ring);
 
 struct fl_model {
     fl_frame frame;

@@ -77,7 +77,7 @@ struct fl_warp_options {
     int blend;              /* -blend: an fl_blend */
     int separate_legs;      /* -separate_legs 1, -keep_legs 0; -1 unset:
                              * off (kept) */
-    int roundabouts;        /* -roundabouts enlarge (2) | keep or auto (1, the default) |
+    int roundabouts;        /* -roundabouts enlarge or auto (2, the default) | keep (1) |
                              * none (0) */
     int zoom_turns;         /* -turns zoom 1 | none 0; -1 unset: on with
                              * the flow blend */

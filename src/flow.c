@@ -652,6 +652,23 @@ static fl_status make_rings(fl_flow *f, const fl_model *model, double w0,
                                                 g->r_hi, w0, w1,
                                                 &f->rings[f->n_rings]);
     }
+    /* of rings whose enlargements meet (a path round the island's
+     * fountain inside the ring of the road), only the largest */
+    size_t kept = 0;
+    for (size_t i = 0; i < f->n_rings; i++) {
+        const fl_flow_ring *g = &f->rings[i];
+        int larger_near = 0;
+        for (size_t j = 0; j < f->n_rings && !larger_near; j++) {
+            const fl_flow_ring *h = &f->rings[j];
+            larger_near = j != i &&
+                          (h->r_hi > g->r_hi || (h->r_hi == g->r_hi && j < i)) &&
+                          hypot(h->cx - g->cx, h->cy - g->cy) <
+                              h->r_hi + h->fade + g->r_hi + g->fade;
+        }
+        if (!larger_near)
+            f->rings[kept++] = *g;
+    }
+    f->n_rings = kept;
     return FL_OK;
 }
 

@@ -421,24 +421,10 @@ fl_status fl_model_add_roundabout(fl_model *model, const double *x,
                               i, px[i], py[i]);
     }
     fl_ring ring;
-    double mean;
-    if (st == FL_OK &&
-        (n < 3 || !fl_ring_fit(px, py, n, &ring.cx, &ring.cy, &ring.r_lo,
-                               &ring.r_hi, &mean)))
+    if (st == FL_OK && (n < 3 || !fl_ring_circle(px, py, n, &ring)))
         st = fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
                           "roundabout: a ring needs at least 3 vertices "
                           "not on one line, got %zu", n);
-    /* the ring's segments, not only its vertices, lie from r_lo out (their
-     * chords dip inside the circle) */
-    for (size_t i = 1; i < n && st == FL_OK; i++) {
-        const double dx = px[i] - px[i - 1], dy = py[i] - py[i - 1];
-        const double len2 = dx * dx + dy * dy;
-        double t = len2 > 0.0 ? ((ring.cx - px[i - 1]) * dx + (ring.cy - py[i - 1]) * dy) / len2
-                              : 0.0;
-        t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
-        const double d = hypot(px[i - 1] + t * dx - ring.cx, py[i - 1] + t * dy - ring.cy);
-        ring.r_lo = d < ring.r_lo ? d : ring.r_lo;
-    }
     free(px);
     free(py);
     if (st != FL_OK)

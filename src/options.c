@@ -277,15 +277,15 @@ static int apply(fl_warp_options *o, fl_warp_options_for_binary *b,
     } else if (EQUAL(opt, "-keep_legs")) {
         o->separate_legs = 0;
     } else if (EQUAL(opt, "-roundabouts")) {
-        if (EQUAL(a[0], "enlarge")) {
+        if (EQUAL(a[0], "enlarge") || EQUAL(a[0], "auto")) {
             o->roundabouts = 2;
-        } else if (EQUAL(a[0], "keep") || EQUAL(a[0], "auto")) {
+        } else if (EQUAL(a[0], "keep")) {
             o->roundabouts = 1;
         } else if (EQUAL(a[0], "none")) {
             o->roundabouts = 0;
         } else {
             CPLError(CE_Failure, CPLE_IllegalArg,
-                     "-roundabouts: unknown value '%s' (known: keep, enlarge, none)",
+                     "-roundabouts: unknown value '%s' (known: enlarge, keep, none)",
                      a[0]);
             return 0;
         }
@@ -364,7 +364,7 @@ fl_warp_options *fl_warp_options_new(char **argv,
     o->densify.unit = FL_UNIT_M;
     o->blend = FL_BLEND_FLOW;
     o->separate_legs = -1;
-    o->roundabouts = 1;
+    o->roundabouts = 2;
     o->zoom_turns = -1;
 
     const int argc = CSLCount(argv);

@@ -123,6 +123,20 @@ int fl_ring_fit(const double *x, const double *y, size_t n, double *cx,
     return 1;
 }
 
+int fl_ring_circle(const double *x, const double *y, size_t n, fl_ring *ring)
+{
+    double mean;
+    if (!fl_ring_fit(x, y, n, &ring->cx, &ring->cy, &ring->r_lo, &ring->r_hi, &mean))
+        return 0;
+    /* the ring's segments, not only its vertices, lie from r_lo out (their
+     * chords dip inside the circle) */
+    for (size_t i = 1; i < n; i++) {
+        const double d = to_segment(ring->cx, ring->cy, x[i - 1], y[i - 1], x[i], y[i]);
+        ring->r_lo = d < ring->r_lo ? d : ring->r_lo;
+    }
+    return 1;
+}
+
 double fl_ring_spread(const double *x, const double *y, size_t n)
 {
     double cx, cy, lo, hi, mean;

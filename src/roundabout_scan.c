@@ -4,6 +4,7 @@
  * decides what is one). The rest of each ring becomes a kept line of the
  * model; its features are route information for the report.
  */
+#include "fl_internal.h"
 #include "fl_roundabout.h"
 #include "fl_run_internal.h"
 #include "fl_srs.h"
@@ -14,6 +15,47 @@
 
 #include <math.h>
 #include <string.h>
+
+/* A layer's vertices read into the working CRS: a reusable buffer and the
+ * transformation of the layer last seen. */
+typedef struct work_reader {
+    GDALDatasetH ds;
+    OGRLayerH layer;
+    OGRCoordinateTransformationH to_work;
+    double *x, *y;
+    size_t cap;
+} work_reader;
+
+/* Follows a change of layer (its transformation to the working CRS); 0
+ * after a CPLError. */
+static int follow_layer(run *r, work_reader *w, OGRLayerH layer)
+{
+    if (layer == w->layer)
+        return 1;
+    OCTDestroyCoordinateTransformation(w->to_work);
+    w->to_work = NULL;
+    w->layer = layer;
+    OGRSpatialReferenceH srs = fl_run_layer_srs(r, layer, w->ds, 1);
+    const int ok = srs && fl_srs_transform(srs, r->work, &w->to_work);
+    fl_srs_release(srs);
+    return ok;
+}
+
+/* The n vertices of g (no parts) in w->x, w->y, working CRS; 0 when they
+ * are out of its reach. */
+static int read_work(work_reader *w, OGRGeometryH g, int n)
+{
+    if ((size_t)n > w->cap) {
+        w->cap = (size_t)n;
+        w->x = CPLRealloc(w->x, w->cap * sizeof *w->x);
+        w->y = CPLRealloc(w->y, w->cap * sizeof *w->y);
+    }
+    for (int i = 0; i < n; i++) {
+        w->x[i] = OGR_G_GetX(g, i);
+        w->y[i] = OGR_G_GetY(g, i);
+    }
+    return !w->to_work || OCTTransform(w->to_work, n, w->x, w->y, NULL);
+}
 
 /* Roundabouts: closed line strings of the sources that the route runs
  * along (roundabout.c decides); the rest of each ring becomes a kept line
@@ -26,11 +68,7 @@ typedef struct ring_piece_of {
 } ring_piece_of;
 
 typedef struct ring_scan {
-    OGRLayerH layer;          /* the layer to_work is for */
-    OGRCoordinateTransformationH to_work;
-    double *x, *y;
-    size_t cap;
-    GDALDatasetH ds;
+    work_reader w;
     int failed;
     /* open line strings that may close a ring with others */
     fl_ring_piece *pieces;
@@ -114,41 +152,25 @@ static int scan_ring(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
                        OGR_G_GetY(g, 0) == OGR_G_GetY(g, n - 1);
     if (closed && n < 4)
         return 1;
-    if (layer != s->layer) {
-        OCTDestroyCoordinateTransformation(s->to_work);
-        s->to_work = NULL;
-        s->layer = layer;
-        OGRSpatialReferenceH srs = fl_run_layer_srs(r, layer, s->ds, 1);
-        const int ok = srs && fl_srs_transform(srs, r->work, &s->to_work);
-        fl_srs_release(srs);
-        if (!ok) {
-            s->failed = 1;
-            return 0;
-        }
+    if (!follow_layer(r, &s->w, layer)) {
+        s->failed = 1;
+        return 0;
     }
-    if ((size_t)n > s->cap) {
-        s->cap = (size_t)n;
-        s->x = CPLRealloc(s->x, s->cap * sizeof *s->x);
-        s->y = CPLRealloc(s->y, s->cap * sizeof *s->y);
-    }
-    for (int i = 0; i < n; i++) {
-        s->x[i] = OGR_G_GetX(g, i);
-        s->y[i] = OGR_G_GetY(g, i);
-    }
-    if (s->to_work && !OCTTransform(s->to_work, n, s->x, s->y, NULL))
+    if (!read_work(&s->w, g, n))
         return 1; /* not in the working CRS's reach: no roundabout of ours */
-    const char *ds_name = GDALGetDescription(s->ds);
+    const double *x = s->w.x, *y = s->w.y;
+    const char *ds_name = GDALGetDescription(s->w.ds);
     const long long fid = (long long)OGR_F_GetFID(f);
     if (!closed) {
         /* a piece: kept for the assembly when both its ends are near the
          * route and it is short enough for a roundabout's ring */
         double len = 0.0;
         for (int i = 1; i < n; i++)
-            len += hypot(s->x[i] - s->x[i - 1], s->y[i] - s->y[i - 1]);
+            len += hypot(x[i] - x[i - 1], y[i] - y[i - 1]);
         const double reach = 2.0 * r->w_new;
         if (len > FL_RING_MAX_TURN * r->w_new ||
-            fl_foci_route_distance(&r->foci, s->x[0], s->y[0]) > reach ||
-            fl_foci_route_distance(&r->foci, s->x[n - 1], s->y[n - 1]) > reach)
+            fl_foci_route_distance(&r->foci, x[0], y[0]) > reach ||
+            fl_foci_route_distance(&r->foci, x[n - 1], y[n - 1]) > reach)
             return 1;
         if (s->n_pieces == s->cap_pieces) {
             s->cap_pieces = s->cap_pieces ? 2 * s->cap_pieces : 64;
@@ -159,21 +181,130 @@ static int scan_ring(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
         p->n = (size_t)n;
         p->x = CPLMalloc((size_t)n * sizeof *p->x);
         p->y = CPLMalloc((size_t)n * sizeof *p->y);
-        memcpy(p->x, s->x, (size_t)n * sizeof *p->x);
-        memcpy(p->y, s->y, (size_t)n * sizeof *p->y);
+        memcpy(p->x, x, (size_t)n * sizeof *p->x);
+        memcpy(p->y, y, (size_t)n * sizeof *p->y);
         s->piece_of[s->n_pieces++] =
             (ring_piece_of){ds_name, CPLStrdup(OGR_L_GetName(layer)), fid};
         return 1;
     }
     const ring_piece_of of = {ds_name, (char *)OGR_L_GetName(layer), fid};
-    consider_ring(r, s->x, s->y, (size_t)n, &of, 1);
+    consider_ring(r, x, y, (size_t)n, &of, 1);
     return 1;
 }
 
 static int scan_layer_rings(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
 {
     ring_scan *s = ctx;
-    return !may_hold_rings(s->ds, layer) || scan_ring(r, ctx, layer, f);
+    return !may_hold_rings(s->w.ds, layer) || scan_ring(r, ctx, layer, f);
+}
+
+/* The islands of the roundabouts to enlarge: which of them hold anything
+ * (a vertex or a segment of any feature farther than W0/2 inside the
+ * ring). */
+typedef struct island_scan {
+    work_reader w;
+    int failed;
+    size_t n;
+    fl_ring *ring;
+    double *reach;          /* the island's radius */
+    unsigned char *holds;
+} island_scan;
+
+static double to_segment_sq(double px, double py, double ax, double ay, double bx,
+                            double by)
+{
+    const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
+    double t = len2 > 0.0 ? ((px - ax) * dx + (py - ay) * dy) / len2 : 0.0;
+    t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+    const double ex = ax + t * dx - px, ey = ay + t * dy - py;
+    return ex * ex + ey * ey;
+}
+
+/* Marks the islands that the points or line g (no parts) reaches. */
+static void island_part(island_scan *s, OGRGeometryH g)
+{
+    const int n = OGR_G_GetPointCount(g);
+    if (n < 1 || !read_work(&s->w, g, n))
+        return;
+    const double *x = s->w.x, *y = s->w.y;
+    for (size_t k = 0; k < s->n; k++) {
+        const double cx = s->ring[k].cx, cy = s->ring[k].cy, rr = s->reach[k] * s->reach[k];
+        for (int i = 0; i < n && !s->holds[k]; i++)
+            s->holds[k] = i == 0 ? (x[0] - cx) * (x[0] - cx) + (y[0] - cy) * (y[0] - cy) < rr
+                                 : to_segment_sq(cx, cy, x[i - 1], y[i - 1], x[i], y[i]) < rr;
+    }
+}
+
+static void island_geometry(island_scan *s, OGRGeometryH g)
+{
+    const int parts = OGR_G_GetGeometryCount(g);
+    if (parts == 0) {
+        island_part(s, g);
+        return;
+    }
+    for (int i = 0; i < parts; i++)
+        island_geometry(s, OGR_G_GetGeometryRef(g, i));
+}
+
+static int scan_island(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
+{
+    island_scan *s = ctx;
+    OGRGeometryH g = OGR_F_GetGeometryRef(f);
+    if (!g)
+        return 1;
+    if (!follow_layer(r, &s->w, layer)) {
+        s->failed = 1;
+        return 0;
+    }
+    island_geometry(s, g);
+    return 1;
+}
+
+/* Keeps in r->foci.rings only the roundabouts whose island holds
+ * something: enlarging an empty one changes the map for nothing. Reads
+ * the sources once more. */
+static int keep_rings_with_islands(run *r, int n_src, GDALDatasetH *src)
+{
+    island_scan s = {0};
+    s.n = r->foci.n_rings;
+    s.ring = CPLCalloc(s.n, sizeof *s.ring);
+    s.reach = CPLCalloc(s.n, sizeof *s.reach);
+    s.holds = CPLCalloc(s.n, 1);
+    for (size_t k = 0; k < s.n; k++) {
+        const fl_foci_line *l = &r->foci.rings[k];
+        if (!fl_ring_circle(l->x, l->y, l->n, &s.ring[k]))
+            s.holds[k] = 1; /* no circle: the model says so */
+        s.reach[k] = s.ring[k].r_lo - 0.5 * r->w_old;
+    }
+    int ok = 1;
+    for (int i = 0; i < n_src && ok; i++) {
+        s.w.ds = src[i];
+        s.w.layer = NULL;
+        ok = fl_run_for_each_feature(r, s.w.ds, NULL, scan_island, &s);
+        OCTDestroyCoordinateTransformation(s.w.to_work);
+        s.w.to_work = NULL;
+        ok = ok && !s.failed;
+        /* the warp reads the sources again from their start */
+        GDALDatasetResetReading(s.w.ds);
+        for (int k = 0; k < GDALDatasetGetLayerCount(s.w.ds); k++)
+            OGR_L_ResetReading(GDALDatasetGetLayer(s.w.ds, k));
+    }
+    size_t kept = 0;
+    for (size_t k = 0; k < s.n; k++) {
+        if (s.holds[k]) {
+            r->foci.rings[kept++] = r->foci.rings[k];
+        } else {
+            CPLFree(r->foci.rings[k].x);
+            CPLFree(r->foci.rings[k].y);
+        }
+    }
+    r->foci.n_rings = kept;
+    CPLFree(s.ring);
+    CPLFree(s.reach);
+    CPLFree(s.holds);
+    CPLFree(s.w.x);
+    CPLFree(s.w.y);
+    return ok;
 }
 
 /* Looks in the route's dataset first, so that warping a few layers of a
@@ -184,25 +315,25 @@ int fl_run_find_roundabouts(run *r, int n_src, GDALDatasetH *src)
     ring_scan s = {0};
     int ok = 1;
     for (int i = -1; i < n_src && ok; i++) {
-        s.ds = i < 0 ? r->route_ds : src[i];
-        if (!s.ds || (i >= 0 && r->route_ds &&
-                      strcmp(GDALGetDescription(s.ds), GDALGetDescription(r->route_ds)) == 0))
+        s.w.ds = i < 0 ? r->route_ds : src[i];
+        if (!s.w.ds || (i >= 0 && r->route_ds &&
+                      strcmp(GDALGetDescription(s.w.ds), GDALGetDescription(r->route_ds)) == 0))
             continue; /* read once */
-        s.layer = NULL;
-        if (GDALDatasetTestCapability(s.ds, ODsCRandomLayerRead)) {
+        s.w.layer = NULL;
+        if (GDALDatasetTestCapability(s.w.ds, ODsCRandomLayerRead)) {
             /* read in dataset order (OSM), all layers of interest: one
              * limited to some layers would stop the driver from keeping
              * what the next, full read needs for its relations */
-            ok = fl_run_for_each_feature(r, s.ds, NULL, scan_layer_rings, &s);
+            ok = fl_run_for_each_feature(r, s.w.ds, NULL, scan_layer_rings, &s);
         } else {
-            for (int k = 0; k < GDALDatasetGetLayerCount(s.ds) && ok; k++) {
-                OGRLayerH l = GDALDatasetGetLayer(s.ds, k);
-                if (may_hold_rings(s.ds, l))
-                    ok = fl_run_for_each_feature(r, s.ds, l, scan_ring, &s);
+            for (int k = 0; k < GDALDatasetGetLayerCount(s.w.ds) && ok; k++) {
+                OGRLayerH l = GDALDatasetGetLayer(s.w.ds, k);
+                if (may_hold_rings(s.w.ds, l))
+                    ok = fl_run_for_each_feature(r, s.w.ds, l, scan_ring, &s);
             }
         }
-        OCTDestroyCoordinateTransformation(s.to_work);
-        s.to_work = NULL;
+        OCTDestroyCoordinateTransformation(s.w.to_work);
+        s.w.to_work = NULL;
         ok = ok && !s.failed;
     }
     /* rings drawn as two or three ways */
@@ -219,8 +350,10 @@ int fl_run_find_roundabouts(run *r, int n_src, GDALDatasetH *src)
     }
     CPLFree(s.pieces);
     CPLFree(s.piece_of);
-    CPLFree(s.x);
-    CPLFree(s.y);
+    CPLFree(s.w.x);
+    CPLFree(s.w.y);
+    if (ok && r->foci.n_rings)
+        ok = keep_rings_with_islands(r, n_src, src);
     return ok;
 }
 

@@ -23,3 +23,20 @@ def features(path, layer_name):
                     pts += h.GetPoints() or []
         out[f.GetFID()] = ({k: f.GetField(k) for k in f.keys()}, pts)
     return out
+
+
+def town_with_island(town, path):
+    """A copy of the demo town at path with a fountain (a POI) on Station
+    Circle's island, 6 m south of its centre (500700, 5800500), so that the
+    roundabout is enlarged. Returns path."""
+    from osgeo import gdal, ogr
+    gdal.VectorTranslate(str(path), str(town), format="GPKG")
+    ds = ogr.Open(str(path), 1)
+    layer = ds.GetLayerByName("pois")
+    f = ogr.Feature(layer.GetLayerDefn())
+    f.SetField("name", "Station Circle Fountain")
+    f.SetGeometry(ogr.CreateGeometryFromWkt("POINT (500700 5800494)"))
+    assert layer.CreateFeature(f) == 0
+    fid = f.GetFID()
+    ds = None
+    return fid

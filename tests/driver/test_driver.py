@@ -4,6 +4,7 @@ import os
 
 import pytest
 
+import ogr_features
 from conftest import (BINARY, MUNICH, SANITIZED, TOWN, features, gdal_program, ogrfocusline,
                       write_description)
 
@@ -272,11 +273,11 @@ def test_a_description_with_blend_flow_validates_against_the_schema(tmp_path):
         assert code == 0, err
 
 
-def valid_map_through_ogr2ogr(tmp_path, body):
-    """Writes a description of the demo town with body, checks it against
-    the schema and converts it with ogr2ogr; returns the output."""
+def valid_map_through_ogr2ogr(tmp_path, body, town=TOWN):
+    """Writes a description of the demo town (or town) with body, checks it
+    against the schema and converts it with ogr2ogr; returns the output."""
     from conftest import ROOT
-    rel = os.path.relpath(TOWN, tmp_path)
+    rel = os.path.relpath(town, tmp_path)
     desc = write_description(tmp_path / "town.flmap", """
   <Source>%s</Source>
   %s""" % (rel, body))
@@ -327,19 +328,26 @@ def test_roundabouts_none_equals_ogrfocusline_roundabouts_none(tmp_path):
     assert max(radii(out)) > 28.0
 
 
-def test_roundabouts_enlarge_equals_ogrfocusline_roundabouts_enlarge(tmp_path):
+@pytest.mark.parametrize("value", ["enlarge", "keep"])
+def test_roundabouts_value_equals_ogrfocusline(tmp_path, value):
+    town = tmp_path / "island.gpkg"
+    ogr_features.town_with_island(TOWN, town)
     out = valid_map_through_ogr2ogr(tmp_path, """<Route layer="route"/>
   <Width old="8m" new="40m"/>
   <Grid>50</Grid>
-  <Roundabouts>enlarge</Roundabouts>""")
+  <Roundabouts>%s</Roundabouts>""" % value, town)
     ref = tmp_path / "cli.gpkg"
     ogrfocusline("-route_layer", "route", "-width", "8m", "40m", "-grid", "50",
-                 "-roundabouts", "enlarge", ref, TOWN)
+                 "-roundabouts", value, ref, town)
     assert_same_map(out, ref)
-    # Station Circle moved out from 25 m to 25 + (40 - 8) / 2 = 41 m
+    # with a fountain on its island Station Circle moves out from 25 m to
+    # 25 + (40 - 8) / 2 = 41 m (enlarge, the default), or stays (keep)
     radii = [((x - 500700.0) ** 2 + (y - 5800500.0) ** 2) ** 0.5
              for x, y in features(out, "streets")[68][1]]
-    assert 40.5 < min(radii) and max(radii) < 41.7
+    if value == "enlarge":
+        assert 40.5 < min(radii) and max(radii) < 41.7
+    else:
+        assert max(abs(r - 25.0) for r in radii) < 0.05
 
 
 def test_turns_none_equals_ogrfocusline_turns_none(tmp_path):

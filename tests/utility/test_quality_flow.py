@@ -4,11 +4,16 @@ and Helsinki (docs/quality.md gives the same numbers). The paper model's
 numbers are asserted in test_quality.py."""
 import json
 import math
+import os
+import sys
 
 import pytest
 from osgeo import ogr
 
 from conftest import HELSINKI, MUNICH, TOWN, TRAUMPFAD, run, run_ok, write_layers
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from ogr_features import town_with_island  # noqa: E402
 
 UNIONINKATU = ("name = 'Unioninkatu' AND highway NOT IN "
                "('footway', 'cycleway', 'steps', 'path')")
@@ -287,7 +292,7 @@ def test_an_unknown_roundabouts_value_fails(tmp_path):
     rc, _, err = run("-route_layer", "route", "-roundabouts", "round", tmp_path / "out.gpkg",
                      TOWN)
     assert rc == 1
-    assert "-roundabouts: unknown value 'round' (known: keep, enlarge, none)" in err
+    assert "-roundabouts: unknown value 'round' (known: enlarge, keep, none)" in err
     assert not (tmp_path / "out.gpkg").exists()
 
 
@@ -304,7 +309,8 @@ def test_munich_gaertnerplatz_drawn_as_two_ways(tmp_path, blend):
     if not MUNICH.exists():
         pytest.skip("no shared Munich data")
     r = report(tmp_path, "-route", MUNICH, "-route_layer", "lines", "-route_where",
-               GAERTNERPLATZ_HALF, "-blend", blend, MUNICH, timeout=300)
+               GAERTNERPLATZ_HALF, "-blend", blend, "-roundabouts", "keep", MUNICH,
+               timeout=300)
     rb = r["roundabouts"]
     assert rb["count"] == 1
     assert sorted(f["fid"] for f in rb["kept"][0]["features"]) == [3810307, 160527471]
@@ -331,28 +337,58 @@ def ring_radii(path, layer_name, fids, centre):
     return radii
 
 
-def test_roundabouts_enlarge_moves_the_town_ring_out(tmp_path):
-    """-roundabouts enlarge: Station Circle (radius 25 m, nothing inside)
-    moves out by (W1 - W0) / 2 = 16 m and stays round; its empty inside
-    gains nothing, and the flow folds 2 cells in the wedge of the 45-degree
-    turn 180 m away (0 with keep): why it is not the default."""
-    r = report(tmp_path, "-route_layer", "route", "-roundabouts", "enlarge", TOWN)
+def test_an_empty_island_is_not_enlarged(tmp_path):
+    """Station Circle has nothing on its island: the default (enlarge)
+    leaves it as -roundabouts keep does, bit for bit."""
+    run_ok("-route_layer", "route", tmp_path / "default.gpkg", TOWN)
+    run_ok("-route_layer", "route", "-roundabouts", "keep", tmp_path / "keep.gpkg", TOWN)
+    radii = ring_radii(tmp_path / "default.gpkg", "streets", [68], (500700.0, 5800500.0))
+    assert max(abs(r - 25.0) for r in radii) < 0.05
+    da, db = ogr.Open(str(tmp_path / "default.gpkg")), ogr.Open(str(tmp_path / "keep.gpkg"))
+    for name in ("streets", "pois", "buildings"):
+        a, b = da.GetLayerByName(name), db.GetLayerByName(name)
+        assert [f.GetGeometryRef().ExportToWkt() for f in a] == \
+            [f.GetGeometryRef().ExportToWkt() for f in b]
+
+
+def test_a_roundabout_with_something_on_its_island_is_enlarged(tmp_path):
+    """A fountain 6 m from Station Circle's centre: the ring moves out from
+    25 m to 25 + (40 - 8) / 2 = 41 m and stays round, the fountain stays
+    exactly where it is (the island is kept as it is) and out of the
+    corridor, nothing folds; with -roundabouts keep the fountain stays
+    inside the corridor (19 m from the route's arc, which the flow widened
+    to 20 m). What it costs: the moved ring changes the flow far from it,
+    and 2 grid cells fold in the wedge of the 45-degree turn 180 m away
+    (0 with keep): a weakness left (docs/quality.md, "Roundabouts")."""
+    town = tmp_path / "island.gpkg"
+    fountain = town_with_island(TOWN, town)
+    r = report(tmp_path, "-route_layer", "route", town)
     assert r["corridor_intrusions"]["count"] == 0
-    assert r["folds"]["count"] == 2
+    assert r["folds"]["count"] == 2 and r["new_crossings"]["count"] == 0
+    assert all(math.hypot(x - 500700.0, y - 5800500.0) > 150.0
+               for x, y in r["folds"]["first"])
     assert r["roundabouts"]["count"] == 1
-    assert r["roundabouts"]["max_spread_after"] < 0.02
+    assert r["roundabouts"]["max_spread_after"] < 0.02  # 0.014: round within 1.4 %
     radii = ring_radii(tmp_path / "out.gpkg", "streets", [68], (500700.0, 5800500.0))
     assert min(radii) > 40.5 and max(radii) < 41.7
+    ds = ogr.Open(str(tmp_path / "out.gpkg"))
+    f = ds.GetLayerByName("pois").GetFeature(fountain)
+    assert (f.GetGeometryRef().GetX(), f.GetGeometryRef().GetY()) == (500700.0, 5800494.0)
+    (tmp_path / "keep").mkdir()
+    keep = report(tmp_path / "keep", "-route_layer", "route", "-roundabouts", "keep", town)
+    assert keep["corridor_intrusions"]["count"] == 1
+    assert keep["folds"]["count"] == 0
 
 
 def test_munich_gaertnerplatz_enlarged(tmp_path):
-    """The Gärtnerplatz ring enlarged: its island's paths and lawns, inside
-    the corridor when the ring keeps its radius (535 samples), leave it but
-    for 34; the ring moves out by 16 m and is rounder than before."""
+    """The Gärtnerplatz ring enlarged (the default): its island's paths and
+    lawns, inside the corridor when the ring keeps its radius (535 samples
+    with -roundabouts keep), leave it but for 34; the ring moves out by
+    16 m and is rounder than before."""
     if not MUNICH.exists():
         pytest.skip("no shared Munich data")
     r = report(tmp_path, "-route", MUNICH, "-route_layer", "lines", "-route_where",
-               GAERTNERPLATZ_HALF, "-roundabouts", "enlarge", MUNICH, timeout=300)
+               GAERTNERPLATZ_HALF, MUNICH, timeout=300)
     assert r["corridor_intrusions"]["count"] == 34
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0

@@ -64,10 +64,12 @@ are first moved apart to 1.4 times it, so that both corridors fit; the route
 moves with them. Separate pieces side by side (the two carriageways of one
 street) keep their places. Off by default because on some real routes the
 legs' lines fold the map where paired legs end at turns.
-<b>Keep roundabouts on the route round</b> (as -roundabouts auto; off is
--roundabouts none): closed, round lines of the inputs that the route runs
-along are found; the flow keeps the rest of their ring in place like the
-route, and the quality report counts them as route information.
+<b>Keep roundabouts on the route round</b> (as -roundabouts enlarge, the
+default; off is -roundabouts none): closed, round lines of the inputs that
+the route runs along are found; the flow keeps the rest of their ring with
+the route, and enlarges a roundabout with something on its island by half
+the difference of the widths so that the island leaves the corridor; the
+quality report counts them as route information.
 <b>Zoom acute turns of the route</b> (flow only, as -turns zoom, on by
 default; off is -turns none): each turn sharper than 80 degrees is enlarged
 about its apex by the new width over the old one, fading out within a few
