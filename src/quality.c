@@ -98,6 +98,11 @@ struct fl_quality {
     long long n_cells, n_folds;
     located *folds;
     size_t n_folds_kept, folds_cap;
+    /* folds on a fine grid near the route */
+    double fine_step, fine_reach;
+    long long n_fine_cells, n_fine_folds;
+    located *fine_folds;
+    size_t n_fine_kept, fine_cap;
 };
 
 /* ------------------------------------------------------------------ */
@@ -197,6 +202,7 @@ void fl_quality_free(fl_quality *q)
     CPLFree(q->lines);
     CPLFree(q->intrusions);
     CPLFree(q->folds);
+    CPLFree(q->fine_folds);
     for (size_t i = 0; i < q->n_rings; i++) {
         struct ring_rec *rr = &q->rings[i];
         CPLFree(rr->bx);
@@ -518,24 +524,27 @@ static double orientation(const double *a, const double *b, const double *c)
     return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
 }
 
-/* A grid over the frame, warped; a cell folds when either of its two
- * triangles turns over (or collapses). */
-static void measure_folds(fl_quality *q)
+/* The folded cells of a grid: where each list of them goes. */
+typedef struct fold_count {
+    long long cells, folds;
+    located **at;
+    size_t *n_at, *cap;
+    size_t max_at;
+} fold_count;
+
+/* Warps the grid of nx x ny cells of size gx x gy from (x0, y0) and counts
+ * the cells that fold: a cell folds when either of its two triangles turns
+ * over (or collapses). */
+static void count_folds(fl_quality *q, double x0, double y0, double gx, double gy,
+                        size_t nx, size_t ny, fold_count *c)
 {
-    const double w = q->frame[2] - q->frame[0], h = q->frame[3] - q->frame[1];
-    double step = q->w0; /* W0 / 2 */
-    while ((w / step + 1.0) * (h / step + 1.0) > MAX_GRID_POINTS)
-        step *= 2.0;
-    const size_t nx = (size_t)ceil(w / step), ny = (size_t)ceil(h / step);
-    const double gx = w / (double)nx, gy = h / (double)ny;
-    q->grid_step = fmax(gx, gy);
     double *rows[2] = {CPLMalloc(2 * (nx + 1) * sizeof(double)),
                        CPLMalloc(2 * (nx + 1) * sizeof(double))};
     for (size_t j = 0; j <= ny; j++) {
         double *row = rows[j & 1];
         for (size_t i = 0; i <= nx; i++) {
-            row[2 * i] = q->frame[0] + gx * (double)i;
-            row[2 * i + 1] = q->frame[1] + gy * (double)j;
+            row[2 * i] = x0 + gx * (double)i;
+            row[2 * i + 1] = y0 + gy * (double)j;
         }
         fl_warp_xy(q->model, &row[0], 2 * sizeof(double), &row[1], 2 * sizeof(double), nx + 1,
                    NULL, NULL);
@@ -545,20 +554,59 @@ static void measure_folds(fl_quality *q)
         for (size_t i = 0; i < nx; i++) {
             const double *p00 = &lo[2 * i], *p10 = &lo[2 * i + 2];
             const double *p01 = &row[2 * i], *p11 = &row[2 * i + 2];
-            q->n_cells++;
+            c->cells++;
             if (orientation(p00, p10, p11) > 0.0 && orientation(p00, p11, p01) > 0.0)
                 continue;
-            q->n_folds++;
-            if (q->n_folds_kept < MAX_RECORDED) {
-                q->folds = grow(q->folds, &q->folds_cap, q->n_folds_kept + 1, sizeof *q->folds);
-                const located l = {q->frame[0] + gx * ((double)i + 0.5),
-                                   q->frame[1] + gy * ((double)j - 0.5), 0, 0, 0, 0};
-                q->folds[q->n_folds_kept++] = l;
+            c->folds++;
+            if (*c->n_at < c->max_at) {
+                *c->at = grow(*c->at, c->cap, *c->n_at + 1, sizeof **c->at);
+                const located l = {x0 + gx * ((double)i + 0.5), y0 + gy * ((double)j - 0.5),
+                                   0, 0, 0, 0};
+                (*c->at)[(*c->n_at)++] = l;
             }
         }
     }
     CPLFree(rows[0]);
     CPLFree(rows[1]);
+}
+
+/* A grid every W0/2 over the frame (coarser beyond MAX_GRID_POINTS). */
+static void measure_folds(fl_quality *q)
+{
+    const double w = q->frame[2] - q->frame[0], h = q->frame[3] - q->frame[1];
+    double step = q->w0; /* W0 / 2 */
+    while ((w / step + 1.0) * (h / step + 1.0) > MAX_GRID_POINTS)
+        step *= 2.0;
+    const size_t nx = (size_t)ceil(w / step), ny = (size_t)ceil(h / step);
+    const double gx = w / (double)nx, gy = h / (double)ny;
+    q->grid_step = fmax(gx, gy);
+    fold_count c = {0, 0, &q->folds, &q->n_folds_kept, &q->folds_cap, MAX_RECORDED};
+    count_folds(q, q->frame[0], q->frame[1], gx, gy, nx, ny, &c);
+    q->n_cells = c.cells;
+    q->n_folds = c.folds;
+}
+
+/* A grid every W0/8 in tiles of 64 cells, over the tiles of the frame
+ * that come within 6 W1/2 of the route (beyond it nothing moves much):
+ * folds a few metres wide, narrower than the frame's grid. */
+static void measure_fine_folds(fl_quality *q)
+{
+    const double step = 0.25 * q->w0, tile = 64.0 * step;
+    q->fine_step = step;
+    q->fine_reach = 6.0 * q->w1;
+    fold_count c = {0, 0, &q->fine_folds, &q->n_fine_kept, &q->fine_cap, MAX_LISTED};
+    const double near = q->fine_reach + tile * 0.7072;
+    for (double y = q->frame[1]; y < q->frame[3]; y += tile) {
+        for (double x = q->frame[0]; x < q->frame[2]; x += tile) {
+            if (!(distance_to(q, q->near_before, x + 0.5 * tile, y + 0.5 * tile) < near))
+                continue;
+            const size_t nx = (size_t)fmin(64.0, ceil((q->frame[2] - x) / step));
+            const size_t ny = (size_t)fmin(64.0, ceil((q->frame[3] - y) / step));
+            count_folds(q, x, y, step, step, nx, ny, &c);
+        }
+    }
+    q->n_fine_cells = c.cells;
+    q->n_fine_folds = c.folds;
 }
 
 typedef struct query_ctx {
@@ -670,6 +718,8 @@ int fl_quality_finish(fl_quality *q, fl_warp_stats *stats)
     if (!ready(q))
         return 0;
     measure_folds(q);
+    if (q->n_route)
+        measure_fine_folds(q);
     measure_crossings(q);
     if (q->n_route)
         measure_junctions(q);
@@ -784,7 +834,14 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
                 q->grid_step, q->n_cells, q->n_folds);
     for (size_t i = 0; i < q->n_folds_kept && i < MAX_LISTED; i++)
         VSIFPrintfL(fp, "%s\n      [%.3f, %.3f]", i ? "," : "", q->folds[i].x, q->folds[i].y);
-    VSIFPrintfL(fp, "]\n  },\n");
+    VSIFPrintfL(fp, "],\n    \"fine\": {\n      \"grid_step\": %.17g,\n"
+                    "      \"within\": %.17g,\n      \"cells\": %lld,\n"
+                    "      \"count\": %lld,\n      \"first\": [",
+                q->fine_step, q->fine_reach, q->n_fine_cells, q->n_fine_folds);
+    for (size_t i = 0; i < q->n_fine_kept; i++)
+        VSIFPrintfL(fp, "%s\n        [%.3f, %.3f]", i ? "," : "", q->fine_folds[i].x,
+                    q->fine_folds[i].y);
+    VSIFPrintfL(fp, "]\n    }\n  },\n");
     VSIFPrintfL(fp, "  \"new_crossings\": {\n    \"line_features\": %zu,\n"
                     "    \"count\": %lld,\n    \"tolerance\": %.17g,\n"
                     "    \"closer_than_tolerance\": %lld,\n    \"first\": [",

@@ -65,6 +65,10 @@ def test_a_single_focus_line_folds_nothing(tmp_path):
     f = r["folds"]
     assert f["count"] == 0
     assert f["grid_step"] == 4.0 and f["cells"] == 50 * 50
+    # the fine grid: tiles of 64 m of 1 m cells over the frame (200 m: four
+    # tiles a row, the last cut at the frame) within 120 m of the route
+    assert f["fine"]["grid_step"] == 1.0 and f["fine"]["cells"] == 200 * 200
+    assert f["fine"]["count"] == 0
 
 
 def test_conflicts_and_corridor_layers(tmp_path):

@@ -60,6 +60,13 @@ def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
     assert rb["kept"][0]["features"] == [{"layer": "streets", "fid": 68}]
     assert rb["max_spread_after"] < 2e-3
     assert r["folds"]["count"] == 0
+    # on the fine grid (1 m within 120 m of the route) 5 cells fold: 3 on
+    # the bisector of the zoomed 45-degree turn, where the two arms' pushes
+    # meet inside the zoom's fade, 2 beside its eastern arm
+    fine = r["folds"]["fine"]
+    assert fine["grid_step"] == 1.0 and fine["within"] == 120.0
+    assert fine["cells"] == 507904 and fine["count"] == 5
+    assert all(500600 < x < 500660 and 5800640 < y < 5800690 for x, y in fine["first"])
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"]["count"] == 0
     # junctions away from the route keep their angles
@@ -156,6 +163,7 @@ def test_munich_with_the_flow_model(tmp_path):
     # within the zoom's reach: left to the flow)
     assert c["count"] == 29 and c["moved_out"] == 14446
     assert r["folds"]["count"] == 0
+    assert r["folds"]["fine"]["count"] == 13
     # the 8 pairs were 0.5 to 24 mm apart before the warp (lines that nearly
     # touch in the data): within the densify tolerance of 0.1 m
     x = r["new_crossings"]
@@ -176,6 +184,7 @@ def test_helsinki_with_the_flow_model(tmp_path):
     # 7 polygons made invalid
     assert c["count"] == 1600 and c["moved_out"] == 13375
     assert r["folds"]["count"] == 0
+    assert r["folds"]["fine"]["count"] == 36
     # all 5 pairs and the polygon (a 2 mm sliver of way 22466181) were
     # closer than the densify tolerance before
     assert r["new_crossings"]["count"] == 5
