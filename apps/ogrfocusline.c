@@ -68,10 +68,10 @@ static void print_summary(const fl_warp_stats *s, const char *dest)
     if (s->has_report) {
         fprintf(stderr,
                 "  quality: %lld corridor intrusions (%.1f %% of the samples between W0/2 "
-                "and W1/2 moved out), %lld folded grid cells, %lld new crossings, %lld "
-                "polygons made invalid\n",
-                s->n_intrusions, 100.0 * s->moved_out_share, s->n_folds, s->n_new_crossings,
-                s->n_made_invalid);
+                "and W1/2 moved out), %lld folded grid cells (%lld of W0/8 near the route), "
+                "%lld new crossings, %lld polygons made invalid\n",
+                s->n_intrusions, 100.0 * s->moved_out_share, s->n_folds, s->n_fine_folds,
+                s->n_new_crossings, s->n_made_invalid);
         if (s->n_new_crossings_close || s->n_made_invalid_close)
             fprintf(stderr,
                     "  of these, %lld crossings and %lld invalid polygons come from parts "

@@ -91,6 +91,8 @@ typedef struct fl_warp_stats {
     long long n_made_invalid_close; /* of them, polygons whose minimum
                                  * clearance was below the tolerance */
     int blend;                  /* the fl_blend of the model (-blend) */
+    long long n_fine_folds;     /* folded cells of the fine grid (W0/8,
+                                 * near the route) */
 } fl_warp_stats;
 
 /**

@@ -726,6 +726,7 @@ int fl_quality_finish(fl_quality *q, fl_warp_stats *stats)
     stats->has_report = 1;
     stats->n_intrusions = q->n_intrusions;
     stats->n_folds = q->n_folds;
+    stats->n_fine_folds = q->n_fine_folds;
     stats->n_new_crossings = q->n_new_crossings;
     stats->n_new_crossings_close = q->n_crossings_close;
     stats->n_made_invalid = q->n_made_invalid;

@@ -246,6 +246,9 @@ def test_warp_map_writes_the_quality_report_and_layers(qgis_app, town_layer, tmp
     assert r["blend"] == "paper"
     assert r["corridor_intrusions"]["count"] == 69 and r["folds"]["count"] == 95
     assert any("Quality: 69 corridor intrusions" in line for line in log.lines)
+    fine = "95 folded grid cells (%d of W0/8 near the route)" % r["folds"]["fine"]["count"]
+    assert r["folds"]["fine"]["count"] > 95
+    assert any(fine in line for line in log.lines)
     assert len(features(out, "conflicts")) == 69
     assert len(features(out, "corridor")) == 1
 

@@ -42,6 +42,7 @@ def test_a_parallel_street_inside_the_new_corridor_moves_out(tmp_path):
     assert c["samples_between_w_old_and_w_new"] == 41  # 60..140 every 2 m
     assert c["moved_out"] == 41 and c["moved_out_share"] == 1.0
     assert "quality: 0 corridor intrusions (100.0 %" in err
+    assert "0 folded grid cells (0 of W0/8 near the route)" in err
 
 
 def test_a_street_continuing_the_route_is_an_intrusion_on_the_axis(tmp_path):

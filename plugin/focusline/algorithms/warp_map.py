@@ -120,9 +120,11 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
         c = r["corridor_intrusions"]
         feedback.pushInfo(
             "Quality: %d corridor intrusions (%.1f %% of the samples between W0/2 and W1/2 "
-            "moved out), %d folded grid cells, %d new crossings, %d polygons made invalid"
+            "moved out), %d folded grid cells (%d of W0/8 near the route), %d new crossings, "
+            "%d polygons made invalid"
             % (c["count"], 100.0 * c["moved_out_share"], r["folds"]["count"],
-               r["new_crossings"]["count"], r["polygons_made_invalid"]["count"]))
+               r["folds"]["fine"]["count"], r["new_crossings"]["count"],
+               r["polygons_made_invalid"]["count"]))
         close = (r["new_crossings"]["closer_than_tolerance"],
                  r["polygons_made_invalid"]["closer_than_tolerance"])
         if any(close):
