@@ -100,7 +100,7 @@ struct fl_quality {
     size_t n_folds_kept, folds_cap;
     /* folds on a fine grid near the route */
     double fine_step, fine_reach;
-    long long n_fine_cells, n_fine_folds;
+    long long n_fine_cells, n_fine_folds, n_fine_under;
     located *fine_folds;
     size_t n_fine_kept, fine_cap;
 };
@@ -527,6 +527,8 @@ static double orientation(const double *a, const double *b, const double *c)
 /* The folded cells of a grid: where each list of them goes. */
 typedef struct fold_count {
     long long cells, folds;
+    int near_route;           /* count the folds within W0/2 of the route */
+    long long under;          /* of them, those within W0/2 of the route */
     located **at;
     size_t *n_at, *cap;
     size_t max_at;
@@ -558,6 +560,10 @@ static void count_folds(fl_quality *q, double x0, double y0, double gx, double g
             if (orientation(p00, p10, p11) > 0.0 && orientation(p00, p11, p01) > 0.0)
                 continue;
             c->folds++;
+            if (c->near_route &&
+                distance_to(q, q->near_before, x0 + gx * ((double)i + 0.5),
+                            y0 + gy * ((double)j - 0.5)) <= q->w0)
+                c->under++;
             if (*c->n_at < c->max_at) {
                 *c->at = grow(*c->at, c->cap, *c->n_at + 1, sizeof **c->at);
                 const located l = {x0 + gx * ((double)i + 0.5), y0 + gy * ((double)j - 0.5),
@@ -580,7 +586,7 @@ static void measure_folds(fl_quality *q)
     const size_t nx = (size_t)ceil(w / step), ny = (size_t)ceil(h / step);
     const double gx = w / (double)nx, gy = h / (double)ny;
     q->grid_step = fmax(gx, gy);
-    fold_count c = {0, 0, &q->folds, &q->n_folds_kept, &q->folds_cap, MAX_RECORDED};
+    fold_count c = {0, 0, 0, 0, &q->folds, &q->n_folds_kept, &q->folds_cap, MAX_RECORDED};
     count_folds(q, q->frame[0], q->frame[1], gx, gy, nx, ny, &c);
     q->n_cells = c.cells;
     q->n_folds = c.folds;
@@ -594,7 +600,7 @@ static void measure_fine_folds(fl_quality *q)
     const double step = 0.25 * q->w0, tile = 64.0 * step;
     q->fine_step = step;
     q->fine_reach = 6.0 * q->w1;
-    fold_count c = {0, 0, &q->fine_folds, &q->n_fine_kept, &q->fine_cap, MAX_LISTED};
+    fold_count c = {0, 0, 1, 0, &q->fine_folds, &q->n_fine_kept, &q->fine_cap, MAX_LISTED};
     const double near = q->fine_reach + tile * 0.7072;
     for (double y = q->frame[1]; y < q->frame[3]; y += tile) {
         for (double x = q->frame[0]; x < q->frame[2]; x += tile) {
@@ -607,6 +613,7 @@ static void measure_fine_folds(fl_quality *q)
     }
     q->n_fine_cells = c.cells;
     q->n_fine_folds = c.folds;
+    q->n_fine_under = c.under;
 }
 
 typedef struct query_ctx {
@@ -837,8 +844,10 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
         VSIFPrintfL(fp, "%s\n      [%.3f, %.3f]", i ? "," : "", q->folds[i].x, q->folds[i].y);
     VSIFPrintfL(fp, "],\n    \"fine\": {\n      \"grid_step\": %.17g,\n"
                     "      \"within\": %.17g,\n      \"cells\": %lld,\n"
-                    "      \"count\": %lld,\n      \"first\": [",
-                q->fine_step, q->fine_reach, q->n_fine_cells, q->n_fine_folds);
+                    "      \"count\": %lld,\n      \"within_w_old\": %lld,\n"
+                    "      \"first\": [",
+                q->fine_step, q->fine_reach, q->n_fine_cells, q->n_fine_folds,
+                q->n_fine_under);
     for (size_t i = 0; i < q->n_fine_kept; i++)
         VSIFPrintfL(fp, "%s\n        [%.3f, %.3f]", i ? "," : "", q->fine_folds[i].x,
                     q->fine_folds[i].y);

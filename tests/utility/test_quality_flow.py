@@ -65,7 +65,7 @@ def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
     # meet inside the zoom's fade, 2 beside its eastern arm
     fine = r["folds"]["fine"]
     assert fine["grid_step"] == 1.0 and fine["within"] == 120.0
-    assert fine["cells"] == 507904 and fine["count"] == 5
+    assert fine["cells"] == 507904 and fine["count"] == 5 and fine["within_w_old"] == 0
     assert all(500600 < x < 500660 and 5800640 < y < 5800690 for x, y in fine["first"])
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"]["count"] == 0
@@ -163,7 +163,8 @@ def test_munich_with_the_flow_model(tmp_path):
     # within the zoom's reach: left to the flow)
     assert c["count"] == 29 and c["moved_out"] == 14446
     assert r["folds"]["count"] == 0
-    assert r["folds"]["fine"]["count"] == 13
+    # 12 of the 13 lie within W0/2 of the route, under its own symbol
+    assert r["folds"]["fine"]["count"] == 13 and r["folds"]["fine"]["within_w_old"] == 12
     # the 8 pairs were 0.5 to 24 mm apart before the warp (lines that nearly
     # touch in the data): within the densify tolerance of 0.1 m
     x = r["new_crossings"]
@@ -184,7 +185,8 @@ def test_helsinki_with_the_flow_model(tmp_path):
     # 7 polygons made invalid
     assert c["count"] == 1600 and c["moved_out"] == 13375
     assert r["folds"]["count"] == 0
-    assert r["folds"]["fine"]["count"] == 36
+    # all of them within W0/2 of the route, under its own symbol
+    assert r["folds"]["fine"]["count"] == 36 and r["folds"]["fine"]["within_w_old"] == 36
     # all 5 pairs and the polygon (a 2 mm sliver of way 22466181) were
     # closer than the densify tolerance before
     assert r["new_crossings"]["count"] == 5
