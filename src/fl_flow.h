@@ -199,6 +199,12 @@ int fl_flow_sample_exact(const fl_flow *f, double x, double y, double *c,
  * (offsetof(fl_flow_node, ...)); `missing` where a node is missing. */
 double fl_flow_bilinear(const fl_flow *flow, double x, double y,
                         size_t field, double missing);
+/* The same near the route, without the nodes on its other side: those
+ * where the level c at (x, y), continued along the gradient (gx, gy), is
+ * below 0 (the blockage cap changes across the route, and a point next to
+ * it takes its own side's). */
+double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
+                             double missing, double c, double gx, double gy);
 /* Calls fn for every node of the listed tiles (NULL: of every allocated
  * tile), the tiles shared out over n_threads threads; fn may write only
  * the node it is given. */

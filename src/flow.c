@@ -50,12 +50,14 @@ static void psi_shift_slope(const fl_flow_params *p, double c0, double y,
 
 /* Fade length F and motion weight rho at (x, y), level c. */
 static void fade_at(const fl_flow *f, double x, double y, double c, double c0,
-                    double *fade, double *rho)
+                    double gx, double gy, double *fade, double *rho)
 {
     const fl_flow_params *p = &f->p;
     const double a1 = p->fmax;
     const double a2 =
-        fl_flow_bilinear(f, x, y, offsetof(fl_flow_node, ell), p->fmax);
+        c < 2.0 * p->h
+            ? fl_flow_bilinear_side(f, x, y, offsetof(fl_flow_node, ell), p->fmax, c, gx, gy)
+            : fl_flow_bilinear(f, x, y, offsetof(fl_flow_node, ell), p->fmax);
     const double m = a1 < a2 ? a1 : a2;
     double F = m - p->temper * log(exp(-(a1 - m) / p->temper) +
                                    exp(-(a2 - m) / p->temper));
@@ -105,7 +107,7 @@ static void velocity(const fl_flow *f, double x, double y, double t,
     if (c0 > p->c1)
         c0 = p->c1;
     double F, rho;
-    fade_at(f, x, y, c, c0, &F, &rho);
+    fade_at(f, x, y, c, c0, gx, gy, &F, &rho);
     if (c >= F || rho == 0.0)
         return;
     double w = *z;

@@ -190,15 +190,28 @@ static double field_of(const fl_flow_node *n, size_t field)
     return *(const double *)(const void *)((const char *)n + field);
 }
 
-double fl_flow_bilinear(const fl_flow *f, double x, double y, size_t field,
-                        double missing)
+/* The cell of (x, y) and the offsets in it; 0 outside the grid. */
+static int cell_at(const fl_flow *f, double x, double y, long *i, long *j, double *s,
+                   double *t)
 {
     const double u = (x - f->x0) / f->p.h, v = (y - f->y0) / f->p.h;
     if (!(u >= 0.0 && v >= 0.0 && u < (double)(f->ni - 1) &&
           v < (double)(f->nj - 1)))
+        return 0;
+    *i = (long)u;
+    *j = (long)v;
+    *s = u - (double)*i;
+    *t = v - (double)*j;
+    return 1;
+}
+
+double fl_flow_bilinear(const fl_flow *f, double x, double y, size_t field,
+                        double missing)
+{
+    long i, j;
+    double s, t;
+    if (!cell_at(f, x, y, &i, &j, &s, &t))
         return missing;
-    const long i = (long)u, j = (long)v;
-    const double s = u - (double)i, t = v - (double)j;
     const fl_flow_node *n00 = fl_flow_node_at(f, i, j);
     const fl_flow_node *n10 = fl_flow_node_at(f, i + 1, j);
     const fl_flow_node *n01 = fl_flow_node_at(f, i, j + 1);
@@ -208,6 +221,36 @@ double fl_flow_bilinear(const fl_flow *f, double x, double y, size_t field,
     return (1.0 - t) * ((1.0 - s) * field_of(n00, field) +
                         s * field_of(n10, field)) +
            t * ((1.0 - s) * field_of(n01, field) + s * field_of(n11, field));
+}
+
+double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
+                             double missing, double c, double gx, double gy)
+{
+    long i, j;
+    double s, t;
+    if (!cell_at(f, x, y, &i, &j, &s, &t))
+        return missing;
+    const double g = hypot(gx, gy);
+    double sum = 0.0, wsum = 0.0, all = 0.0;
+    for (int q = 0; q < 4; q++) {
+        const int a = q & 1, b = q >> 1;
+        const fl_flow_node *n = fl_flow_node_at(f, i + a, j + b);
+        if (!n)
+            return missing;
+        const double w = (a ? s : 1.0 - s) * (b ? t : 1.0 - t);
+        const double value = field_of(n, field);
+        all += w * value;
+        /* the level at the node, continued linearly from (x, y): below 0
+         * beyond the route, on its other side */
+        double nx, ny;
+        fl_flow_node_xy(f, i + a, j + b, &nx, &ny);
+        const double level = g > 0.0 ? c + ((nx - x) * gx + (ny - y) * gy) / g : c;
+        if (level >= 0.0) {
+            sum += w * value;
+            wsum += w;
+        }
+    }
+    return wsum > 0.0 ? sum / wsum : all;
 }
 
 /* Filling tiles: each lists the terms within the field's window of it,

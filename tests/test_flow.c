@@ -292,6 +292,21 @@ static void test_collinear_pieces_are_one_segment(void **state)
     fl_model_free(uncut);
 }
 
+/* flow_model's route (frame of half-size 1000 m) and a second piece of
+ * route, prepared. */
+static fl_model *with_second_piece(const double *x, const double *y, size_t n,
+                                   const double *x2, const double *y2, size_t n2)
+{
+    fl_error err;
+    fl_model *m = flow_model(x, y, n, 1000.0, 0);
+    assert_int_equal(fl_model_add_polyline(m, FL_FOCUS_ROUTE, x2, sizeof x2[0], y2,
+                                           sizeof y2[0], n2, W_OLD, W_NEW, 40.0, NULL,
+                                           &err),
+                     FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    return m;
+}
+
 /* d_s has finite reach (every term windowed by its distance, 0 beyond
  * 4 fmax = 400 m): a second route piece 1 km away leaves the map around the
  * first exactly as it was. The grid's origin is the frame's corner in both
@@ -301,14 +316,8 @@ static void test_far_route_pieces_change_nothing(void **state)
     (void)state;
     const double x[3] = {-900.0, -600.0, -450.0}, y[3] = {-900.0, -900.0, -750.0};
     const double fx[2] = {300.0, 700.0}, fy[2] = {300.0, 350.0};
-    fl_error err;
     fl_model *alone = flow_model(x, y, 3, 1000.0, 1);
-    fl_model *both = flow_model(x, y, 3, 1000.0, 0);
-    assert_int_equal(fl_model_add_polyline(both, FL_FOCUS_ROUTE, fx, sizeof fx[0], fy,
-                                           sizeof fy[0], 2, W_OLD, W_NEW, 40.0, NULL,
-                                           &err),
-                     FL_OK);
-    assert_int_equal(fl_model_prepare(both, 0, &err), FL_OK);
+    fl_model *both = with_second_piece(x, y, 3, fx, fy, 2);
     double moved;
     const double worst = largest_difference(alone, both, -995.0, -995.0, -300.0, -600.0,
                                             3.7, &moved);
@@ -340,6 +349,22 @@ static void test_parallel_legs_keep_their_order(void **state)
     FL_ASSERT_WARP(m, 200.0, 7.5, 200.0, 7.5, 1e-6);
     FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 15.0, 1e-9);
     assert_int_equal(folded_triangles(m, -150.0, -150.0, 550.5, 170.5, 1.5), 0);
+    fl_model_free(m);
+}
+
+/* The two carriageways of a street, 9 m apart, as separate pieces: what
+ * lies between them has no room to move and stays; next to either line
+ * the blockage cap is its own side's (not the outer side's, across the
+ * line, where the map is pushed out): nothing between them moves, and a
+ * grid of 0.25 m over the street does not fold. */
+static void test_close_carriageways_leave_the_street_between(void **state)
+{
+    (void)state;
+    const double x[2] = {0.0, 400.0}, y0[2] = {0.0, 0.0}, y1[2] = {9.0, 9.0};
+    fl_model *m = with_second_piece(x, y0, 2, x, y1, 2);
+    for (double py = 0.25; py < 9.0; py += 0.25)
+        FL_ASSERT_WARP(m, 200.0, py, 200.0, py, 1e-9);
+    assert_int_equal(folded_triangles(m, 150.0, -3.0, 250.0, 12.0, 0.25), 0);
     fl_model_free(m);
 }
 
@@ -912,6 +937,7 @@ int main(void)
         cmocka_unit_test(test_collinear_pieces_are_one_segment),
         cmocka_unit_test(test_far_route_pieces_change_nothing),
         cmocka_unit_test(test_parallel_legs_keep_their_order),
+        cmocka_unit_test(test_close_carriageways_leave_the_street_between),
         cmocka_unit_test(test_separate_legs_move_apart),
         cmocka_unit_test(test_legs_of_one_piece_move_apart_when_asked),
         cmocka_unit_test(test_kept_line_stays_like_the_route),

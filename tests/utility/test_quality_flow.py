@@ -163,8 +163,10 @@ def test_munich_with_the_flow_model(tmp_path):
     # within the zoom's reach: left to the flow)
     assert c["count"] == 29 and c["moved_out"] == 14446
     assert r["folds"]["count"] == 0
-    # 12 of the 13 lie within W0/2 of the route, under its own symbol
-    assert r["folds"]["fine"]["count"] == 13 and r["folds"]["fine"]["within_w_old"] == 12
+    # 6 of the 7 lie within W0/2 of the route, under its own symbol (13
+    # and 12 when the blockage cap next to the route mixed in the nodes
+    # across it)
+    assert r["folds"]["fine"]["count"] == 7 and r["folds"]["fine"]["within_w_old"] == 6
     # the 8 pairs were 0.5 to 24 mm apart before the warp (lines that nearly
     # touch in the data): within the densify tolerance of 0.1 m
     x = r["new_crossings"]
@@ -185,8 +187,10 @@ def test_helsinki_with_the_flow_model(tmp_path):
     # 7 polygons made invalid
     assert c["count"] == 1600 and c["moved_out"] == 13375
     assert r["folds"]["count"] == 0
-    # all of them within W0/2 of the route, under its own symbol
-    assert r["folds"]["fine"]["count"] == 36 and r["folds"]["fine"]["within_w_old"] == 36
+    # both within W0/2 of the route, under its own symbol (36 along the
+    # carriageways when the blockage cap next to the route mixed in the
+    # nodes across it)
+    assert r["folds"]["fine"]["count"] == 2 and r["folds"]["fine"]["within_w_old"] == 2
     # all 5 pairs and the polygon (a 2 mm sliver of way 22466181) were
     # closer than the densify tolerance before
     assert r["new_crossings"]["count"] == 5
