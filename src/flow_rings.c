@@ -20,8 +20,8 @@
  *                         u = (r - R_hi) / L, up to u = 1
  * with delta = w1 - w0, R_lo and R_hi the least and greatest distance of
  * the ring's vertices from the centre (the ring moves out by delta
- * exactly, as round as it was) and L = 3 delta (the radial slope stays at
- * least 0.5). The slope inside the band rises from 1 to 1 + 2 delta / w0,
+ * exactly, as round as it was) and L = 4 delta (the radial slope stays at
+ * least 0.625). The slope inside the band rises from 1 to 1 + 2 delta / w0,
  * the slope of the flow's own level map at the route. psi is increasing:
  * the map is one-to-one and keeps every ray from the centre, so roads
  * entering the roundabout radially stay on their lines. Inside the moved
@@ -39,7 +39,7 @@ int fl_flow_ring_make(const fl_frame *frame, double cx, double cy, double r_lo,
     if (!(delta > 0.0) || !(r_lo > w0) || !(r_hi >= r_lo))
         return 0; /* no inside beyond the ring's route information */
     const fl_flow_ring g = {cx, cy, r_lo - w0, r_lo, r_hi, delta, w0,
-                            3.0 * delta};
+                            4.0 * delta};
     const double reach = r_hi + g.fade;
     if (cx - reach <= frame->xmin || cx + reach >= frame->xmax ||
         cy - reach <= frame->ymin || cy + reach >= frame->ymax)

@@ -383,7 +383,7 @@ def test_a_roundabout_with_something_on_its_island_is_enlarged(tmp_path):
     assert all(math.hypot(x - 500700.0, y - 5800500.0) > 150.0
                for x, y in r["folds"]["first"])
     assert r["roundabouts"]["count"] == 1
-    assert r["roundabouts"]["max_spread_after"] < 0.02  # 0.014: round within 1.4 %
+    assert r["roundabouts"]["max_spread_after"] < 0.02  # 0.015: round within 1.5 %
     radii = ring_radii(tmp_path / "out.gpkg", "streets", [68], (500700.0, 5800500.0))
     assert min(radii) > 40.5 and max(radii) < 41.7
     ds = ogr.Open(str(tmp_path / "out.gpkg"))
