@@ -80,6 +80,8 @@ fl_status fl_set_error(fl_error *err, fl_status status, const char *fmt, ...)
 /* frame.c */
 /* Non-zero when (x, y) is strictly inside the frame. */
 int fl_frame_contains_strictly(const fl_frame *frame, double x, double y);
+/* Whether the disc of radius r about (x, y) lies strictly inside. */
+int fl_frame_holds_disc(const fl_frame *frame, double x, double y, double r);
 /* Distance from (qx, qy), which must lie in the closed frame, along the unit
  * direction (mx, my) to the frame border; 0 when (qx, qy) is outside the
  * closed frame or already on the border facing outwards. */

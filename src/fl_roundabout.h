@@ -13,6 +13,10 @@
  * at most the new width). */
 #define FL_RING_MAX_TURN 6.283185307179586
 
+/* The distance from (px, py) to the segment a-b (to a when they meet). */
+double fl_segment_distance(double px, double py, double ax, double ay,
+                           double bx, double by);
+
 /* The distance from (x, y) to the nearest route line of foci (+inf
  * without one). */
 double fl_foci_route_distance(const fl_foci *foci, double x, double y);

@@ -40,9 +40,7 @@ int fl_flow_ring_make(const fl_frame *frame, double cx, double cy, double r_lo,
         return 0; /* no inside beyond the ring's route information */
     const fl_flow_ring g = {cx, cy, r_lo - w0, r_lo, r_hi, delta, w0,
                             4.0 * delta};
-    const double reach = r_hi + g.fade;
-    if (cx - reach <= frame->xmin || cx + reach >= frame->xmax ||
-        cy - reach <= frame->ymin || cy + reach >= frame->ymax)
+    if (!fl_frame_holds_disc(frame, cx, cy, r_hi + g.fade))
         return 0; /* the frame's border does not move */
     *out = g;
     return 1;

@@ -221,10 +221,7 @@ static int turn_at(const fl_route_graph *g, size_t a, size_t b, double theta,
     t.rf = t.r0 + t.ease + 3.0 * k * (t.r0 + 0.5 * t.ease);
     t.fade_angle = 0.5 * FL_PI;
     /* the frame's border does not move: the zoom's reach stays inside */
-    const fl_frame *fr = c->frame;
-    if (!(vx - t.rf > fr->xmin && vx + t.rf < fr->xmax && vy - t.rf > fr->ymin &&
-          vy + t.rf < fr->ymax) ||
-        !keeps_route(&t, c))
+    if (!fl_frame_holds_disc(c->frame, vx, vy, t.rf) || !keeps_route(&t, c))
         return 1;
     if (c->n_out == c->cap) {
         const size_t want = c->cap ? 2 * c->cap : 8;

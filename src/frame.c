@@ -11,6 +11,12 @@ int fl_frame_contains_strictly(const fl_frame *frame, double x, double y)
            y < frame->ymax;
 }
 
+int fl_frame_holds_disc(const fl_frame *frame, double x, double y, double r)
+{
+    return x - r > frame->xmin && x + r < frame->xmax && y - r > frame->ymin &&
+           y + r < frame->ymax;
+}
+
 /* The distance along one axis from q to the bound the direction m points
  * at, or +inf when m does not move along that axis. */
 static double axis_exit(double q, double m, double lo, double hi)

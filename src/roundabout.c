@@ -17,9 +17,8 @@
 
 #define FL_RING_PI 3.14159265358979323846
 
-/* Distance from (px, py) to the segment a-b. */
-static double to_segment(double px, double py, double ax, double ay,
-                         double bx, double by)
+double fl_segment_distance(double px, double py, double ax, double ay,
+                           double bx, double by)
 {
     const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
     double t = len2 > 0.0 ? ((px - ax) * dx + (py - ay) * dy) / len2 : 0.0;
@@ -36,7 +35,7 @@ double fl_foci_route_distance(const fl_foci *foci, double x, double y)
             continue;
         for (size_t j = 1; j < l->n; j++) {
             const double d =
-                to_segment(x, y, l->x[j - 1], l->y[j - 1], l->x[j], l->y[j]);
+                fl_segment_distance(x, y, l->x[j - 1], l->y[j - 1], l->x[j], l->y[j]);
             best = d < best ? d : best;
         }
     }
@@ -131,7 +130,7 @@ int fl_ring_circle(const double *x, const double *y, size_t n, fl_ring *ring)
     /* the ring's segments, not only its vertices, lie from r_lo out (their
      * chords dip inside the circle) */
     for (size_t i = 1; i < n; i++) {
-        const double d = to_segment(ring->cx, ring->cy, x[i - 1], y[i - 1], x[i], y[i]);
+        const double d = fl_segment_distance(ring->cx, ring->cy, x[i - 1], y[i - 1], x[i], y[i]);
         ring->r_lo = d < ring->r_lo ? d : ring->r_lo;
     }
     return 1;

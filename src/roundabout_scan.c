@@ -210,16 +210,6 @@ typedef struct island_scan {
     unsigned char *holds;
 } island_scan;
 
-static double to_segment_sq(double px, double py, double ax, double ay, double bx,
-                            double by)
-{
-    const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
-    double t = len2 > 0.0 ? ((px - ax) * dx + (py - ay) * dy) / len2 : 0.0;
-    t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
-    const double ex = ax + t * dx - px, ey = ay + t * dy - py;
-    return ex * ex + ey * ey;
-}
-
 /* Marks the islands that the points or line g (no parts) reaches. */
 static void island_part(island_scan *s, OGRGeometryH g)
 {
@@ -227,12 +217,12 @@ static void island_part(island_scan *s, OGRGeometryH g)
     if (n < 1 || !read_work(&s->w, g, n))
         return;
     const double *x = s->w.x, *y = s->w.y;
-    for (size_t k = 0; k < s->n; k++) {
-        const double cx = s->ring[k].cx, cy = s->ring[k].cy, rr = s->reach[k] * s->reach[k];
-        for (int i = 0; i < n && !s->holds[k]; i++)
-            s->holds[k] = i == 0 ? (x[0] - cx) * (x[0] - cx) + (y[0] - cy) * (y[0] - cy) < rr
-                                 : to_segment_sq(cx, cy, x[i - 1], y[i - 1], x[i], y[i]) < rr;
-    }
+    for (size_t k = 0; k < s->n; k++)
+        for (int i = 0; i < n && !s->holds[k]; i++) {
+            const int a = i > 0 ? i - 1 : 0; /* a point alone: its distance */
+            s->holds[k] = fl_segment_distance(s->ring[k].cx, s->ring[k].cy, x[a], y[a],
+                                              x[i], y[i]) < s->reach[k];
+        }
 }
 
 static void island_geometry(island_scan *s, OGRGeometryH g)

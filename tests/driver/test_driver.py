@@ -307,6 +307,12 @@ def test_separate_and_keep_legs_equal_ogrfocusline(tmp_path, element):
     assert largest_move(out, other, "route_parallel") > 5.0
 
 
+def station_circle_radii(path):
+    """The distances of Station Circle's vertices (streets/68) from its centre."""
+    return [((x - 500700.0) ** 2 + (y - 5800500.0) ** 2) ** 0.5
+            for x, y in features(path, "streets")[68][1]]
+
+
 def test_roundabouts_none_equals_ogrfocusline_roundabouts_none(tmp_path):
     out = valid_map_through_ogr2ogr(tmp_path, """<Route layer="route"/>
   <Width old="8m" new="40m"/>
@@ -320,12 +326,8 @@ def test_roundabouts_none_equals_ogrfocusline_roundabouts_none(tmp_path):
     # the default keeps Station Circle (radius 25 m) in place (within the
     # 3 cm that the far end of the 45-degree turn's zoom moves it); without
     # it the flow pushes the ring off the route's arc
-
-    def radii(path):
-        return [((x - 500700.0) ** 2 + (y - 5800500.0) ** 2) ** 0.5
-                for x, y in features(path, "streets")[68][1]]
-    assert max(abs(r - 25.0) for r in radii(kept)) < 0.05
-    assert max(radii(out)) > 28.0
+    assert max(abs(r - 25.0) for r in station_circle_radii(kept)) < 0.05
+    assert max(station_circle_radii(out)) > 28.0
 
 
 @pytest.mark.parametrize("value", ["enlarge", "keep"])
@@ -342,8 +344,7 @@ def test_roundabouts_value_equals_ogrfocusline(tmp_path, value):
     assert_same_map(out, ref)
     # with a fountain on its island Station Circle moves out from 25 m to
     # 25 + (40 - 8) / 2 = 41 m (enlarge, the default), or stays (keep)
-    radii = [((x - 500700.0) ** 2 + (y - 5800500.0) ** 2) ** 0.5
-             for x, y in features(out, "streets")[68][1]]
+    radii = station_circle_radii(out)
     if value == "enlarge":
         assert 40.5 < min(radii) and max(radii) < 41.7
     else:
