@@ -157,9 +157,10 @@ typedef struct fl_flow {
     fl_sdist_near *near;   /* ti * tj: the terms near each allocated tile */
     fl_focus *points;      /* focus points, applied before the route's map */
     size_t n_points;
-    fl_focus *legs;        /* focus lines between close legs, applied after
-                            * the points and before the route's map */
-    size_t n_legs;
+    struct fl_flow *legs_flow; /* close legs moved apart by a flow about
+                                * the ridges between them (flow_legs.c),
+                                * applied after the points and before the
+                                * route's map; NULL: none */
     fl_flow_ring *rings;   /* roundabouts enlarged, applied after the
                             * turns' zooms and before the route's map */
     size_t n_rings;
@@ -220,10 +221,10 @@ fl_status fl_flow_grid_build(fl_flow *flow, int n_threads, fl_error *err);
 /* flow_cap.c: the blockage cap of the gradient line through (x, y). */
 double fl_flow_trace_cap(const fl_flow *flow, double x, double y);
 
-/* flow_legs.c: focus lines (the paper's, kind FL_FOCUS_LINE) along the
- * ridges between route legs closer than 2 w1, which move the legs 1.4 w1
- * to each side of the ridge. *out is the caller's (free); NULL, 0 when
- * there are none. */
+/* flow_legs.c: the segments of the ridges between route legs closer than
+ * 2 w1 (kind FL_FOCUS_ROUTE, w0 half the narrowest gap along the segment,
+ * w1 the half width 1.4 w1 to move the legs to). *out is the caller's
+ * (free); NULL, 0 when there are none. */
 fl_status fl_flow_leg_foci(const fl_focus *route, size_t n, double w0,
                            double w1, fl_focus **out, size_t *n_out,
                            fl_error *err);
@@ -276,7 +277,7 @@ int fl_flow_ring_inside(const fl_flow_ring *g, double x, double y);
 
 /* flow_turns.c: a zoom about the apex of each acute turn of the route
  * (both arms leave a vertex of two segments at less than 80 degrees),
- * applied after the legs' lines and before the route's map. */
+ * applied after the legs' flow and before the route's map. */
 /* The turns of route[0..n) (half-widths w0 < w1) whose zoom keeps the
  * route's shape and stays inside the frame. *out is the caller's (free);
  * NULL, 0 when none. */

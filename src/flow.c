@@ -14,8 +14,8 @@
  * the discretisation's folds is repaired locally (flow_repair.c).
  *
  * The whole map of a point: the focus points (paper blend among them),
- * then the legs' focus lines (flow_legs.c, when asked for), then the
- * route's flow and repair around the route as those two moved it, then
+ * then the flow that moves close legs apart (flow_legs.c, when asked
+ * for), then the route's flow and repair around the route as those two moved it, then
  * the free focus lines (paper blend, moved along with the map). Near the
  * route the flow is integrated on the exact d_s, farther out the nodes'
  * displacements are interpolated (fl_flow_base).
@@ -267,15 +267,15 @@ static void rings_map(const fl_flow *f, double *x, double *y)
         fl_flow_ring_map(&f->rings[k], x, y);
 }
 
-/* What comes before the route's map: the focus points, then the legs'
- * focus lines (each group with the paper's blend), then the turns' zooms
- * and the roundabouts' enlargements. */
+/* What comes before the route's map: the focus points (the paper's
+ * blend), then the legs' flow, then the turns' zooms and the roundabouts'
+ * enlargements. */
 static void pre_map(const fl_flow *f, double *x, double *y)
 {
     if (f->n_points)
         fl_blend_foci(&f->frame, f->points, f->n_points, x, y);
-    if (f->n_legs)
-        fl_blend_foci(&f->frame, f->legs, f->n_legs, x, y);
+    if (f->legs_flow)
+        fl_flow_warp_point(f->legs_flow, x, y);
     turns_map(f, x, y);
     rings_map(f, x, y);
 }
@@ -388,7 +388,7 @@ void fl_flow_free(fl_flow *f)
     free(f->near);
     free(f->free_foci);
     free(f->points);
-    free(f->legs);
+    fl_flow_free(f->legs_flow);
     free(f->turns);
     free(f->rings);
     fl_flow_turn_index_free(&f->turn_index);
@@ -506,6 +506,12 @@ static void map_by_foci(const fl_flow *f, const void *arg, double *x, double *y)
     fl_blend_foci(&f->frame, a->foci, a->n, x, y);
 }
 
+static void map_by_legs(const fl_flow *f, const void *arg, double *x, double *y)
+{
+    (void)arg;
+    fl_flow_warp_point(f->legs_flow, x, y);
+}
+
 static void map_by_rings(const fl_flow *f, const void *arg, double *x, double *y)
 {
     (void)arg;
@@ -572,7 +578,7 @@ static fl_status append_route(fl_focus **route, size_t *n_route,
 }
 
 /* The kept lines (fl_model_add_kept_line) with the route's widths, moved
- * by the focus points and the legs' lines as the route was, appended to
+ * by the focus points and the legs' flow as the route was, appended to
  * the route: the flow keeps them and pushes the map away from them. */
 static fl_status add_kept(const fl_flow *f, const fl_model *model,
                           fl_focus **route, size_t *n_route, fl_error *err)
@@ -591,8 +597,8 @@ static fl_status add_kept(const fl_flow *f, const fl_model *model,
     fl_status st = FL_OK;
     if (f->n_points)
         st = move_route(f, &kept, &n, f->points, f->n_points, err);
-    if (st == FL_OK && f->n_legs)
-        st = move_route(f, &kept, &n, f->legs, f->n_legs, err);
+    if (st == FL_OK && f->legs_flow)
+        st = move_route_by(f, &kept, &n, map_by_legs, NULL, err);
     if (st == FL_OK && f->n_turns)
         st = move_route_by(f, &kept, &n, map_by_turns, NULL, err);
     if (st == FL_OK && f->n_rings)
@@ -648,8 +654,8 @@ static fl_status make_rings(fl_flow *f, const fl_model *model, double w0,
         double cx = g->cx, cy = g->cy;
         if (f->n_points)
             fl_blend_foci(&f->frame, f->points, f->n_points, &cx, &cy);
-        if (f->n_legs)
-            fl_blend_foci(&f->frame, f->legs, f->n_legs, &cx, &cy);
+        if (f->legs_flow)
+            fl_flow_warp_point(f->legs_flow, &cx, &cy);
         f->n_rings += (size_t)fl_flow_ring_make(&f->frame, cx, cy, g->r_lo,
                                                 g->r_hi, w0, w1,
                                                 &f->rings[f->n_rings]);
@@ -672,6 +678,37 @@ static fl_status make_rings(fl_flow *f, const fl_model *model, double w0,
     }
     f->n_rings = kept;
     return FL_OK;
+}
+
+/* The flow that moves close legs apart (flow_legs.c): the ridges between
+ * them are the route of a flow model of their own, with the narrowest gap
+ * as old width and 2.8 w1 as new width. Its level map sends 0.84 of half
+ * that gap to 1.4 w1, so the legs end farther than 1.4 w1 from the ridge;
+ * it keeps the ridges and the frame's border in place. */
+static fl_status build_legs_flow(fl_flow *f, const fl_focus *ridges, size_t n,
+                                 int n_threads, fl_error *err)
+{
+    double gap = INFINITY;
+    for (size_t i = 0; i < n; i++)
+        gap = fmin(gap, 2.0 * ridges[i].w0);
+    fl_model *m = fl_model_new(f->frame.xmin, f->frame.ymin, f->frame.xmax,
+                               f->frame.ymax, err);
+    if (!m)
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the legs' flow");
+    fl_status st = fl_model_set_blend(m, FL_BLEND_FLOW, err);
+    m->zoom_turns = 0;
+    for (size_t i = 0; st == FL_OK && i < n; i++) {
+        const fl_focus *g = &ridges[i];
+        const double x[2] = {g->ax, g->bx}, y[2] = {g->ay, g->by};
+        st = fl_model_add_polyline(m, FL_FOCUS_ROUTE, x, sizeof x[0], y,
+                                   sizeof y[0], 2, gap, 2.0 * g->w1,
+                                   0.0, NULL, err);
+    }
+    if (st == FL_OK)
+        st = fl_flow_build(m, n_threads, &f->legs_flow, err);
+    fl_model_free(m);
+    return st;
 }
 
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
@@ -706,10 +743,15 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
      * left it) */
     if (st == FL_OK && model->separate_legs && n_route &&
         route[0].w1 > route[0].w0) {
+        fl_focus *ridges = NULL;
+        size_t n_ridges = 0;
         st = fl_flow_leg_foci(route, n_route, route[0].w0, route[0].w1,
-                              &f->legs, &f->n_legs, err);
-        if (st == FL_OK && f->n_legs)
-            st = move_route(f, &route, &n_route, f->legs, f->n_legs, err);
+                              &ridges, &n_ridges, err);
+        if (st == FL_OK && n_ridges)
+            st = build_legs_flow(f, ridges, n_ridges, n_threads, err);
+        free(ridges);
+        if (st == FL_OK && f->legs_flow)
+            st = move_route_by(f, &route, &n_route, map_by_legs, NULL, err);
     }
     /* the roundabouts to enlarge (centres as the points and legs moved
      * them) */

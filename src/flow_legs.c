@@ -11,14 +11,13 @@
  * within 2 w0, on a leg running within 20 degrees of the same or the
  * opposite way, pairs with it. Separate pieces side by side (the two
  * carriageways of one street, drawn as two ways) and the legs of an acute
- * turn keep their places. The midpoints of a run of
- * pairs form the ridge between the two legs, simplified (Douglas-Peucker,
- * w0/2) so that straight legs give one line; each piece becomes a focus
- * line of the paper's model (eqs. 1-4) whose old width is the largest gap
- * along it and whose new width 2.8 w1, so that, applied before the flow
- * (after the focus points, paper blend), it moves the two legs 1.4 w1 to
- * each side of the ridge and spreads what lies between them: room for both
- * corridors and for the flow's fade between them (it needs 1.3 w1).
+ * turn keep their places. The midpoints of a run of pairs form the ridge
+ * between the two legs, simplified (Douglas-Peucker, w0/2) so that
+ * straight legs give one line. Each ridge segment carries the narrowest
+ * gap along it; flow.c makes the ridges the route of a flow model of their
+ * own that moves what lies at the narrowest gap's half from them to
+ * 1.4 w1 (room for both corridors and for the route flow's fade between
+ * them, which needs 1.3 w1), and so the legs apart.
  */
 #include "fl_flow.h"
 
@@ -87,13 +86,12 @@ static fl_status push_line(fl_focus **out, size_t *n, size_t *cap,
         fl_focus *g = realloc(*out, want * sizeof *g);
         if (!g)
             return fl_set_error(err, FL_ERR_NO_MEMORY,
-                                "out of memory for the legs' focus lines");
+                                "out of memory for the legs' ridges");
         *out = g;
         *cap = want;
     }
     fl_focus *f = &(*out)[(*n)++];
-    *f = (fl_focus){.kind = FL_FOCUS_LINE, .w0 = 0.5 * gap, .w1 = 1.4 * w1,
-                    .damping = 6.0 * w1};
+    *f = (fl_focus){.kind = FL_FOCUS_ROUTE, .w0 = 0.5 * gap, .w1 = 1.4 * w1};
     fl_focus_set_ends(f, ax, ay, bx, by);
     return FL_OK;
 }
@@ -132,16 +130,16 @@ static fl_status ridge_lines(const sample *sm, size_t i, size_t end, double w0,
     unsigned char *keep = calloc(end - i + 1, 1);
     if (!keep)
         return fl_set_error(err, FL_ERR_NO_MEMORY,
-                            "out of memory for the legs' focus lines");
+                            "out of memory for the legs' ridges");
     simplify(sm + i, 0, end - i, 0.5 * w0, keep);
     fl_status st = FL_OK;
     size_t a = i;
     for (size_t b = i + 1; b <= end && st == FL_OK; b++) {
         if (!keep[b - i])
             continue;
-        double gap = 0.0;
+        double gap = INFINITY;
         for (size_t q = a; q <= b; q++)
-            gap = sm[q].gap > gap ? sm[q].gap : gap;
+            gap = sm[q].gap < gap ? sm[q].gap : gap;
         st = push_line(out, n_out, cap, sm[a].mx, sm[a].my, sm[b].mx, sm[b].my,
                        gap, w1, err);
         a = b;

@@ -205,13 +205,13 @@ FL_API fl_status fl_model_set_blend(fl_model *model, fl_blend blend,
 /**
  * For FL_BLEND_FLOW: when on, route legs that run side by side closer than
  * the new width W1 (U-turns, out-and-back stretches, hairpins) are first
- * moved apart to 1.4 W1 by focus lines of the paper's model along the
- * ridge between them, so that both corridors fit; the route moves with
- * them. Only legs of one piece of the route pair up (consecutive route
+ * moved apart to at least 1.4 W1 by a flow of their own about the ridge
+ * between them, so that both corridors fit; the route moves with them.
+ * Only legs of one piece of the route pair up (consecutive route
  * segments that share their ends): separate pieces side by side, such as
  * the two carriageways of one street, keep their places. Off by default
- * (a new model keeps every leg where it is: on real routes the legs'
- * lines can fold the map where paired legs end at turns,
+ * (a new model keeps every leg where it is: on real routes the moved
+ * legs can fold the map where paired legs end at turns,
  * docs/quality.md); 1 moves them. Drops what fl_model_prepare built.
  * Fails with FL_ERR_INVALID_ARGUMENT on a NULL model.
  */

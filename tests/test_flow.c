@@ -368,11 +368,25 @@ static void test_close_carriageways_leave_the_street_between(void **state)
     fl_model_free(m);
 }
 
-/* With fl_model_set_separate_legs the two legs move apart to 2.8 w1 =
- * 56 m along their length (room for both corridors and the fade between
- * them), the ridge itself stays, what lay between them stays between them
- * in its order, and the report's grid (W0/2) sees no fold. (A 1.5 m grid
- * still shows one flat cell at the inner corner of the short leg.) */
+/* With fl_model_set_separate_legs the ridge between the legs is the route
+ * of a flow of its own (old width the gap, 15 m, new width 2.8 w1 = 56 m):
+ * the legs, 7.5 m from the ridge, go to its level map's 7.5 + shift, the
+ * paper's D across the fade 5 x 28 - 14 ln 2 (soft minimum of fmax with an
+ * unblocked cap), with c0 = 0.84 x 7.5 and c1 = 28: 29.197 m from the
+ * ridge, 58.39 m apart (room for both corridors and the fade between
+ * them), within 5 cm: the route flow keeps the moved legs as chords
+ * within w0 / 800 of their image, and a point of the image up to that far
+ * off a chord moves by the level map's slope there (about 6) times as
+ * much. What lay between them stays between them in its order, the
+ * ridge stays near the middle (the route flow between the moved legs is
+ * sampled on a grid that is not symmetric about it), and the report's
+ * grid (W0/2) sees no fold. */
+static double legs_level(double c)
+{
+    const double fade = 140.0 - 14.0 * log(2.0);
+    return fade * fl_distortion(c / fade, 0.84 * 7.5 / fade, 28.0 / fade);
+}
+
 static void test_separate_legs_move_apart(void **state)
 {
     (void)state;
@@ -381,18 +395,29 @@ static void test_separate_legs_move_apart(void **state)
     fl_model *m = flow_model(x, y, 4, 1000.0, 0);
     assert_int_equal(fl_model_set_separate_legs(m, 1, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    const double lo = 7.5 - legs_level(7.5), hi = 7.5 + legs_level(7.5);
+    assert_true(fabs(lo + 21.697) < 1e-3 && fabs(hi - 36.697) < 1e-3);
     for (double px = 0.0; px <= 350.0; px += 25.0) {
-        FL_ASSERT_WARP(m, px, 0.0, px, -20.5, 1e-6);
-        FL_ASSERT_WARP(m, px, 15.0, px, 35.5, 1e-6);
-        double last = -20.5;
+        double ax = px, ay = 0.0, bx = px, by = 15.0;
+        fl_warp_xy(m, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+        fl_warp_xy(m, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+        if (px >= 100.0 && px <= 300.0) {
+            /* along the legs' middle: the level map */
+            assert_true(fabs(ay - lo) < 0.05 && fabs(by - hi) < 0.05);
+            assert_true(fabs(ax - px) < 0.01 && fabs(bx - px) < 0.01);
+        }
+        assert_true(by - ay > 2.0 * 28.0);
+        double last = ay;
         for (double py = 0.5; py < 15.0; py += 0.5) {
             double wx = px, wy = py;
             fl_warp_xy(m, &wx, sizeof wx, &wy, sizeof wy, 1, NULL, NULL);
-            assert_true(wy > last && wy < 35.5);
+            assert_true(wy > last && wy < by);
             last = wy;
         }
     }
-    FL_ASSERT_WARP(m, 200.0, 7.5, 200.0, 7.5, 1e-6);
+    double rx = 200.0, ry = 7.5;
+    fl_warp_xy(m, &rx, sizeof rx, &ry, sizeof ry, 1, NULL, NULL);
+    assert_true(fabs(rx - 200.0) < 0.01 && fabs(ry - 7.5) < 0.3);
     /* the connecting leg is short: the legs fade back towards 15 m there */
     double ax = 400.0, ay = 0.0, bx = 400.0, by = 15.0;
     fl_warp_xy(m, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
@@ -425,8 +450,8 @@ static void test_legs_of_one_piece_move_apart_when_asked(void **state)
     FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 15.0, 1e-9);
     assert_int_equal(fl_model_set_separate_legs(m, 1, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
-    FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, -20.5, 1e-6);
-    FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 35.5, 1e-6);
+    FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, 7.5 - legs_level(7.5), 0.05);
+    FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 7.5 + legs_level(7.5), 0.05);
     fl_model_free(m);
 
     /* the same legs as two pieces, the second drawn back from x = 400 */

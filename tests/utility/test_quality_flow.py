@@ -10,7 +10,7 @@ import sys
 import pytest
 from osgeo import ogr
 
-from conftest import HELSINKI, MUNICH, TOWN, TRAUMPFAD, run, run_ok, write_layers
+from conftest import HELSINKI, MUNICH, TOWN, TRAUMPFAD, distortion, run, run_ok, write_layers
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from ogr_features import town_with_island  # noqa: E402
@@ -124,7 +124,7 @@ def test_turns_zoom_needs_the_flow_blend(tmp_path):
 def test_parallel_legs_with_the_flow_model_kept_in_place(tmp_path, option):
     r = report(tmp_path, "-route_layer", "route_parallel", *option, TOWN)
     c = r["corridor_intrusions"]
-    # paper: 37 intrusions, 386 folds; legs moved apart (-separate_legs): 6
+    # paper: 37 intrusions, 386 folds; legs moved apart (-separate_legs): 2
     assert c["count"] == 13 and c["moved_out"] == 229
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
@@ -256,7 +256,7 @@ def test_separate_legs_moves_close_legs_apart(tmp_path):
     r = report(tmp_path, "-route_layer", "route_parallel", "-separate_legs", TOWN)
     c = r["corridor_intrusions"]
     # with -keep_legs (the default): 13 intrusions, legs 35 m apart
-    assert c["count"] == 6
+    assert c["count"] == 2 and c["moved_out"] == 240
     assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
     ds = ogr.Open(str(tmp_path / "out.gpkg"))
     feature = ds.GetLayerByName("route_parallel").GetNextFeature()
@@ -267,7 +267,17 @@ def test_separate_legs_moves_close_legs_apart(tmp_path):
     assert left and right
     gap = min(math.hypot(a[0] - b[0], a[1] - b[1]) for a in left for b in right)
     assert gap >= 40.0  # the new width W1
-    assert abs(min(p[0] for p in left) - 500889.5) < 1e-6  # 1.4 w1 from the ridge
+    # along the legs' middle, each 17.5 m from the ridge (x = 917.5) goes to
+    # the level map of the legs' own flow: old width the gap, new width
+    # 2.8 w1 = 56 m, the paper's D across the fade 5 x 28 - 14 ln 2, c0 =
+    # 0.84 x 17.5, c1 = 28; 30.79 m
+    fade = 140.0 - 14.0 * math.log(2.0)
+    level = fade * distortion(17.5 / fade, 0.84 * 17.5 / fade, 28.0 / fade)
+    assert abs(level - 30.790) < 1e-3
+    middle = [p for p in left if 5800420 < p[1] < 5800520]
+    assert middle
+    for p in middle:
+        assert abs(p[0] - (500917.5 - level)) < 0.05
 
 
 def test_separate_legs_needs_the_flow_blend(tmp_path):

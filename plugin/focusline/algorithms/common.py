@@ -60,10 +60,10 @@ turns and can fold the map at sharp turns.
 <b>Move route legs apart</b> (flow only, as ogrfocusline's -separate_legs,
 off by default, which is -keep_legs): legs of one piece of the route that run
 side by side closer than the new width (a U-turn, an out-and-back stretch)
-are first moved apart to 1.4 times it, so that both corridors fit; the route
-moves with them. Separate pieces side by side (the two carriageways of one
-street) keep their places. Off by default because on some real routes the
-legs' lines fold the map where paired legs end at turns.
+are first moved apart to at least 1.4 times it, so that both corridors fit;
+the route moves with them. Separate pieces side by side (the two carriageways
+of one street) keep their places. Off by default because on some real routes
+the moved legs fold the map where paired legs end at turns.
 <b>Keep roundabouts on the route round</b> (as -roundabouts enlarge, the
 default; off is -roundabouts none): closed, round lines of the inputs that
 the route runs along are found; the flow keeps the rest of their ring with
