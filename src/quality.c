@@ -95,12 +95,12 @@ struct fl_quality {
     size_t n_rings;
     /* folds */
     double grid_step;
-    long long n_cells, n_folds;
+    long long n_cells, n_folds, n_folds_confirmed;
     located *folds;
     size_t n_folds_kept, folds_cap;
     /* folds on a fine grid near the route */
     double fine_step, fine_reach;
-    long long n_fine_cells, n_fine_folds, n_fine_under;
+    long long n_fine_cells, n_fine_folds, n_fine_under, n_fine_confirmed;
     located *fine_folds;
     size_t n_fine_kept, fine_cap;
 };
@@ -527,12 +527,36 @@ static double orientation(const double *a, const double *b, const double *c)
 /* The folded cells of a grid: where each list of them goes. */
 typedef struct fold_count {
     long long cells, folds;
+    long long confirmed;      /* of them, those whose sub-cells fold too */
     int near_route;           /* count the folds within W0/2 of the route */
     long long under;          /* of them, those within W0/2 of the route */
     located **at;
     size_t *n_at, *cap;
     size_t max_at;
 } fold_count;
+
+/* Whether a cell of size gx x gy from (x0, y0), whose straight-edged
+ * image turned over, also turns over on its 4 x 4 sub-cells: if not, the
+ * map bends strongly within the cell but stays one-to-one at a quarter of
+ * its size (a fold narrower than that can still hide there). */
+static int sub_cells_fold(fl_quality *q, double x0, double y0, double gx, double gy)
+{
+    enum { R = 4 };
+    double p[R + 1][R + 1][2];
+    for (int j = 0; j <= R; j++)
+        for (int i = 0; i <= R; i++) {
+            p[j][i][0] = x0 + gx * i / R;
+            p[j][i][1] = y0 + gy * j / R;
+        }
+    fl_warp_xy(q->model, &p[0][0][0], 2 * sizeof(double), &p[0][0][1], 2 * sizeof(double),
+               (R + 1) * (R + 1), NULL, NULL);
+    for (int j = 0; j < R; j++)
+        for (int i = 0; i < R; i++)
+            if (!(orientation(p[j][i], p[j][i + 1], p[j + 1][i + 1]) > 0.0 &&
+                  orientation(p[j][i], p[j + 1][i + 1], p[j + 1][i]) > 0.0))
+                return 1;
+    return 0;
+}
 
 /* Warps the grid of nx x ny cells of size gx x gy from (x0, y0) and counts
  * the cells that fold: a cell folds when either of its two triangles turns
@@ -560,6 +584,8 @@ static void count_folds(fl_quality *q, double x0, double y0, double gx, double g
             if (orientation(p00, p10, p11) > 0.0 && orientation(p00, p11, p01) > 0.0)
                 continue;
             c->folds++;
+            if (sub_cells_fold(q, x0 + gx * (double)i, y0 + gy * (double)(j - 1), gx, gy))
+                c->confirmed++;
             if (c->near_route &&
                 distance_to(q, q->near_before, x0 + gx * ((double)i + 0.5),
                             y0 + gy * ((double)j - 0.5)) <= q->w0)
@@ -586,10 +612,12 @@ static void measure_folds(fl_quality *q)
     const size_t nx = (size_t)ceil(w / step), ny = (size_t)ceil(h / step);
     const double gx = w / (double)nx, gy = h / (double)ny;
     q->grid_step = fmax(gx, gy);
-    fold_count c = {0, 0, 0, 0, &q->folds, &q->n_folds_kept, &q->folds_cap, MAX_RECORDED};
+    fold_count c = {.at = &q->folds, .n_at = &q->n_folds_kept, .cap = &q->folds_cap,
+                    .max_at = MAX_RECORDED};
     count_folds(q, q->frame[0], q->frame[1], gx, gy, nx, ny, &c);
     q->n_cells = c.cells;
     q->n_folds = c.folds;
+    q->n_folds_confirmed = c.confirmed;
 }
 
 /* A grid every W0/8 in tiles of 64 cells, over the tiles of the frame
@@ -600,7 +628,8 @@ static void measure_fine_folds(fl_quality *q)
     const double step = 0.25 * q->w0, tile = 64.0 * step;
     q->fine_step = step;
     q->fine_reach = 6.0 * q->w1;
-    fold_count c = {0, 0, 1, 0, &q->fine_folds, &q->n_fine_kept, &q->fine_cap, MAX_LISTED};
+    fold_count c = {.near_route = 1, .at = &q->fine_folds, .n_at = &q->n_fine_kept,
+                    .cap = &q->fine_cap, .max_at = MAX_LISTED};
     const double near = q->fine_reach + tile * 0.7072;
     for (double y = q->frame[1]; y < q->frame[3]; y += tile) {
         for (double x = q->frame[0]; x < q->frame[2]; x += tile) {
@@ -614,6 +643,7 @@ static void measure_fine_folds(fl_quality *q)
     q->n_fine_cells = c.cells;
     q->n_fine_folds = c.folds;
     q->n_fine_under = c.under;
+    q->n_fine_confirmed = c.confirmed;
 }
 
 typedef struct query_ctx {
@@ -838,16 +868,16 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
     }
     VSIFPrintfL(fp, "]\n  },\n");
     VSIFPrintfL(fp, "  \"folds\": {\n    \"grid_step\": %.17g,\n    \"cells\": %lld,\n"
-                    "    \"count\": %lld,\n    \"first\": [",
-                q->grid_step, q->n_cells, q->n_folds);
+                    "    \"count\": %lld,\n    \"confirmed\": %lld,\n    \"first\": [",
+                q->grid_step, q->n_cells, q->n_folds, q->n_folds_confirmed);
     for (size_t i = 0; i < q->n_folds_kept && i < MAX_LISTED; i++)
         VSIFPrintfL(fp, "%s\n      [%.3f, %.3f]", i ? "," : "", q->folds[i].x, q->folds[i].y);
     VSIFPrintfL(fp, "],\n    \"fine\": {\n      \"grid_step\": %.17g,\n"
                     "      \"within\": %.17g,\n      \"cells\": %lld,\n"
-                    "      \"count\": %lld,\n      \"within_w_old\": %lld,\n"
-                    "      \"first\": [",
+                    "      \"count\": %lld,\n      \"confirmed\": %lld,\n"
+                    "      \"within_w_old\": %lld,\n      \"first\": [",
                 q->fine_step, q->fine_reach, q->n_fine_cells, q->n_fine_folds,
-                q->n_fine_under);
+                q->n_fine_confirmed, q->n_fine_under);
     for (size_t i = 0; i < q->n_fine_kept; i++)
         VSIFPrintfL(fp, "%s\n        [%.3f, %.3f]", i ? "," : "", q->fine_folds[i].x,
                     q->fine_folds[i].y);

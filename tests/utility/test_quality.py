@@ -116,6 +116,8 @@ def test_the_demo_town_with_the_paper_model(tmp_path):
     assert abs(rb["kept"][0]["spread_after"] - 0.0994) < 0.0005
     # the paper's model folds the plane at the sharp turns of the route
     assert r["folds"]["count"] == 95
+    # every one of them folds on its sub-cells of W0/8 too: real folds
+    assert r["folds"]["confirmed"] == 95
     xs = [p[0] for p in r["folds"]["first"]]
     assert 500300 <= min(xs) and max(xs) <= 500800
     assert r["new_crossings"]["count"] == 0

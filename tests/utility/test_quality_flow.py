@@ -66,6 +66,8 @@ def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
     fine = r["folds"]["fine"]
     assert fine["grid_step"] == 1.0 and fine["within"] == 120.0
     assert fine["cells"] == 507904 and fine["count"] == 5 and fine["within_w_old"] == 0
+    # 4 of them fold on their sub-cells of 0.25 m too
+    assert fine["confirmed"] == 4
     assert all(500600 < x < 500660 and 5800640 < y < 5800690 for x, y in fine["first"])
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"]["count"] == 0
@@ -167,6 +169,10 @@ def test_munich_with_the_flow_model(tmp_path):
     # and 12 when the blockage cap next to the route mixed in the nodes
     # across it)
     assert r["folds"]["fine"]["count"] == 7 and r["folds"]["fine"]["within_w_old"] == 6
+    # the one at the route vertex (239, -388) does not on its sub-cells:
+    # the map bends there so strongly that the 1 m cell's straight-edged
+    # image flips while it stays one-to-one
+    assert r["folds"]["fine"]["confirmed"] == 6
     # the 8 pairs were 0.5 to 24 mm apart before the warp (lines that nearly
     # touch in the data): within the densify tolerance of 0.1 m
     x = r["new_crossings"]
@@ -191,6 +197,9 @@ def test_helsinki_with_the_flow_model(tmp_path):
     # carriageways when the blockage cap next to the route mixed in the
     # nodes across it)
     assert r["folds"]["fine"]["count"] == 2 and r["folds"]["fine"]["within_w_old"] == 2
+    # one folds on its sub-cells of 0.25 m; the other is real too (9 cells
+    # of 0.1 m turn over), smaller than a sub-cell
+    assert r["folds"]["fine"]["confirmed"] == 1
     # all 5 pairs and the polygon (a 2 mm sliver of way 22466181) were
     # closer than the densify tolerance before
     assert r["new_crossings"]["count"] == 5
@@ -416,6 +425,10 @@ def test_munich_gaertnerplatz_enlarged(tmp_path):
                GAERTNERPLATZ_HALF, MUNICH, timeout=300)
     assert r["corridor_intrusions"]["count"] == 34
     assert r["folds"]["count"] == 0
+    # the fine grid's 4 flipped cells round the enlarged ring: straight-edged
+    # images of a map that bends strongly there; none of their sub-cells of
+    # 0.25 m turns over
+    assert r["folds"]["fine"]["count"] == 4 and r["folds"]["fine"]["confirmed"] == 0
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"]["count"] == 0
     rb = r["roundabouts"]["kept"][0]
