@@ -26,7 +26,7 @@ static void usage(FILE *fp)
         "    [-work_srs <srs_def>|AUTO] [-s_srs <srs_def>] [-t_srs <srs_def>]\n"
         "    [-frame <xmin> <ymin> <xmax> <ymax>] [-coord_srs <srs_def>]\n"
         "    [-densify <tolerance>|NONE] [-blend flow|paper] [-separate_legs|-keep_legs]\n"
-        "    [-roundabouts auto|none] [-turns zoom|none]\n"
+        "    [-roundabouts enlarge|keep|none] [-turns zoom|none]\n"
         "    [-grid <spacing>]\n"
         "    [-report <file.json>] [-conflicts] [-corridor]\n"
         "    <dst_datasource> <src_datasource> [<src_datasource>]...\n"

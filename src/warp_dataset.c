@@ -799,7 +799,10 @@ static int build(run *r, int n_src, GDALDatasetH *src)
                  "point");
         ok = 0;
     }
-    if (ok && o->roundabouts && r->foci.n_lines)
+    /* the roundabouts matter to the flow (kept round) and to the quality
+     * report (route information); the paper's blend alone never reads them */
+    if (ok && o->roundabouts && r->foci.n_lines &&
+        (o->blend == FL_BLEND_FLOW || o->report || o->conflicts || o->corridor))
         ok = fl_run_find_roundabouts(r, n_src, src);
     double frame[4];
     ok = ok && choose_frame(r, from_coord, frame);

@@ -422,6 +422,21 @@ def test_version_and_help(tmp_path):
     assert rc == 0 and "Generic GDAL utility command options" in out
 
 
+def test_help_shows_the_synopsis_of_the_manual():
+    """--help and docs/ogrfocusline.rst list the same options and values."""
+    import re
+    from conftest import SOURCE_DIR
+    rc, out, _ = run("--help")
+    assert rc == 0
+    usage = out.split("\n\n")[0].replace("Usage: ", "", 1)
+    rst = (SOURCE_DIR / "docs" / "ogrfocusline.rst").read_text()
+    block = rst.split(".. code-block::", 1)[1].split("\n\n")[1]
+    assert block.strip().startswith("ogrfocusline")
+    words = [re.sub(r"\s+", " ", w).strip() for w in (usage, block)]
+    assert words[0] == words[1]
+    assert "[-roundabouts enlarge|keep|none]" in words[0]
+
+
 def test_config_option_is_accepted(tmp_path, segment):
     route, pts = segment
     out = tmp_path / "out.gpkg"

@@ -58,3 +58,18 @@ def test_munich_with_one_and_two_threads(tmp_path):
     two, report_two = warp(tmp_path, "2", *args)
     assert same_output(one, two) > 14000
     assert report_one == report_two
+
+
+def test_paper_blend_skips_the_roundabouts_unless_a_report_asks(tmp_path):
+    """With the paper's blend the sources are not read again for
+    roundabouts (they change nothing in its map) unless the quality report
+    needs them: the output is the same bit for bit either way, and the
+    report still finds Station Circle."""
+    a, b = tmp_path / "a.gpkg", tmp_path / "b.gpkg"
+    args = ["-route_layer", "route", "-blend", "paper"]
+    run_ok(*args, a, TOWN)
+    run_ok(*args, "-report", tmp_path / "r.json", b, TOWN)
+    assert same_output(a, b) > 0
+    import json
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert report["roundabouts"]["count"] == 1
