@@ -65,6 +65,11 @@ def test_a_single_focus_line_folds_nothing(tmp_path):
     r, _, _ = report(tmp_path, straight(tmp_path, ["LINESTRING (60 110, 140 110)"]))
     f = r["folds"]
     assert f["count"] == 0
+    # no cell turns over, but the map compresses (beyond the corridor and
+    # towards the frame's border, 50 m past the route's ends)
+    assert 0.0 < f["least_area_ratio"] < 1.0 and 0.0 < f["fine"]["least_area_ratio"] < 1.0
+    x, y = f["fine"]["least_at"]
+    assert 0.0 <= x <= 200.0 and 0.0 <= y <= 200.0
     assert f["grid_step"] == 4.0 and f["cells"] == 50 * 50
     # the fine grid: tiles of 64 m of 1 m cells over the frame (200 m: four
     # tiles a row, the last cut at the frame) within 120 m of the route
@@ -118,6 +123,8 @@ def test_the_demo_town_with_the_paper_model(tmp_path):
     assert r["folds"]["count"] == 95
     # every one of them folds on its sub-cells of W0/8 too: real folds
     assert r["folds"]["confirmed"] == 95
+    # where it folds most a triangle turns over to 3.5 times its area
+    assert r["folds"]["least_area_ratio"] < -3.0
     xs = [p[0] for p in r["folds"]["first"]]
     assert 500300 <= min(xs) and max(xs) <= 500800
     assert r["new_crossings"]["count"] == 0

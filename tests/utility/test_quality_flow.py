@@ -68,6 +68,14 @@ def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
     assert fine["cells"] == 507904 and fine["count"] == 5 and fine["within_w_old"] == 0
     # 4 of them fold on their sub-cells of 0.25 m too
     assert fine["confirmed"] == 4
+    assert fine["least_area_ratio"] < 0.0
+    # on the coarse grid nothing turns over, but the map comes close to it
+    # on the bisector of the right-angled turn at (500700, 5800310), where
+    # the gradient lines from the two arms converge (a crease)
+    least = r["folds"]["least_area_ratio"]
+    assert 0.0 < least < 0.01
+    x, y = r["folds"]["least_at"]
+    assert math.hypot(x - 500700.0, y - 5800310.0) < 20.0
     assert all(500600 < x < 500660 and 5800640 < y < 5800690 for x, y in fine["first"])
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"]["count"] == 0
