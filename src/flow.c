@@ -15,8 +15,9 @@
  *
  * The whole map of a point: the focus points (paper blend among them),
  * then the flow that moves close legs apart (flow_legs.c, when asked
- * for), then the route's flow and repair around the route as those two moved it, then
- * the free focus lines (paper blend, moved along with the map). Near the
+ * for), then the turns' zooms and the roundabouts' enlargements, then the
+ * route's flow and repair around the route as those moved it, then the
+ * free focus lines (paper blend, moved along with the map). Near the
  * route the flow is integrated on the exact d_s, farther out the nodes'
  * displacements are interpolated (fl_flow_base).
  */
