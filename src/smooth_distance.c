@@ -167,12 +167,14 @@ double fl_sdist_route_distance(const fl_sdist *f, double x, double y)
     return best;
 }
 
-/* The tail of the gradient's integral, int_{|lam|}^inf (t^2 + r2)^-7/2 dt,
- * in the same stable form: q^3 (4/3 - r2 q + r2^2 q^2 / 5). */
-static double tail7(double rho, double lam, double r2)
+/* Both tails at an end seen at distance rho > 0, from one q: tail's, and
+ * the gradient's int_{|lam|}^inf (t^2 + r2)^-7/2 dt in the same stable
+ * form, q^3 (4/3 - r2 q + r2^2 q^2 / 5). */
+static void tails(double rho, double lam, double r2, double *t5, double *t7)
 {
     const double q = 1.0 / (rho * (rho + fabs(lam)));
-    return q * q * q * (4.0 / 3.0 - r2 * q + 0.2 * r2 * r2 * q * q);
+    *t5 = (3.0 * q * q - r2 * q * q * q) / 3.0;
+    *t7 = q * q * q * (4.0 / 3.0 - r2 * q + 0.2 * r2 * r2 * q * q);
 }
 
 /* One segment's integral at P as in segment_term, its gradient (gx, gy)
@@ -188,14 +190,15 @@ static int segment_term_grad(const double *s, double px, double py,
     const double rho_a = g.rho_a, rho_b = g.rho_b;
     if (rho_a == 0.0 || rho_b == 0.0)
         return 0;
-    double v, i7;
+    double v, i7, ta5, ta7, tb5, tb7;
+    tails(rho_a, lam, r2, &ta5, &ta7);
+    tails(rho_b, lb, r2, &tb5, &tb7);
     if (lam > 0.0 && lb < 0.0) {
         if (r2 == 0.0)
             return 0;
         *dist = fabs(perp);
-        v = 4.0 / (3.0 * r2 * r2) - tail(rho_a, lam, r2) - tail(rho_b, lb, r2);
-        i7 = 16.0 / (15.0 * r2 * r2 * r2) - tail7(rho_a, lam, r2) -
-             tail7(rho_b, lb, r2);
+        v = 4.0 / (3.0 * r2 * r2) - ta5 - tb5;
+        i7 = 16.0 / (15.0 * r2 * r2 * r2) - ta7 - tb7;
         /* d |P - segment| = the unit normal towards P */
         const double sg = perp > 0.0 ? 1.0 : -1.0;
         *nx = -uy * sg;
@@ -203,8 +206,8 @@ static int segment_term_grad(const double *s, double px, double py,
     } else {
         const int at_a = lam <= 0.0;
         *dist = at_a ? rho_a : rho_b;
-        v = fabs(tail(rho_a, lam, r2) - tail(rho_b, lb, r2));
-        i7 = fabs(tail7(rho_a, lam, r2) - tail7(rho_b, lb, r2));
+        v = fabs(ta5 - tb5);
+        i7 = fabs(ta7 - tb7);
         *nx = at_a ? g.dx / rho_a : g.ex / rho_b;
         *ny = at_a ? g.dy / rho_a : g.ey / rho_b;
     }
