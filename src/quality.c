@@ -51,6 +51,17 @@ typedef struct band {
     double sum, max;
 } band;
 
+/* What a fold grid found. */
+typedef struct fold_totals {
+    long long cells, folds;
+    long long confirmed;            /* of the folds, those whose sub-cells
+                                     * fold too */
+    long long under;                /* of the folds, those within W0/2 of
+                                     * the route (when counted) */
+    double least, least_x, least_y; /* the smallest ratio of a triangle's
+                                     * area after to before, and where */
+} fold_totals;
+
 struct fl_quality {
     GEOSContextHandle_t ctx;
     char geos_error[512];
@@ -95,14 +106,12 @@ struct fl_quality {
     size_t n_rings;
     /* folds */
     double grid_step;
-    long long n_cells, n_folds, n_folds_confirmed;
-    double least[3];            /* smallest area ratio of a cell's triangle, x, y */
+    fold_totals coarse;
     located *folds;
     size_t n_folds_kept, folds_cap;
     /* folds on a fine grid near the route */
     double fine_step, fine_reach;
-    long long n_fine_cells, n_fine_folds, n_fine_under, n_fine_confirmed;
-    double fine_least[3];
+    fold_totals fine;
     located *fine_folds;
     size_t n_fine_kept, fine_cap;
 };
@@ -528,12 +537,8 @@ static double orientation(const double *a, const double *b, const double *c)
 
 /* The folded cells of a grid: where each list of them goes. */
 typedef struct fold_count {
-    long long cells, folds;
-    long long confirmed;      /* of them, those whose sub-cells fold too */
-    double least, least_x, least_y; /* the smallest ratio of a triangle's
-                                     * area after to before, and where */
+    fold_totals t;
     int near_route;           /* count the folds within W0/2 of the route */
-    long long under;          /* of them, those within W0/2 of the route */
     located **at;
     size_t *n_at, *cap;
     size_t max_at;
@@ -584,23 +589,23 @@ static void count_folds(fl_quality *q, double x0, double y0, double gx, double g
         for (size_t i = 0; i < nx; i++) {
             const double *p00 = &lo[2 * i], *p10 = &lo[2 * i + 2];
             const double *p01 = &row[2 * i], *p11 = &row[2 * i + 2];
-            c->cells++;
+            c->t.cells++;
             const double a1 = orientation(p00, p10, p11), a2 = orientation(p00, p11, p01);
             const double ratio = fmin(a1, a2) / (gx * gy);
-            if (ratio < c->least) {
-                c->least = ratio;
-                c->least_x = x0 + gx * ((double)i + 0.5);
-                c->least_y = y0 + gy * ((double)j - 0.5);
+            if (ratio < c->t.least) {
+                c->t.least = ratio;
+                c->t.least_x = x0 + gx * ((double)i + 0.5);
+                c->t.least_y = y0 + gy * ((double)j - 0.5);
             }
             if (a1 > 0.0 && a2 > 0.0)
                 continue;
-            c->folds++;
+            c->t.folds++;
             if (sub_cells_fold(q, x0 + gx * (double)i, y0 + gy * (double)(j - 1), gx, gy))
-                c->confirmed++;
+                c->t.confirmed++;
             if (c->near_route &&
                 distance_to(q, q->near_before, x0 + gx * ((double)i + 0.5),
                             y0 + gy * ((double)j - 0.5)) <= q->w0)
-                c->under++;
+                c->t.under++;
             if (*c->n_at < c->max_at) {
                 *c->at = grow(*c->at, c->cap, *c->n_at + 1, sizeof **c->at);
                 const located l = {x0 + gx * ((double)i + 0.5), y0 + gy * ((double)j - 0.5),
@@ -624,14 +629,9 @@ static void measure_folds(fl_quality *q)
     const double gx = w / (double)nx, gy = h / (double)ny;
     q->grid_step = fmax(gx, gy);
     fold_count c = {.at = &q->folds, .n_at = &q->n_folds_kept, .cap = &q->folds_cap,
-                    .max_at = MAX_RECORDED, .least = INFINITY};
+                    .max_at = MAX_RECORDED, .t.least = INFINITY};
     count_folds(q, q->frame[0], q->frame[1], gx, gy, nx, ny, &c);
-    q->n_cells = c.cells;
-    q->n_folds = c.folds;
-    q->n_folds_confirmed = c.confirmed;
-    q->least[0] = c.least;
-    q->least[1] = c.least_x;
-    q->least[2] = c.least_y;
+    q->coarse = c.t;
 }
 
 /* A grid every W0/8 in tiles of 64 cells, over the tiles of the frame
@@ -643,7 +643,7 @@ static void measure_fine_folds(fl_quality *q)
     q->fine_step = step;
     q->fine_reach = 6.0 * q->w1;
     fold_count c = {.near_route = 1, .at = &q->fine_folds, .n_at = &q->n_fine_kept,
-                    .cap = &q->fine_cap, .max_at = MAX_LISTED, .least = INFINITY};
+                    .cap = &q->fine_cap, .max_at = MAX_LISTED, .t.least = INFINITY};
     const double near = q->fine_reach + tile * 0.7072;
     for (double y = q->frame[1]; y < q->frame[3]; y += tile) {
         for (double x = q->frame[0]; x < q->frame[2]; x += tile) {
@@ -654,13 +654,7 @@ static void measure_fine_folds(fl_quality *q)
             count_folds(q, x, y, step, step, nx, ny, &c);
         }
     }
-    q->n_fine_cells = c.cells;
-    q->n_fine_folds = c.folds;
-    q->n_fine_under = c.under;
-    q->n_fine_confirmed = c.confirmed;
-    q->fine_least[0] = c.least;
-    q->fine_least[1] = c.least_x;
-    q->fine_least[2] = c.least_y;
+    q->fine = c.t;
 }
 
 typedef struct query_ctx {
@@ -779,8 +773,8 @@ int fl_quality_finish(fl_quality *q, fl_warp_stats *stats)
         measure_junctions(q);
     stats->has_report = 1;
     stats->n_intrusions = q->n_intrusions;
-    stats->n_folds = q->n_folds;
-    stats->n_fine_folds = q->n_fine_folds;
+    stats->n_folds = q->coarse.folds;
+    stats->n_fine_folds = q->fine.folds;
     stats->n_new_crossings = q->n_new_crossings;
     stats->n_new_crossings_close = q->n_crossings_close;
     stats->n_made_invalid = q->n_made_invalid;
@@ -853,16 +847,15 @@ static void json_string(VSILFILE *fp, const char *s)
 /* "least_area_ratio" (the smallest ratio of a grid triangle's warped
  * area to its area before: 1 where nothing moves, below 0 where it
  * flips) and where; null without cells. */
-static void json_least(VSILFILE *fp, const char *indent, long long cells,
-                       const double least[3])
+static void json_least(VSILFILE *fp, const char *indent, const fold_totals *t)
 {
-    if (cells == 0 || !isfinite(least[0])) {
+    if (t->cells == 0 || !isfinite(t->least)) {
         VSIFPrintfL(fp, "%s\"least_area_ratio\": null,\n%s\"least_at\": null,\n", indent,
                     indent);
         return;
     }
     VSIFPrintfL(fp, "%s\"least_area_ratio\": %.6g,\n%s\"least_at\": [%.3f, %.3f],\n", indent,
-                least[0], indent, least[1], least[2]);
+                t->least, indent, t->least_x, t->least_y);
 }
 
 int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_stats *s)
@@ -901,8 +894,8 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
     VSIFPrintfL(fp, "]\n  },\n");
     VSIFPrintfL(fp, "  \"folds\": {\n    \"grid_step\": %.17g,\n    \"cells\": %lld,\n"
                     "    \"count\": %lld,\n    \"confirmed\": %lld,\n",
-                q->grid_step, q->n_cells, q->n_folds, q->n_folds_confirmed);
-    json_least(fp, "    ", q->n_cells, q->least);
+                q->grid_step, q->coarse.cells, q->coarse.folds, q->coarse.confirmed);
+    json_least(fp, "    ", &q->coarse);
     VSIFPrintfL(fp, "    \"first\": [");
     for (size_t i = 0; i < q->n_folds_kept && i < MAX_LISTED; i++)
         VSIFPrintfL(fp, "%s\n      [%.3f, %.3f]", i ? "," : "", q->folds[i].x, q->folds[i].y);
@@ -910,9 +903,9 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
                     "      \"within\": %.17g,\n      \"cells\": %lld,\n"
                     "      \"count\": %lld,\n      \"confirmed\": %lld,\n"
                     "      \"within_w_old\": %lld,\n",
-                q->fine_step, q->fine_reach, q->n_fine_cells, q->n_fine_folds,
-                q->n_fine_confirmed, q->n_fine_under);
-    json_least(fp, "      ", q->n_fine_cells, q->fine_least);
+                q->fine_step, q->fine_reach, q->fine.cells, q->fine.folds,
+                q->fine.confirmed, q->fine.under);
+    json_least(fp, "      ", &q->fine);
     VSIFPrintfL(fp, "      \"first\": [");
     for (size_t i = 0; i < q->n_fine_kept; i++)
         VSIFPrintfL(fp, "%s\n        [%.3f, %.3f]", i ? "," : "", q->fine_folds[i].x,
