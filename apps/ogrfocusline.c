@@ -25,7 +25,7 @@ static void usage(FILE *fp)
         "    [-foci <datasource>]\n"
         "    [-work_srs <srs_def>|AUTO] [-s_srs <srs_def>] [-t_srs <srs_def>]\n"
         "    [-frame <xmin> <ymin> <xmax> <ymax>] [-coord_srs <srs_def>]\n"
-        "    [-densify <tolerance>|NONE] [-blend flow|paper] [-separate_legs|-keep_legs]\n"
+        "    [-densify <tolerance>|NONE] [-blend flow|paper] [-legs auto|separate|keep]\n"
         "    [-roundabouts enlarge|keep|none] [-turns zoom|none]\n"
         "    [-grid <spacing>]\n"
         "    [-report <file.json>] [-conflicts] [-corridor]\n"
@@ -65,6 +65,9 @@ static void print_summary(const fl_warp_stats *s, const char *dest)
             s->work_srs, s->frame[0], s->frame[1], s->frame[2], s->frame[3],
             s->n_route_segments, s->w_old, s->w_new, s->damping, s->n_free_lines,
             s->n_focus_points, s->densify > 0.0 ? CPLSPrintf("%g", s->densify) : "NONE");
+    if (s->n_leg_runs)
+        fprintf(stderr, "  close legs: %zu of %zu runs moved apart\n", s->n_leg_runs_moved,
+                s->n_leg_runs);
     if (s->has_report) {
         fprintf(stderr,
                 "  quality: %lld corridor intrusions (%.1f %% of the samples between W0/2 "

@@ -77,6 +77,7 @@ static const element elements[] = {
     {"Frame", "-frame", {"xmin", "ymin", "xmax", "ymax", NULL}, TEXT_NONE},
     {"Densify", "-densify", {NULL}, TEXT_VALUE},
     {"Blend", "-blend", {NULL}, TEXT_VALUE},
+    {"Legs", "-legs", {NULL}, TEXT_VALUE},
     {"SeparateLegs", "-separate_legs", {NULL}, TEXT_NONE},
     {"KeepLegs", "-keep_legs", {NULL}, TEXT_NONE},
     {"Roundabouts", "-roundabouts", {NULL}, TEXT_VALUE},

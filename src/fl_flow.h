@@ -77,6 +77,7 @@ int fl_sdist_eval_near_grad(const fl_sdist *field, const fl_sdist_near *near,
 /* The model's constants, all lengths in metres (flow.c chooses them from
  * the route's widths). */
 typedef struct fl_flow_params {
+    double w0;           /* the route's half width before */
     double c0, c1;       /* the level map sends c0 to c1 */
     double fmax;         /* longest fade length */
     double temper;       /* T of the soft minimum of fmax and the cap */
@@ -171,6 +172,11 @@ typedef struct fl_flow {
     fl_focus *free_foci;   /* free focus lines, applied after it, their
                             * geometry moved by the maps before them */
     size_t n_free;
+    fl_focus *ridges;      /* the ridges of the legs' flow, NULL: none */
+    size_t *ridge_run;     /* the run of each of them */
+    size_t n_ridges;
+    size_t leg_runs;       /* runs of close legs found (flow_legs.c) */
+    size_t leg_runs_moved; /* of them, moved apart */
     long folds_left;       /* grid cells still folded after the repair */
     int repair_rounds;     /* repair iterations used */
 } fl_flow;
@@ -325,9 +331,29 @@ double fl_flow_keep(const fl_flow *flow, double x, double y);
  * window around folded cells until none is left (or the rounds run out). */
 fl_status fl_flow_repair(fl_flow *flow, int n_threads, fl_error *err);
 
-/* flow.c */
+/* Which close legs the flow moves apart: none (separate 0), or the runs
+ * of ridge segments (fl_flow_leg_foci; a run: segments that share their
+ * ends) that use marks, all of them when use is NULL. */
+typedef struct fl_legs_choice {
+    int separate;
+    const unsigned char *use; /* n_use flags, one per run; NULL: all */
+    size_t n_use;
+} fl_legs_choice;
+
+/* flow.c: builds the flow model of a model's route with the close legs
+ * that legs chooses moved apart; *out is the caller's (fl_flow_free). */
+fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
+                             int n_threads, fl_flow **out, fl_error *err);
+/* flow_legs_auto.c: builds it as the model asks; with FL_LEGS_AUTO, moves
+ * apart the close legs whose moving folds no cell of the quality report's
+ * grid (fl_flow_folds_near_legs). *out is the caller's (fl_flow_free). */
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
                         fl_error *err);
+/* The cells of the quality report's fold grid (W0/2 over the frame) that
+ * fold within the reach of the legs' flow; 0 without one. The centres of
+ * the first max_at go to at (x, y pairs), when not NULL. */
+long fl_flow_folds_near_legs(const fl_flow *flow, int n_threads, double *at,
+                             size_t max_at);
 void fl_flow_free(fl_flow *flow);
 /* The whole map of the flow blend at one finite point. */
 void fl_flow_warp_point(const fl_flow *flow, double *x, double *y);

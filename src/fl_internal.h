@@ -52,7 +52,8 @@ struct fl_model {
     size_t n_foci;
     size_t capacity;
     fl_blend blend;
-    int separate_legs;    /* FL_BLEND_FLOW: move close legs apart first (0) */
+    int separate_legs;    /* FL_BLEND_FLOW: fl_legs, which close legs to move
+                           * apart first (FL_LEGS_AUTO) */
     int zoom_turns;       /* FL_BLEND_FLOW: zoom acute turns about their apex */
     fl_focus *kept;       /* FL_BLEND_FLOW: lines kept like the route
                            * (fl_model_add_kept_line), kind FL_FOCUS_ROUTE,

@@ -75,8 +75,8 @@ struct fl_warp_options {
     int has_grid;           /* -grid given */
     fl_length grid;         /* -grid spacing */
     int blend;              /* -blend: an fl_blend */
-    int separate_legs;      /* -separate_legs 1, -keep_legs 0; -1 unset:
-                             * off (kept) */
+    int separate_legs;      /* -legs: an fl_legs (-separate_legs, -keep_legs);
+                             * -1 unset: auto with the flow blend */
     int roundabouts;        /* -roundabouts enlarge or auto (2, the default) | keep (1) |
                              * none (0) */
     int zoom_turns;         /* -turns zoom 1 | none 0; -1 unset: on with

@@ -301,6 +301,7 @@ void fl_flow_warp_point(const fl_flow *f, double *x, double *y)
 static fl_flow_params params_for(double w0, double w1)
 {
     fl_flow_params p;
+    p.w0 = w0;
     p.c0 = 0.84 * w0;
     p.c1 = w1;
     p.fmax = 5.0 * w1;
@@ -392,6 +393,8 @@ void fl_flow_free(fl_flow *f)
     fl_flow_free(f->legs_flow);
     free(f->turns);
     free(f->rings);
+    free(f->ridges);
+    free(f->ridge_run);
     fl_flow_turn_index_free(&f->turn_index);
     fl_sdist_free(&f->field);
     free(f);
@@ -699,6 +702,7 @@ static fl_status build_legs_flow(fl_flow *f, const fl_focus *ridges, size_t n,
                             "out of memory for the legs' flow");
     fl_status st = fl_model_set_blend(m, FL_BLEND_FLOW, err);
     m->zoom_turns = 0;
+    m->separate_legs = FL_LEGS_KEEP; /* the ridges have no legs of their own */
     for (size_t i = 0; st == FL_OK && i < n; i++) {
         const fl_focus *g = &ridges[i];
         const double x[2] = {g->ax, g->bx}, y[2] = {g->ay, g->by};
@@ -712,8 +716,34 @@ static fl_status build_legs_flow(fl_flow *f, const fl_focus *ridges, size_t n,
     return st;
 }
 
-fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
-                        fl_error *err)
+/* Whether ridge segment k starts a new run (its start is not the end of
+ * the one before). */
+static int starts_run(const fl_focus *r, size_t k)
+{
+    return k == 0 || r[k - 1].bx != r[k].ax || r[k - 1].by != r[k].ay;
+}
+
+/* Keeps the ridge segments of the runs that choice uses (all when it
+ * names none), their run numbers in run (n entries); *n_runs receives the
+ * number of runs found. */
+static size_t chosen_ridges(fl_focus *r, size_t *run_of, size_t n,
+                            const fl_legs_choice *choice, size_t *n_runs)
+{
+    size_t kept = 0, run = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (starts_run(r, k) && k > 0)
+            run++;
+        if (!choice->use || (run < choice->n_use && choice->use[run])) {
+            run_of[kept] = run;
+            r[kept++] = r[k];
+        }
+    }
+    *n_runs = n ? run + 1 : 0;
+    return kept;
+}
+
+fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
+                             int n_threads, fl_flow **out, fl_error *err)
 {
     *out = NULL;
     fl_flow *f = calloc(1, sizeof *f);
@@ -742,14 +772,28 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
         st = move_route(f, &route, &n_route, f->points, f->n_points, err);
     /* legs too close: moved apart next (found on the route as the points
      * left it) */
-    if (st == FL_OK && model->separate_legs && n_route &&
+    if (st == FL_OK && legs->separate && n_route &&
         route[0].w1 > route[0].w0) {
         fl_focus *ridges = NULL;
         size_t n_ridges = 0;
         st = fl_flow_leg_foci(route, n_route, route[0].w0, route[0].w1,
                               &ridges, &n_ridges, err);
+        if (st == FL_OK && n_ridges) {
+            f->ridge_run = malloc(n_ridges * sizeof *f->ridge_run);
+            if (!f->ridge_run)
+                st = fl_set_error(err, FL_ERR_NO_MEMORY,
+                                  "out of memory for the route's legs");
+        }
+        if (st == FL_OK && n_ridges)
+            n_ridges = chosen_ridges(ridges, f->ridge_run, n_ridges, legs,
+                                     &f->leg_runs);
         if (st == FL_OK && n_ridges)
             st = build_legs_flow(f, ridges, n_ridges, n_threads, err);
+        if (st == FL_OK && f->legs_flow) {
+            f->ridges = ridges; /* kept: which legs moved where */
+            f->n_ridges = n_ridges;
+            ridges = NULL;
+        }
         free(ridges);
         if (st == FL_OK && f->legs_flow)
             st = move_route_by(f, &route, &n_route, map_by_legs, NULL, err);

@@ -202,20 +202,35 @@ typedef enum fl_blend {
 FL_API fl_status fl_model_set_blend(fl_model *model, fl_blend blend,
                                     fl_error *err);
 
+/** What fl_model_set_separate_legs does with close route legs. */
+typedef enum fl_legs {
+    FL_LEGS_KEEP = 0,     /**< every leg stays where it is */
+    FL_LEGS_SEPARATE = 1, /**< all close legs are moved apart */
+    FL_LEGS_AUTO = 2      /**< the default: those whose moving folds nothing */
+} fl_legs;
+
 /**
- * For FL_BLEND_FLOW: when on, route legs that run side by side closer than
- * the new width W1 (U-turns, out-and-back stretches, hairpins) are first
- * moved apart to at least 1.4 W1 by a flow of their own about the ridge
- * between them, so that both corridors fit; the route moves with them.
- * Only legs of one piece of the route pair up (consecutive route
- * segments that share their ends): separate pieces side by side, such as
- * the two carriageways of one street, keep their places. Off by default
- * (a new model keeps every leg where it is: on real routes the moved
- * legs can fold the map where paired legs end at turns,
- * docs/quality.md); 1 moves them. Drops what fl_model_prepare built.
- * Fails with FL_ERR_INVALID_ARGUMENT on a NULL model.
+ * For FL_BLEND_FLOW: route legs that run side by side closer than the new
+ * width W1 (U-turns, out-and-back stretches, hairpins) can first be moved
+ * apart to at least 1.4 W1 by a flow of their own about the ridge between
+ * them, so that both corridors fit; the route moves with them. Only legs
+ * of one piece of the route pair up (consecutive route segments that
+ * share their ends): separate pieces side by side, such as the two
+ * carriageways of one street, keep their places.
+ *
+ * FL_LEGS_KEEP leaves every leg; FL_LEGS_SEPARATE moves all of them
+ * (where paired legs end at turns the moved route can fold the map,
+ * docs/quality.md); FL_LEGS_AUTO, the default, moves each run of paired
+ * legs only when the map then folds no cell of the quality report's grid
+ * (W0/2 over the frame) within the reach of the legs' move: all runs
+ * together when that folds nothing, else those that fold nothing on
+ * their own (together when that folds nothing, else the first), else
+ * none. Each try builds the model once more (fl_model_prepare takes that
+ * much longer on routes with close legs). Any other non-zero value is
+ * FL_LEGS_SEPARATE. Drops what fl_model_prepare built. Fails with
+ * FL_ERR_INVALID_ARGUMENT on a NULL model.
  */
-FL_API fl_status fl_model_set_separate_legs(fl_model *model, int on,
+FL_API fl_status fl_model_set_separate_legs(fl_model *model, int mode,
                                             fl_error *err);
 
 /**
@@ -302,6 +317,15 @@ FL_API fl_status fl_model_prepare(fl_model *model, int n_threads,
  */
 FL_API void fl_model_flow_stats(const fl_model *model, long *folds_left,
                                 int *repair_rounds);
+
+/**
+ * Close legs of the prepared flow model (fl_model_set_separate_legs):
+ * *runs the runs of legs closer than W1 that it found, *moved how many of
+ * them it moved apart. Any pointer may be NULL; both are 0 for a paper
+ * model, and *runs is 0 with FL_LEGS_KEEP (nothing is looked for).
+ */
+FL_API void fl_model_legs_stats(const fl_model *model, size_t *runs,
+                                size_t *moved);
 
 /* ------------------------------------------------------------------ */
 /* Warping                                                             */

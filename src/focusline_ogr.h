@@ -93,6 +93,8 @@ typedef struct fl_warp_stats {
     int blend;                  /* the fl_blend of the model (-blend) */
     long long n_fine_folds;     /* folded cells of the fine grid (W0/8,
                                  * near the route) */
+    size_t n_leg_runs;          /* runs of close route legs found (flow) */
+    size_t n_leg_runs_moved;    /* of them, moved apart (-legs) */
 } fl_warp_stats;
 
 /**

@@ -46,7 +46,7 @@ fl_model *fl_model_new(double xmin, double ymin, double xmax, double ymax,
     model->frame.ymin = ymin;
     model->frame.xmax = xmax;
     model->frame.ymax = ymax;
-    model->separate_legs = 0;
+    model->separate_legs = FL_LEGS_AUTO;
     model->zoom_turns = 1;
     return model;
 }
@@ -84,14 +84,16 @@ fl_status fl_model_set_blend(fl_model *model, fl_blend blend, fl_error *err)
     return FL_OK;
 }
 
-fl_status fl_model_set_separate_legs(fl_model *model, int on, fl_error *err)
+fl_status fl_model_set_separate_legs(fl_model *model, int mode, fl_error *err)
 {
     if (!model)
         return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
                             "fl_model_set_separate_legs: NULL model");
-    if ((on != 0) != model->separate_legs)
+    const int legs = mode == FL_LEGS_KEEP || mode == FL_LEGS_AUTO ? mode
+                                                                  : FL_LEGS_SEPARATE;
+    if (legs != model->separate_legs)
         unprepare(model);
-    model->separate_legs = on != 0;
+    model->separate_legs = legs;
     return FL_OK;
 }
 
@@ -130,6 +132,15 @@ void fl_model_flow_stats(const fl_model *model, long *folds_left,
         *folds_left = f ? f->folds_left : 0;
     if (repair_rounds)
         *repair_rounds = f ? f->repair_rounds : 0;
+}
+
+void fl_model_legs_stats(const fl_model *model, size_t *runs, size_t *moved)
+{
+    const fl_flow *f = model ? model->flow : NULL;
+    if (runs)
+        *runs = f ? f->leg_runs : 0;
+    if (moved)
+        *moved = f ? f->leg_runs_moved : 0;
 }
 
 /* Makes room for `extra` more segments in *array (n used, *capacity

@@ -150,6 +150,7 @@ static int option_arity(const char *arg)
         {"-blend", 1},      {"-grid", 1},        {"-report", 1},
         {"-conflicts", 0},  {"-corridor", 0},    {"-separate_legs", 0},
         {"-keep_legs", 0},  {"-roundabouts", 1}, {"-turns", 1},
+        {"-legs", 1},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
         if (EQUAL(arg, table[i].name))
@@ -273,9 +274,21 @@ static int apply(fl_warp_options *o, fl_warp_options_for_binary *b,
     } else if (EQUAL(opt, "-report")) {
         set_string(&o->report, a[0]);
     } else if (EQUAL(opt, "-separate_legs")) {
-        o->separate_legs = 1;
+        o->separate_legs = FL_LEGS_SEPARATE;
     } else if (EQUAL(opt, "-keep_legs")) {
-        o->separate_legs = 0;
+        o->separate_legs = FL_LEGS_KEEP;
+    } else if (EQUAL(opt, "-legs")) {
+        if (EQUAL(a[0], "auto")) {
+            o->separate_legs = FL_LEGS_AUTO;
+        } else if (EQUAL(a[0], "separate")) {
+            o->separate_legs = FL_LEGS_SEPARATE;
+        } else if (EQUAL(a[0], "keep")) {
+            o->separate_legs = FL_LEGS_KEEP;
+        } else {
+            CPLError(CE_Failure, CPLE_IllegalArg,
+                     "-legs: unknown value '%s' (known: auto, separate, keep)", a[0]);
+            return 0;
+        }
     } else if (EQUAL(opt, "-roundabouts")) {
         if (EQUAL(a[0], "enlarge") || EQUAL(a[0], "auto")) {
             o->roundabouts = 2;
@@ -400,14 +413,15 @@ fl_warp_options *fl_warp_options_new(char **argv,
     }
     if (!check_units(o))
         goto fail;
-    if (o->separate_legs == 1 && o->blend != FL_BLEND_FLOW) {
+    if ((o->separate_legs == FL_LEGS_SEPARATE || o->separate_legs == FL_LEGS_AUTO) &&
+        o->blend != FL_BLEND_FLOW) {
         CPLError(CE_Failure, CPLE_IllegalArg,
-                 "-separate_legs: only the flow blend moves route legs "
-                 "(not -blend paper)");
+                 "%s: only the flow blend moves route legs (not -blend paper)",
+                 o->separate_legs == FL_LEGS_AUTO ? "-legs auto" : "-separate_legs");
         goto fail;
     }
     if (o->separate_legs < 0)
-        o->separate_legs = 0;
+        o->separate_legs = o->blend == FL_BLEND_FLOW ? FL_LEGS_AUTO : FL_LEGS_KEEP;
     if (o->zoom_turns == 1 && o->blend != FL_BLEND_FLOW) {
         CPLError(CE_Failure, CPLE_IllegalArg,
                  "-turns zoom: only the flow blend zooms acute turns "

@@ -842,6 +842,7 @@ static void fill_stats(run *r)
     s->w_old = r->w_old;
     s->w_new = r->w_new;
     s->blend = (int)fl_model_get_blend(r->model);
+    fl_model_legs_stats(r->model, &s->n_leg_runs, &s->n_leg_runs_moved);
     s->damping = r->damping;
     s->densify = r->tolerance;
     s->n_vertices_in = (long long)r->warper.n_vertices_in;

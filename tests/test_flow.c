@@ -34,7 +34,7 @@ static fl_model *flow_model(const double *x, const double *y, size_t n,
                      FL_OK);
     assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
     /* the flow alone: legs stay where they are */
-    assert_int_equal(fl_model_set_separate_legs(m, 0, &err), FL_OK);
+    assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_KEEP, &err), FL_OK);
     if (prepare)
         assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     return m;
@@ -393,7 +393,7 @@ static void test_separate_legs_move_apart(void **state)
     fl_error err;
     const double x[4] = {0.0, 400.0, 400.0, 0.0}, y[4] = {0.0, 0.0, 15.0, 15.0};
     fl_model *m = flow_model(x, y, 4, 1000.0, 0);
-    assert_int_equal(fl_model_set_separate_legs(m, 1, &err), FL_OK);
+    assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_SEPARATE, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     const double lo = 7.5 - legs_level(7.5), hi = 7.5 + legs_level(7.5);
     assert_true(fabs(lo + 21.697) < 1e-3 && fabs(hi - 36.697) < 1e-3);
@@ -430,9 +430,10 @@ static void test_separate_legs_move_apart(void **state)
     fl_model_free(m);
 }
 
-/* A new model keeps its legs where they are; asked to, it moves the legs
- * of one piece apart, while separate pieces of the route side by side
- * (two carriageways) stay where they are. */
+/* A new model moves the legs of one piece apart where that folds nothing
+ * (FL_LEGS_AUTO, as this U-turn); FL_LEGS_KEEP keeps them, FL_LEGS_SEPARATE
+ * moves them; separate pieces of the route side by side (two
+ * carriageways) stay where they are. */
 static void test_legs_of_one_piece_move_apart_when_asked(void **state)
 {
     (void)state;
@@ -446,9 +447,18 @@ static void test_legs_of_one_piece_move_apart_when_asked(void **state)
                      FL_OK);
     assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    size_t runs = 0, moved = 0;
+    fl_model_legs_stats(m, &runs, &moved);
+    assert_true(runs == 1 && moved == 1);
+    FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, 7.5 - legs_level(7.5), 0.05);
+    FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 7.5 + legs_level(7.5), 0.05);
+    assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_KEEP, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    fl_model_legs_stats(m, &runs, &moved);
+    assert_true(runs == 0 && moved == 0);
     FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, 0.0, 1e-9);
     FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 15.0, 1e-9);
-    assert_int_equal(fl_model_set_separate_legs(m, 1, &err), FL_OK);
+    assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_SEPARATE, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, 7.5 - legs_level(7.5), 0.05);
     FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 7.5 + legs_level(7.5), 0.05);
@@ -464,10 +474,45 @@ static void test_legs_of_one_piece_move_apart_when_asked(void **state)
                                                NULL, &err),
                          FL_OK);
     assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
-    assert_int_equal(fl_model_set_separate_legs(m, 1, &err), FL_OK);
+    assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_SEPARATE, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, 0.0, 1e-9);
     FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 15.0, 1e-9);
+    fl_model_free(m);
+}
+
+/* Where moving the legs apart folds the map, FL_LEGS_AUTO keeps them: a
+ * U-turn whose second leg turns north at its end folds 6 cells of the
+ * report's grid (4 m from the frame's corner) where the moved leg meets
+ * the turn; auto gives the map of FL_LEGS_KEEP, which folds none. */
+static void test_auto_keeps_legs_whose_moving_folds(void **state)
+{
+    (void)state;
+    fl_error err;
+    const double x[5] = {0.0, 300.0, 300.0, 0.0, 0.0};
+    const double y[5] = {0.0, 0.0, 15.0, 15.0, 200.0};
+    fl_model *m = flow_model(x, y, 5, 1000.0, 0);
+    assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_SEPARATE, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    assert_true(folded_triangles(m, -200.0, -200.0, 500.0, 400.0, 4.0) > 0);
+    double sx = 150.0, sy = 15.0;
+    fl_warp_xy(m, &sx, sizeof sx, &sy, sizeof sy, 1, NULL, NULL);
+    assert_true(sy > 30.0); /* moved apart */
+    assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_AUTO, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    size_t runs = 0, moved = 9;
+    fl_model_legs_stats(m, &runs, &moved);
+    assert_true(runs == 1 && moved == 0);
+    assert_int_equal(folded_triangles(m, -200.0, -200.0, 500.0, 400.0, 4.0), 0);
+    fl_model *keep = flow_model(x, y, 5, 1000.0, 1);
+    for (double px = -100.0; px <= 400.0; px += 12.5)
+        for (double py = -100.0; py <= 300.0; py += 12.5) {
+            double ax = px, ay = py, bx = px, by = py;
+            fl_warp_xy(m, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+            fl_warp_xy(keep, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+            assert_true(ax == bx && ay == by);
+        }
+    fl_model_free(keep);
     fl_model_free(m);
 }
 
@@ -965,6 +1010,7 @@ int main(void)
         cmocka_unit_test(test_close_carriageways_leave_the_street_between),
         cmocka_unit_test(test_separate_legs_move_apart),
         cmocka_unit_test(test_legs_of_one_piece_move_apart_when_asked),
+        cmocka_unit_test(test_auto_keeps_legs_whose_moving_folds),
         cmocka_unit_test(test_kept_line_stays_like_the_route),
         cmocka_unit_test(test_roundabout_is_enlarged),
         cmocka_unit_test(test_curved_route_stays_put),

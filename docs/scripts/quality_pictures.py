@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Draws the pictures of docs/quality.md: the demo town before the warp,
 with the paper's model and with the flow model (and the flow with
--separate_legs for the parallel legs, with -turns none for the acute turn),
+-legs keep for the parallel legs, with -turns none for the acute turn),
 zoomed on a route end, on the acute turn, on the roundabout (also with a
 fountain on its island, kept and enlarged) and on the parallel legs. Runs ogrfocusline from a build tree.
 
@@ -36,7 +36,8 @@ VIEWS = [
 # the panels after "before": label and the options that make them
 PANELS = [("-blend paper", ["-blend", "paper"]),
           ("-blend flow (default)", ["-blend", "flow"])]
-LEGS_PANEL = ("-blend flow -separate_legs", ["-blend", "flow", "-separate_legs"])
+LEGS_PANEL = ("-blend flow -legs keep", ["-blend", "flow", "-legs", "keep"])
+LEGS_DEFAULT = ("-blend flow (default: legs moved apart)", ["-blend", "flow"])
 TURNS_PANEL = ("-blend flow -turns none", ["-blend", "flow", "-turns", "none"])
 EXTRA = {"parallel_legs": LEGS_PANEL, "acute_turn": TURNS_PANEL}
 ISLAND_PANELS = [("-roundabouts keep", ["-roundabouts", "keep"]),
@@ -74,7 +75,7 @@ def main(argv):
     town_with_fountain(town, island)
     for name, layer, box, what in VIEWS:
         panels = PANELS if name not in EXTRA else (
-            [PANELS[0], PANELS[1], EXTRA[name]] if name == "parallel_legs"
+            [PANELS[0], EXTRA[name], LEGS_DEFAULT] if name == "parallel_legs"
             else [PANELS[0], EXTRA[name], PANELS[1]])
         source = town
         if name == "roundabout_island":

@@ -290,21 +290,25 @@ def valid_map_through_ogr2ogr(tmp_path, body, town=TOWN):
     return out
 
 
-@pytest.mark.parametrize("element", ["<SeparateLegs/>", "<KeepLegs/>"])
-def test_separate_and_keep_legs_equal_ogrfocusline(tmp_path, element):
+@pytest.mark.parametrize("element, option, other", [
+    ("<SeparateLegs/>", ["-separate_legs"], ["-keep_legs"]),
+    ("<KeepLegs/>", ["-keep_legs"], ["-separate_legs"]),
+    ("<Legs>keep</Legs>", ["-legs", "keep"], ["-legs", "separate"]),
+    # the default: route_parallel's legs move apart (nothing folds)
+    ("<Legs>auto</Legs>", [], ["-keep_legs"]),
+])
+def test_legs_elements_equal_ogrfocusline(tmp_path, element, option, other):
     out = valid_map_through_ogr2ogr(tmp_path, """<Route layer="route_parallel"/>
   <Width old="8m" new="40m"/>
   <Grid>50</Grid>
   %s""" % element)
-    ref, other = tmp_path / "cli.gpkg", tmp_path / "other.gpkg"
+    ref, differs = tmp_path / "cli.gpkg", tmp_path / "other.gpkg"
     args = ("-route_layer", "route_parallel", "-width", "8m", "40m", "-grid", "50")
-    option = "-separate_legs" if "Separate" in element else "-keep_legs"
-    ogrfocusline(*args, option, ref, TOWN)
-    ogrfocusline(*args, "-keep_legs" if option == "-separate_legs" else "-separate_legs",
-                 other, TOWN)
+    ogrfocusline(*args, *option, ref, TOWN)
+    ogrfocusline(*args, *other, differs, TOWN)
     assert_same_map(out, ref)
     # one moves the legs, the other does not: the routes differ by metres
-    assert largest_move(out, other, "route_parallel") > 5.0
+    assert largest_move(out, differs, "route_parallel") > 5.0
 
 
 def station_circle_radii(path):

@@ -337,33 +337,38 @@ def test_warp_map_blend_paper_equals_ogrfocusline_blend_paper(qgis_app, town_lay
                             {k: v[1] for k, v in other.items()}) > 1e-3
 
 
-def test_warp_map_keep_legs_equals_ogrfocusline_keep_legs(qgis_app, town_layer,
-                                                           tmp_path):
+def test_warp_map_legs_equal_ogrfocusline_legs(qgis_app, town_layer, tmp_path):
     from qgis.core import QgsApplication
     for alg in QgsApplication.processingRegistry().providerById("focusline").algorithms():
-        param = alg.parameterDefinition("SEPARATE_LEGS")
-        assert param is not None and param.defaultValue() is False, alg.id()
-        assert "-separate_legs" in alg.shortHelpString(), alg.id()
-        assert "-keep_legs" in alg.shortHelpString(), alg.id()
+        param = alg.parameterDefinition("LEGS")
+        assert param is not None and param.defaultValue() == "auto", alg.id()
+        assert param.options() == ["auto", "separate", "keep"], alg.id()
+        for option in ("-legs", "-separate_legs", "-keep_legs"):
+            assert option in alg.shortHelpString(), (alg.id(), option)
     layers = ["streets", "pois", "buildings"]
     parallel = TOWN_CLI[:TOWN_CLI.index("route")] + ["route_parallel", "-densify", "0.1m",
                                                       "-grid", "100.0m"]
-    for legs, option in ((False, "-keep_legs"), (True, "-separate_legs")):
-        out = str(tmp_path / ("plugin%s.gpkg" % option))
-        run("focusline:warpmap", {
-            "INPUTS": [town_layer(n) for n in layers], "ROUTE": town_layer("route_parallel"),
-            "GRID": 100, "SEPARATE_LEGS": legs, "OUTPUT": out})
-        ref = str(tmp_path / ("cli%s.gpkg" % option))
-        code, err = ogrfocusline(*parallel, option, ref, TOWN)
+    for legs in ("keep", "separate", "auto", None):
+        name = legs or "default"
+        out = str(tmp_path / ("plugin-%s.gpkg" % name))
+        params = {"INPUTS": [town_layer(n) for n in layers],
+                  "ROUTE": town_layer("route_parallel"), "GRID": 100, "OUTPUT": out}
+        if legs:
+            params["LEGS"] = legs
+        run("focusline:warpmap", params)
+        ref = str(tmp_path / ("cli-%s.gpkg" % name))
+        code, err = ogrfocusline(*parallel, *(["-legs", legs] if legs else []), ref, TOWN)
         assert code == 0, err
         for n in layers + ["route_parallel", "grid"]:
-            assert assert_same_layer(out, n, ref, n) > 0, n
+            assert assert_same_layer(out, n, ref, n) > 0, (name, n)
     # the legs of route_parallel are 35 m apart: moving them apart changes
-    # the map
-    a = features(str(tmp_path / "plugin-keep_legs.gpkg"), "pois")
-    b = features(str(tmp_path / "plugin-separate_legs.gpkg"), "pois")
-    assert worst_difference({k: v[1] for k, v in a.items()},
-                            {k: v[1] for k, v in b.items()}) > 1e-3
+    # the map, and the default moves them (nothing folds there)
+    pois = {name: features(str(tmp_path / ("plugin-%s.gpkg" % name)), "pois")
+            for name in ("keep", "separate", "default")}
+    assert worst_difference({k: v[1] for k, v in pois["keep"].items()},
+                            {k: v[1] for k, v in pois["separate"].items()}) > 1e-3
+    assert worst_difference({k: v[1] for k, v in pois["default"].items()},
+                            {k: v[1] for k, v in pois["separate"].items()}) == 0.0
 
 
 def test_warp_map_roundabouts_off_equals_ogrfocusline_roundabouts_none(qgis_app, town_layer,

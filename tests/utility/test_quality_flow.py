@@ -130,14 +130,15 @@ def test_turns_zoom_needs_the_flow_blend(tmp_path):
     assert a["corridor_intrusions"]["count"] == 69
 
 
-@pytest.mark.parametrize("option", [[], ["-keep_legs"]])
+@pytest.mark.parametrize("option", [["-keep_legs"], ["-legs", "keep"]])
 def test_parallel_legs_with_the_flow_model_kept_in_place(tmp_path, option):
     r = report(tmp_path, "-route_layer", "route_parallel", *option, TOWN)
     c = r["corridor_intrusions"]
-    # paper: 37 intrusions, 386 folds; legs moved apart (-separate_legs): 2
+    # paper: 37 intrusions, 386 folds; legs moved apart (the default): 2
     assert c["count"] == 13 and c["moved_out"] == 229
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
+    assert r["close_legs"] == {"runs": 0, "moved_apart": 0}
 
 
 def test_an_acute_turn_is_not_a_pair_of_legs(tmp_path):
@@ -268,13 +269,18 @@ def test_lines_farther_apart_than_the_tolerance_do_not_cross(tmp_path):
     assert r["new_crossings"]["count"] == 0
 
 
-def test_separate_legs_moves_close_legs_apart(tmp_path):
+@pytest.mark.parametrize("option", [[], ["-legs", "auto"], ["-legs", "separate"],
+                                    ["-separate_legs"]])
+def test_separate_legs_moves_close_legs_apart(tmp_path, option):
     from osgeo import ogr
-    r = report(tmp_path, "-route_layer", "route_parallel", "-separate_legs", TOWN)
+    r = report(tmp_path, "-route_layer", "route_parallel", *option, TOWN)
     c = r["corridor_intrusions"]
-    # with -keep_legs (the default): 13 intrusions, legs 35 m apart
+    # with -keep_legs: 13 intrusions, legs 35 m apart; moving them folds
+    # nothing, so the default (auto) moves them too
     assert c["count"] == 2 and c["moved_out"] == 240
     assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
+    assert r["folds"]["fine"]["count"] == 0
+    assert r["close_legs"] == {"runs": 1, "moved_apart": 1}
     ds = ogr.Open(str(tmp_path / "out.gpkg"))
     feature = ds.GetLayerByName("route_parallel").GetNextFeature()
     pts = feature.GetGeometryRef().GetPoints()
@@ -297,12 +303,32 @@ def test_separate_legs_moves_close_legs_apart(tmp_path):
         assert abs(p[0] - (500917.5 - level)) < 0.05
 
 
-def test_separate_legs_needs_the_flow_blend(tmp_path):
-    rc, _, err = run("-route_layer", "route_parallel", "-separate_legs", "-blend", "paper",
+@pytest.mark.parametrize("option, name", [
+    (["-separate_legs"], "-separate_legs"), (["-legs", "separate"], "-separate_legs"),
+    (["-legs", "auto"], "-legs auto")])
+def test_separate_legs_needs_the_flow_blend(tmp_path, option, name):
+    rc, _, err = run("-route_layer", "route_parallel", *option, "-blend", "paper",
                      tmp_path / "out.gpkg", TOWN)
     assert rc == 1
-    assert "-separate_legs: only the flow blend moves route legs" in err
+    assert name + ": only the flow blend moves route legs" in err
     assert not (tmp_path / "out.gpkg").exists()
+
+
+def test_legs_takes_auto_separate_or_keep(tmp_path):
+    rc, _, err = run("-route_layer", "route_parallel", "-legs", "apart",
+                     tmp_path / "out.gpkg", TOWN)
+    assert rc == 1
+    assert "-legs: unknown value 'apart' (known: auto, separate, keep)" in err
+    assert not (tmp_path / "out.gpkg").exists()
+
+
+def test_the_summary_says_which_legs_moved(tmp_path):
+    rc, _, err = run("-route_layer", "route_parallel", tmp_path / "out.gpkg", TOWN)
+    assert rc == 0, err
+    assert "close legs: 1 of 1 runs moved apart" in err
+    rc, _, err = run("-route_layer", "route", tmp_path / "out2.gpkg", TOWN)
+    assert rc == 0, err
+    assert "close legs" not in err
 
 
 def test_keep_legs_with_the_paper_blend_is_the_paper_model(tmp_path):

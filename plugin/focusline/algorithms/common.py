@@ -28,6 +28,7 @@ UNITS = [
 # ogrfocusline's -blend values, the default (as in fl_warp_options_new) first;
 # the parameter's values are these words (BLEND=paper), not indices
 BLENDS = ["flow", "paper"]
+LEGS = ["auto", "separate", "keep"]
 
 COMMON_HELP = """
 <p><b>Route</b>: a line layer; every segment becomes a focus line that pushes
@@ -57,13 +58,16 @@ paper's blend; the damping length does not apply to the route. It takes a few
 seconds more. <i>paper</i>: the paper's model exactly, every focus weighted by the
 inverse square of its distance; it opens the corridor only partly around
 turns and can fold the map at sharp turns.
-<b>Move route legs apart</b> (flow only, as ogrfocusline's -separate_legs,
-off by default, which is -keep_legs): legs of one piece of the route that run
-side by side closer than the new width (a U-turn, an out-and-back stretch)
-are first moved apart to at least 1.4 times it, so that both corridors fit;
-the route moves with them. Separate pieces side by side (the two carriageways
-of one street) keep their places. Off by default because on some real routes
-the moved legs fold the map where paired legs end at turns.
+<b>Close route legs</b> (flow only, as ogrfocusline's -legs): legs of one
+piece of the route that run side by side closer than the new width (a
+U-turn, an out-and-back stretch) can first be moved apart to at least 1.4
+times it, so that both corridors fit; the route moves with them. Separate
+pieces side by side (the two carriageways of one street) keep their places.
+<i>auto</i> (the default): each run of such legs is moved only if the map
+then folds no cell of the quality report's grid near it (the model is
+built once more per try, a few seconds). <i>separate</i> (-separate_legs):
+all of them, even where the moved legs fold the map at turns. <i>keep</i>
+(-keep_legs): none.
 <b>Keep roundabouts on the route round</b> (as -roundabouts enlarge, the
 default; off is -roundabouts none): closed, round lines of the inputs that
 the route runs along are found; the flow keeps the rest of their ring with
@@ -96,7 +100,7 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
     DENSIFY = "DENSIFY"
     GRID = "GRID"
     BLEND = "BLEND"
-    SEPARATE_LEGS = "SEPARATE_LEGS"
+    LEGS = "LEGS"
     ROUNDABOUTS = "ROUNDABOUTS"
     TURNS = "TURNS"
 
@@ -143,9 +147,9 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
             QgsProcessingParameterNumber.Double, grid_default, minValue=0.0))
         self.addParameter(QgsProcessingParameterEnum(
             self.BLEND, "Blend", BLENDS, defaultValue=BLENDS[0], usesStaticStrings=True))
-        self.addParameter(QgsProcessingParameterBoolean(
-            self.SEPARATE_LEGS, "Move route legs closer than the new width apart (flow)",
-            defaultValue=False))
+        self.addParameter(QgsProcessingParameterEnum(
+            self.LEGS, "Route legs closer than the new width (flow)", LEGS,
+            defaultValue=LEGS[0], usesStaticStrings=True))
         self.addParameter(QgsProcessingParameterBoolean(
             self.ROUNDABOUTS, "Keep roundabouts on the route round", defaultValue=True))
         self.addParameter(QgsProcessingParameterBoolean(
@@ -221,8 +225,8 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
         args += ["-blend", blend]
         if blend == "flow":
             # the paper's blend never moves legs: the parameter is moot there
-            separate = self.parameterAsBoolean(parameters, self.SEPARATE_LEGS, context)
-            args += ["-separate_legs" if separate else "-keep_legs"]
+            args += ["-legs", self.parameterAsEnumString(parameters, self.LEGS, context)
+                     or LEGS[0]]
             # the paper's blend zooms nothing either
             if not self.parameterAsBoolean(parameters, self.TURNS, context):
                 args += ["-turns", "none"]

@@ -1,0 +1,218 @@
+/*
+ * flow_legs_auto.c: which close legs the flow model moves apart.
+ *
+ * Moving close legs apart (flow_legs.c) clears what lies between them,
+ * but where paired legs end at a turn the route's flow, pushing the map
+ * away from the moved route, can compress it into a crease that folds
+ * (docs/quality.md). With FL_LEGS_AUTO the model is built with every run
+ * of paired legs moved, and the cells of the quality report's fold grid
+ * (every W0/2 over the frame, the same cells) within the reach of the
+ * legs' flow are warped: when none folds, that is the model. Otherwise the
+ * runs nearest to the folded cells are left where they are and the model
+ * is built again with the others, until nothing folds near the moved legs
+ * or no run is left to move (at most one build more than there are runs;
+ * two or three on the routes of docs/quality.md).
+ */
+#include "fl_flow.h"
+
+#include "fl_parallel.h"
+
+#include <math.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The report's coarsest grid: it coarsens beyond this many points. */
+#define FL_FOLD_GRID_POINTS 4000000.0
+
+/* Rows of cells per job. */
+#define FL_FOLD_ROWS 16
+
+typedef struct fold_job {
+    const fl_flow *flow;
+    double x0, y0, gx, gy; /* the grid's origin and cell */
+    size_t i0, i1, j0, j1; /* cells [i0, i1) x [j0, j1) */
+    atomic_long folds;
+    double *at;            /* centres of the first max_at folded cells */
+    size_t max_at;
+} fold_job;
+
+/* Twice the signed area of triangle a, b, c. */
+static double orientation(const double *a, const double *b, const double *c)
+{
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+static void warp_row(const fold_job *job, size_t j, double *row)
+{
+    for (size_t i = job->i0; i <= job->i1; i++) {
+        double *p = row + 2 * (i - job->i0);
+        p[0] = job->x0 + job->gx * (double)i;
+        p[1] = job->y0 + job->gy * (double)j;
+        fl_flow_warp_point(job->flow, &p[0], &p[1]);
+    }
+}
+
+/* The rows of cells [j, j + FL_FOLD_ROWS) of the job's band k. */
+static void fold_rows(void *ctx, size_t k)
+{
+    fold_job *job = ctx;
+    const size_t n = job->i1 - job->i0 + 1;
+    double *rows[2] = {malloc(2 * n * sizeof(double)), malloc(2 * n * sizeof(double))};
+    if (!rows[0] || !rows[1]) {
+        /* counted as folded: the legs stay where they are */
+        atomic_fetch_add(&job->folds, 1);
+        free(rows[0]);
+        free(rows[1]);
+        return;
+    }
+    const size_t j0 = job->j0 + k * FL_FOLD_ROWS;
+    const size_t j1 = j0 + FL_FOLD_ROWS < job->j1 ? j0 + FL_FOLD_ROWS : job->j1;
+    warp_row(job, j0, rows[0]);
+    for (size_t j = j0; j < j1; j++) {
+        const double *lo = rows[(j - j0) & 1];
+        double *up = rows[(j - j0 + 1) & 1];
+        warp_row(job, j + 1, up);
+        for (size_t i = 0; i + 1 < n; i++) {
+            const double *p00 = lo + 2 * i, *p10 = lo + 2 * i + 2;
+            const double *p01 = up + 2 * i, *p11 = up + 2 * i + 2;
+            if (orientation(p00, p10, p11) > 0.0 && orientation(p00, p11, p01) > 0.0)
+                continue;
+            const long k_at = atomic_fetch_add(&job->folds, 1);
+            if (job->at && (size_t)k_at < job->max_at) {
+                job->at[2 * k_at] = job->x0 + job->gx * ((double)(job->i0 + i) + 0.5);
+                job->at[2 * k_at + 1] = job->y0 + job->gy * ((double)j + 0.5);
+            }
+        }
+    }
+    free(rows[0]);
+    free(rows[1]);
+}
+
+/* [*lo, *hi): the cells of n of size g from origin o that meet [a, b]. */
+static void cell_range(double o, double g, size_t n, double a, double b, size_t *lo,
+                       size_t *hi)
+{
+    const double u = floor((a - o) / g), v = ceil((b - o) / g);
+    *lo = u <= 0.0 ? 0 : (u >= (double)n ? n : (size_t)u);
+    *hi = v <= 0.0 ? 0 : (v >= (double)n ? n : (size_t)v);
+}
+
+long fl_flow_folds_near_legs(const fl_flow *f, int n_threads, double *at,
+                             size_t max_at)
+{
+    const fl_flow *legs = f->legs_flow;
+    if (!legs || !legs->tiles)
+        return 0;
+    /* the report's grid: cells of about W0/2 that fit the frame */
+    const fl_frame *fr = &f->frame;
+    const double w = fr->xmax - fr->xmin, h = fr->ymax - fr->ymin;
+    double step = f->p.w0;
+    while ((w / step + 1.0) * (h / step + 1.0) > FL_FOLD_GRID_POINTS)
+        step *= 2.0;
+    const size_t nx = (size_t)ceil(w / step), ny = (size_t)ceil(h / step);
+    fold_job job = {.flow = f, .x0 = fr->xmin, .y0 = fr->ymin,
+                    .gx = w / (double)nx, .gy = h / (double)ny, .at = at,
+                    .max_at = max_at};
+    atomic_init(&job.folds, 0);
+    /* within the legs' flow's grid: nothing moves apart beyond it */
+    const double lx1 = legs->x0 + (double)(legs->ni - 1) * legs->p.h;
+    const double ly1 = legs->y0 + (double)(legs->nj - 1) * legs->p.h;
+    cell_range(job.x0, job.gx, nx, legs->x0, lx1, &job.i0, &job.i1);
+    cell_range(job.y0, job.gy, ny, legs->y0, ly1, &job.j0, &job.j1);
+    if (job.i1 <= job.i0 || job.j1 <= job.j0)
+        return 0;
+    const size_t bands = (job.j1 - job.j0 + FL_FOLD_ROWS - 1) / FL_FOLD_ROWS;
+    fl_parallel_for(bands, n_threads, fold_rows, &job);
+    return atomic_load(&job.folds);
+}
+
+/* Folded cells whose nearest ridge is looked up: enough to find the
+ * runs that fold. */
+#define FL_FOLDS_LOOKED_AT 256
+
+static double segment_distance(const fl_focus *g, double x, double y)
+{
+    double u = (x - g->ax) * g->ux + (y - g->ay) * g->uy;
+    u = u < 0.0 ? 0.0 : (u > g->length ? g->length : u);
+    return hypot(g->ax + u * g->ux - x, g->ay + u * g->uy - y);
+}
+
+/* Leaves in place (use[r] = 0) the run of the ridge nearest to each of
+ * the n folded cells at; returns how many runs it left. */
+static size_t drop_folding_runs(const fl_flow *f, const double *at, size_t n,
+                                unsigned char *use)
+{
+    size_t dropped = 0;
+    for (size_t k = 0; k < n; k++) {
+        double best = INFINITY;
+        size_t run = 0;
+        for (size_t i = 0; i < f->n_ridges; i++) {
+            const double d = segment_distance(&f->ridges[i], at[2 * k], at[2 * k + 1]);
+            if (d < best) {
+                best = d;
+                run = f->ridge_run[i];
+            }
+        }
+        if (isfinite(best) && use[run]) {
+            use[run] = 0;
+            dropped++;
+        }
+    }
+    return dropped;
+}
+
+fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
+                        fl_error *err)
+{
+    *out = NULL;
+    if (model->separate_legs != FL_LEGS_AUTO) {
+        const fl_legs_choice choice = {model->separate_legs != FL_LEGS_KEEP, NULL, 0};
+        fl_status st = fl_flow_build_with(model, &choice, n_threads, out, err);
+        if (st == FL_OK && (*out)->legs_flow)
+            (*out)->leg_runs_moved = (*out)->leg_runs;
+        return st;
+    }
+    unsigned char *use = NULL; /* NULL: every run */
+    size_t runs = 0, moving = 0;
+    double at[2 * FL_FOLDS_LOOKED_AT];
+    fl_status st = FL_OK;
+    for (;;) {
+        const fl_legs_choice choice = {1, use, runs};
+        fl_flow *f = NULL;
+        st = fl_flow_build_with(model, &choice, n_threads, &f, err);
+        if (st != FL_OK)
+            break;
+        if (!use)
+            runs = moving = f->leg_runs;
+        f->leg_runs = runs;
+        f->leg_runs_moved = f->legs_flow ? moving : 0;
+        const long folds = f->legs_flow ? fl_flow_folds_near_legs(f, n_threads, at,
+                                                                  FL_FOLDS_LOOKED_AT)
+                                        : 0;
+        if (folds == 0) {
+            *out = f;
+            break;
+        }
+        if (!use) {
+            use = malloc(runs);
+            if (!use) {
+                fl_flow_free(f);
+                st = fl_set_error(err, FL_ERR_NO_MEMORY,
+                                  "out of memory for the route's legs");
+                break;
+            }
+            memset(use, 1, runs);
+        }
+        size_t dropped = drop_folding_runs(
+            f, at, folds < FL_FOLDS_LOOKED_AT ? (size_t)folds : FL_FOLDS_LOOKED_AT, use);
+        if (dropped == 0) { /* cannot happen: every fold has a nearest run */
+            memset(use, 0, runs);
+            dropped = moving;
+        }
+        moving -= dropped;
+        fl_flow_free(f);
+    }
+    free(use);
+    return st;
+}
