@@ -330,6 +330,13 @@ double fl_flow_keep(const fl_flow *flow, double x, double y);
 /* flow_repair.c: smooths the node displacements and grows the repair
  * window around folded cells until none is left (or the rounds run out). */
 fl_status fl_flow_repair(fl_flow *flow, int n_threads, fl_error *err);
+/* One more round of the repair around the n points xy (x, y pairs, where
+ * the route's map is applied: after fl_flow_pre_map), out to radius. */
+fl_status fl_flow_repair_around(fl_flow *flow, const double *xy, size_t n,
+                                double radius, int n_threads, fl_error *err);
+/* What comes before the route's map: the focus points, the legs' flow,
+ * the turns' zooms and the roundabouts' enlargements. */
+void fl_flow_pre_map(const fl_flow *flow, double *x, double *y);
 
 /* Which close legs the flow moves apart: none (separate 0), or the runs
  * of ridge segments (fl_flow_leg_foci; a run: segments that share their
@@ -346,14 +353,10 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
                              int n_threads, fl_flow **out, fl_error *err);
 /* flow_legs_auto.c: builds it as the model asks; with FL_LEGS_AUTO, moves
  * apart the close legs whose moving folds no cell of the quality report's
- * grid (fl_flow_folds_near_legs). *out is the caller's (fl_flow_free). */
+ * grid near them, after repairing there. *out is the caller's
+ * (fl_flow_free). */
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
                         fl_error *err);
-/* The cells of the quality report's fold grid (W0/2 over the frame) that
- * fold within the reach of the legs' flow; 0 without one. The centres of
- * the first max_at go to at (x, y pairs), when not NULL. */
-long fl_flow_folds_near_legs(const fl_flow *flow, int n_threads, double *at,
-                             size_t max_at);
 void fl_flow_free(fl_flow *flow);
 /* The whole map of the flow blend at one finite point. */
 void fl_flow_warp_point(const fl_flow *flow, double *x, double *y);

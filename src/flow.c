@@ -271,7 +271,7 @@ static void rings_map(const fl_flow *f, double *x, double *y)
 /* What comes before the route's map: the focus points (the paper's
  * blend), then the legs' flow, then the turns' zooms and the roundabouts'
  * enlargements. */
-static void pre_map(const fl_flow *f, double *x, double *y)
+void fl_flow_pre_map(const fl_flow *f, double *x, double *y)
 {
     if (f->n_points)
         fl_blend_foci(&f->frame, f->points, f->n_points, x, y);
@@ -291,7 +291,7 @@ static void with_ends(fl_focus *g, double ax, double ay, double bx, double by)
 
 void fl_flow_warp_point(const fl_flow *f, double *x, double *y)
 {
-    pre_map(f, x, y);
+    fl_flow_pre_map(f, x, y);
     if (f->tiles)
         route_map(f, x, y);
     if (f->n_free)
@@ -406,7 +406,7 @@ static fl_focus moved_line(const fl_flow *f, const fl_focus *src)
 {
     double xy[4] = {src->ax, src->ay, src->bx, src->by};
     for (int e = 0; e < 2; e++) {
-        pre_map(f, &xy[2 * e], &xy[2 * e + 1]);
+        fl_flow_pre_map(f, &xy[2 * e], &xy[2 * e + 1]);
         if (f->tiles)
             route_map(f, &xy[2 * e], &xy[2 * e + 1]);
     }

@@ -7,11 +7,15 @@
  * (docs/quality.md). With FL_LEGS_AUTO the model is built with every run
  * of paired legs moved, and the cells of the quality report's fold grid
  * (every W0/2 over the frame, the same cells) within the reach of the
- * legs' flow are warped: when none folds, that is the model. Otherwise the
- * runs nearest to the folded cells are left where they are and the model
- * is built again with the others, until nothing folds near the moved legs
- * or no run is left to move (at most one build more than there are runs;
- * two or three on the routes of docs/quality.md).
+ * legs' flow are warped. Where cells fold, the flow's repair
+ * (flow_repair.c) takes up to four more rounds around them (the creases
+ * where moved legs meet a turn are narrow: smoothing the displacement
+ * there usually unfolds them). When cells still fold, the runs nearest to
+ * them are left where they are and the model is built again with the
+ * others, until nothing folds near the moved legs or no run is left to
+ * move (at most one build more than there are runs). FL_LEGS_SEPARATE
+ * moves every run and takes the same repair rounds, but keeps what they
+ * leave.
  */
 #include "fl_flow.h"
 
@@ -98,8 +102,12 @@ static void cell_range(double o, double g, size_t n, double a, double b, size_t 
     *hi = v <= 0.0 ? 0 : (v >= (double)n ? n : (size_t)v);
 }
 
-long fl_flow_folds_near_legs(const fl_flow *f, int n_threads, double *at,
-                             size_t max_at)
+/* The cells of the quality report's fold grid (W0/2 over the frame) that
+ * fold within the reach of the legs' flow (and within box, xmin ymin xmax
+ * ymax, when not NULL); 0 without one. The centres of the first max_at go
+ * to at (x, y pairs). */
+static long folds_near_legs(const fl_flow *f, int n_threads, const double *box,
+                            double *at, size_t max_at)
 {
     const fl_flow *legs = f->legs_flow;
     if (!legs || !legs->tiles)
@@ -116,16 +124,27 @@ long fl_flow_folds_near_legs(const fl_flow *f, int n_threads, double *at,
                     .max_at = max_at};
     atomic_init(&job.folds, 0);
     /* within the legs' flow's grid: nothing moves apart beyond it */
-    const double lx1 = legs->x0 + (double)(legs->ni - 1) * legs->p.h;
-    const double ly1 = legs->y0 + (double)(legs->nj - 1) * legs->p.h;
-    cell_range(job.x0, job.gx, nx, legs->x0, lx1, &job.i0, &job.i1);
-    cell_range(job.y0, job.gy, ny, legs->y0, ly1, &job.j0, &job.j1);
+    double lx0 = legs->x0, ly0 = legs->y0;
+    double lx1 = legs->x0 + (double)(legs->ni - 1) * legs->p.h;
+    double ly1 = legs->y0 + (double)(legs->nj - 1) * legs->p.h;
+    if (box) {
+        lx0 = fmax(lx0, box[0]);
+        ly0 = fmax(ly0, box[1]);
+        lx1 = fmin(lx1, box[2]);
+        ly1 = fmin(ly1, box[3]);
+    }
+    cell_range(job.x0, job.gx, nx, lx0, lx1, &job.i0, &job.i1);
+    cell_range(job.y0, job.gy, ny, ly0, ly1, &job.j0, &job.j1);
     if (job.i1 <= job.i0 || job.j1 <= job.j0)
         return 0;
     const size_t bands = (job.j1 - job.j0 + FL_FOLD_ROWS - 1) / FL_FOLD_ROWS;
     fl_parallel_for(bands, n_threads, fold_rows, &job);
     return atomic_load(&job.folds);
 }
+
+/* Repair rounds (fl_flow_repair_around) around what folds near the moved
+ * legs before their runs are left where they were. */
+#define FL_LEGS_REPAIR_ROUNDS 4
 
 /* Folded cells whose nearest ridge is looked up: enough to find the
  * runs that fold. */
@@ -162,6 +181,45 @@ static size_t drop_folding_runs(const fl_flow *f, const double *at, size_t n,
     return dropped;
 }
 
+/* Repair rounds around the folded cells at (max_at of them listed) until
+ * none folds near the legs or the rounds run out; the folds left. A round
+ * changes the map only near the cells it repairs, so the cells are
+ * checked again there (the listed cells' box, grown by the radius and
+ * twice how far the maps before the route's moved them), and everywhere
+ * once none is left there. */
+static long repair_near_legs(fl_flow *f, double *at, size_t max_at, long folds,
+                             int rounds, int n_threads, fl_status *st, fl_error *err)
+{
+    double r = f->p.r_win;
+    for (int k = 0; k < rounds && folds > 0; k++) {
+        const size_t n = folds < (long)max_at ? (size_t)folds : max_at;
+        double box[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY}, moved = 0.0;
+        for (size_t m = 0; m < n; m++) {
+            const double x = at[2 * m], y = at[2 * m + 1];
+            box[0] = fmin(box[0], x);
+            box[1] = fmin(box[1], y);
+            box[2] = fmax(box[2], x);
+            box[3] = fmax(box[3], y);
+            fl_flow_pre_map(f, &at[2 * m], &at[2 * m + 1]);
+            moved = fmax(moved, hypot(at[2 * m] - x, at[2 * m + 1] - y));
+        }
+        *st = fl_flow_repair_around(f, at, n, r, n_threads, err);
+        if (*st != FL_OK)
+            return folds;
+        const double grow = r + 2.0 * moved + 4.0 * f->p.w0;
+        box[0] -= grow;
+        box[1] -= grow;
+        box[2] += grow;
+        box[3] += grow;
+        r *= 1.5;
+        folds = folds_near_legs(f, n_threads, (size_t)folds <= max_at ? box : NULL, at,
+                                max_at);
+        if (folds == 0)
+            folds = folds_near_legs(f, n_threads, NULL, at, max_at);
+    }
+    return folds;
+}
+
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
                         fl_error *err)
 {
@@ -169,8 +227,20 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
     if (model->separate_legs != FL_LEGS_AUTO) {
         const fl_legs_choice choice = {model->separate_legs != FL_LEGS_KEEP, NULL, 0};
         fl_status st = fl_flow_build_with(model, &choice, n_threads, out, err);
-        if (st == FL_OK && (*out)->legs_flow)
+        if (st == FL_OK && (*out)->legs_flow) {
+            /* every run moves: what folds near them is repaired as far as
+             * the rounds go */
             (*out)->leg_runs_moved = (*out)->leg_runs;
+            double at[2 * FL_FOLDS_LOOKED_AT];
+            const long folds =
+                folds_near_legs(*out, n_threads, NULL, at, FL_FOLDS_LOOKED_AT);
+            repair_near_legs(*out, at, FL_FOLDS_LOOKED_AT, folds, FL_LEGS_REPAIR_ROUNDS,
+                             n_threads, &st, err);
+        }
+        if (st != FL_OK) {
+            fl_flow_free(*out);
+            *out = NULL;
+        }
         return st;
     }
     unsigned char *use = NULL; /* NULL: every run */
@@ -187,9 +257,15 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
             runs = moving = f->leg_runs;
         f->leg_runs = runs;
         f->leg_runs_moved = f->legs_flow ? moving : 0;
-        const long folds = f->legs_flow ? fl_flow_folds_near_legs(f, n_threads, at,
-                                                                  FL_FOLDS_LOOKED_AT)
-                                        : 0;
+        long folds =
+            f->legs_flow ? folds_near_legs(f, n_threads, NULL, at, FL_FOLDS_LOOKED_AT) : 0;
+        if (folds > 0)
+            folds = repair_near_legs(f, at, FL_FOLDS_LOOKED_AT, folds, FL_LEGS_REPAIR_ROUNDS,
+                                     n_threads, &st, err);
+        if (st != FL_OK) {
+            fl_flow_free(f);
+            break;
+        }
         if (folds == 0) {
             *out = f;
             break;

@@ -296,6 +296,14 @@ static fl_status reference_all(fl_flow *f, ref_step step, int n_threads,
     return fl_flow_for_nodes(f, NULL, 0, n_threads, reference_node, &step, err);
 }
 
+fl_status fl_flow_repair_around(fl_flow *f, const double *xy, size_t n,
+                                double radius, int n_threads, fl_error *err)
+{
+    const centres c = {(double *)xy, n, n, 0};
+    widen(f, &c, radius);
+    return reference_all(f, REF_TAKE, n_threads, err);
+}
+
 fl_status fl_flow_repair(fl_flow *f, int n_threads, fl_error *err)
 {
     centres c = {0};

@@ -220,15 +220,17 @@ typedef enum fl_legs {
  *
  * FL_LEGS_KEEP leaves every leg; FL_LEGS_SEPARATE moves all of them
  * (where paired legs end at turns the moved route can fold the map,
- * docs/quality.md); FL_LEGS_AUTO, the default, moves each run of paired
- * legs only when the map then folds no cell of the quality report's grid
- * (W0/2 over the frame) within the reach of the legs' move: all runs
- * together when that folds nothing, else those that fold nothing on
- * their own (together when that folds nothing, else the first), else
- * none. Each try builds the model once more (fl_model_prepare takes that
- * much longer on routes with close legs). Any other non-zero value is
- * FL_LEGS_SEPARATE. Drops what fl_model_prepare built. Fails with
- * FL_ERR_INVALID_ARGUMENT on a NULL model.
+ * docs/quality.md; the cells of the quality report's grid that fold near
+ * them get up to four more rounds of the flow's repair); FL_LEGS_AUTO,
+ * the default, moves each run of paired legs only when the map then folds
+ * no cell of the quality report's grid (W0/2 over the frame) within the
+ * reach of the legs' move after those repair rounds: all runs when
+ * nothing folds, else it leaves the runs nearest to the folded cells and
+ * tries the others, until nothing folds or no run is left. Each try
+ * builds the model once more (fl_model_prepare takes that much longer on
+ * routes with close legs). Any other non-zero value is FL_LEGS_SEPARATE.
+ * Drops what fl_model_prepare built. Fails with FL_ERR_INVALID_ARGUMENT
+ * on a NULL model.
  */
 FL_API fl_status fl_model_set_separate_legs(fl_model *model, int mode,
                                             fl_error *err);

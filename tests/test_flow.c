@@ -387,6 +387,17 @@ static double legs_level(double c)
     return fade * fl_distortion(c / fade, 0.84 * 7.5 / fade, 28.0 / fade);
 }
 
+/* The legs y = 0 and y = 15 of a prepared model at x = px went to the
+ * legs' level map, runs runs of close legs found and all of them moved. */
+static void assert_legs_apart(const fl_model *m, double px, size_t n_runs)
+{
+    size_t runs = 0, moved = 0;
+    fl_model_legs_stats(m, &runs, &moved);
+    assert_true(runs == n_runs && moved == n_runs);
+    FL_ASSERT_WARP(m, px, 0.0, px, 7.5 - legs_level(7.5), 0.05);
+    FL_ASSERT_WARP(m, px, 15.0, px, 7.5 + legs_level(7.5), 0.05);
+}
+
 static void test_separate_legs_move_apart(void **state)
 {
     (void)state;
@@ -447,21 +458,17 @@ static void test_legs_of_one_piece_move_apart_when_asked(void **state)
                      FL_OK);
     assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
-    size_t runs = 0, moved = 0;
-    fl_model_legs_stats(m, &runs, &moved);
-    assert_true(runs == 1 && moved == 1);
-    FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, 7.5 - legs_level(7.5), 0.05);
-    FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 7.5 + legs_level(7.5), 0.05);
+    assert_legs_apart(m, 200.0, 1);
     assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_KEEP, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    size_t runs = 9, moved = 9;
     fl_model_legs_stats(m, &runs, &moved);
     assert_true(runs == 0 && moved == 0);
     FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, 0.0, 1e-9);
     FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 15.0, 1e-9);
     assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_SEPARATE, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
-    FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, 7.5 - legs_level(7.5), 0.05);
-    FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 7.5 + legs_level(7.5), 0.05);
+    assert_legs_apart(m, 200.0, 1);
     fl_model_free(m);
 
     /* the same legs as two pieces, the second drawn back from x = 400 */
@@ -513,6 +520,24 @@ static void test_auto_keeps_legs_whose_moving_folds(void **state)
             assert_true(ax == bx && ay == by);
         }
     fl_model_free(keep);
+    fl_model_free(m);
+}
+
+/* The same U-turn turning south at its end: moved apart, its legs fold a
+ * cell of the report's grid where the first leg meets the turn, and the
+ * repair rounds around it unfold it, so FL_LEGS_AUTO moves them (the
+ * legs at the level map of test_separate_legs_move_apart). */
+static void test_auto_moves_legs_whose_fold_the_repair_undoes(void **state)
+{
+    (void)state;
+    fl_error err;
+    const double x[5] = {0.0, 300.0, 300.0, 0.0, 0.0};
+    const double y[5] = {0.0, 0.0, 15.0, 15.0, -200.0};
+    fl_model *m = flow_model(x, y, 5, 1000.0, 0);
+    assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_AUTO, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    assert_legs_apart(m, 150.0, 1);
+    assert_int_equal(folded_triangles(m, -200.0, -400.0, 500.0, 200.0, 4.0), 0);
     fl_model_free(m);
 }
 
@@ -1011,6 +1036,7 @@ int main(void)
         cmocka_unit_test(test_separate_legs_move_apart),
         cmocka_unit_test(test_legs_of_one_piece_move_apart_when_asked),
         cmocka_unit_test(test_auto_keeps_legs_whose_moving_folds),
+        cmocka_unit_test(test_auto_moves_legs_whose_fold_the_repair_undoes),
         cmocka_unit_test(test_kept_line_stays_like_the_route),
         cmocka_unit_test(test_roundabout_is_enlarged),
         cmocka_unit_test(test_curved_route_stays_put),
