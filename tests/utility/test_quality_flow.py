@@ -322,6 +322,41 @@ def test_legs_takes_auto_separate_or_keep(tmp_path):
     assert not (tmp_path / "out.gpkg").exists()
 
 
+def u_turn_route(path):
+    """A U-turn in the demo town whose legs run 15 m apart for 300 m, its
+    second leg turning north at its end: moved apart, the legs fold the
+    map where the first one meets the turn."""
+    from osgeo import ogr, osr
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(25833)
+    ds = ogr.GetDriverByName("GPKG").CreateDataSource(str(path))
+    layer = ds.CreateLayer("route", srs, ogr.wkbLineString)
+    f = ogr.Feature(layer.GetLayerDefn())
+    f.SetGeometry(ogr.CreateGeometryFromWkt(
+        "LINESTRING (500400 5800400, 500700 5800400, 500700 5800415, 500400 5800415, "
+        "500400 5800600)"))
+    layer.CreateFeature(f)
+    ds = None
+    return path
+
+
+def test_auto_keeps_legs_whose_moving_folds_the_map(tmp_path):
+    route = u_turn_route(tmp_path / "u_turn.gpkg")
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    a = report(tmp_path / "a", "-route", route, TOWN)
+    b = report(tmp_path / "b", "-route", route, "-legs", "separate", TOWN)
+    assert a["close_legs"] == {"runs": 1, "moved_apart": 0}
+    assert a["folds"]["count"] == 0 and a["corridor_intrusions"]["count"] == 28
+    # moved anyway: fewer intrusions, but the map folds
+    assert b["close_legs"] == {"runs": 1, "moved_apart": 1}
+    assert b["folds"]["count"] == 4 and b["corridor_intrusions"]["count"] == 5
+    rc, _, err = run("-route", route, tmp_path / "c.gpkg", TOWN)
+    assert rc == 0, err
+    assert ("close legs: 0 of 1 runs moved apart (moving the others folds the map; "
+            "-legs separate moves them all)") in err
+
+
 def test_the_summary_says_which_legs_moved(tmp_path):
     rc, _, err = run("-route_layer", "route_parallel", tmp_path / "out.gpkg", TOWN)
     assert rc == 0, err
