@@ -59,9 +59,11 @@ static void fade_at(const fl_flow *f, double x, double y, double c, double c0,
         c < 2.0 * p->h
             ? fl_flow_bilinear_side(f, x, y, offsetof(fl_flow_node, ell), p->fmax, c, gx, gy)
             : fl_flow_bilinear(f, x, y, offsetof(fl_flow_node, ell), p->fmax);
+    /* the soft minimum m - T log(exp(-(a1 - m) / T) + exp(-(a2 - m) / T)),
+     * whose term at the minimum is exp(-0) = 1 */
     const double m = a1 < a2 ? a1 : a2;
-    double F = m - p->temper * log(exp(-(a1 - m) / p->temper) +
-                                   exp(-(a2 - m) / p->temper));
+    const double other = a1 < a2 ? exp(-(a2 - m) / p->temper) : exp(-(a1 - m) / p->temper);
+    double F = m - p->temper * log(1.0 + other);
     if (F < c)
         F = c;
     const double floor_fade = p->c1 * 1.0001;

@@ -95,17 +95,35 @@ static double window(double d, double r1, double r2)
     return t * t * (3.0 - 2.0 * t);
 }
 
-/* Whether P lies beyond r2 of a segment's box (so beyond r2 of it). */
-static int beyond_box(const double *s, double x, double y, double r2)
+/* Whether P lies beyond r2 of a segment (so that the window drops its
+ * term): first its box, then the segment itself, from squared distances
+ * (no root), with a margin of 1e-9 r2 so that a term the window keeps is
+ * never dropped by rounding. */
+static int beyond_reach(const double *s, double x, double y, double r2)
 {
-    return x < s[7] - r2 || x > s[9] + r2 || y < s[8] - r2 || y > s[10] + r2;
+    if (x < s[7] - r2 || x > s[9] + r2 || y < s[8] - r2 || y > s[10] + r2)
+        return 1;
+    const double dx = x - s[0], dy = y - s[1];
+    const double lam = dx * s[4] + dy * s[5];
+    double d2;
+    if (lam <= 0.0) {
+        d2 = dx * dx + dy * dy;
+    } else if (lam >= s[6]) {
+        const double ex = x - s[2], ey = y - s[3];
+        d2 = ex * ex + ey * ey;
+    } else {
+        const double perp = dy * s[4] - dx * s[5];
+        d2 = perp * perp;
+    }
+    const double far = r2 * (1.0 + 1e-9);
+    return d2 > far * far;
 }
 
 /* One segment's term at P, windowed by its distance. */
 static double segment_phi(const double *s, double px, double py, double r1,
                           double r2)
 {
-    if (beyond_box(s, px, py, r2))
+    if (beyond_reach(s, px, py, r2))
         return 0.0;
     double d;
     const double v = segment_term(s, px, py, &d);
@@ -241,7 +259,7 @@ int fl_sdist_eval_near_grad(const fl_sdist *f, const fl_sdist_near *near,
     *gx = *gy = 0.0;
     for (size_t k = 0; k < near->n_seg; k++) {
         const double *sg = f->seg + FL_SEG * near->seg[k];
-        if (beyond_box(sg, x, y, r2w))
+        if (beyond_reach(sg, x, y, r2w))
             continue;
         double term, d, tx, ty, nx, ny;
         if (!segment_term_grad(sg, x, y, &term, &d, &tx, &ty, &nx, &ny)) {
