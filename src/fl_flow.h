@@ -176,7 +176,7 @@ typedef struct fl_flow {
     size_t *ridge_run;     /* the run of each of them */
     size_t n_ridges;
     size_t leg_runs;       /* runs of close legs found (flow_legs.c) */
-    size_t leg_runs_moved; /* of them, moved apart */
+    size_t leg_runs_moved; /* of them, moved apart (the runs of ridges) */
     long folds_left;       /* grid cells still folded after the repair */
     int repair_rounds;     /* repair iterations used */
 } fl_flow;

@@ -795,6 +795,8 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
             f->ridges = ridges; /* kept: which legs moved where */
             f->n_ridges = n_ridges;
             ridges = NULL;
+            for (size_t k = 0; k < n_ridges; k++) /* runs numbered upwards */
+                f->leg_runs_moved += k == 0 || f->ridge_run[k] != f->ridge_run[k - 1];
         }
         free(ridges);
         if (st == FL_OK && f->legs_flow)

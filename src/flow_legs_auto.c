@@ -20,6 +20,7 @@
 #include "fl_flow.h"
 
 #include "fl_parallel.h"
+#include "fl_roundabout.h"
 
 #include <math.h>
 #include <stdatomic.h>
@@ -150,13 +151,6 @@ static long folds_near_legs(const fl_flow *f, int n_threads, const double *box,
  * runs that fold. */
 #define FL_FOLDS_LOOKED_AT 256
 
-static double segment_distance(const fl_focus *g, double x, double y)
-{
-    double u = (x - g->ax) * g->ux + (y - g->ay) * g->uy;
-    u = u < 0.0 ? 0.0 : (u > g->length ? g->length : u);
-    return hypot(g->ax + u * g->ux - x, g->ay + u * g->uy - y);
-}
-
 /* Leaves in place (use[r] = 0) the run of the ridge nearest to each of
  * the n folded cells at; returns how many runs it left. */
 static size_t drop_folding_runs(const fl_flow *f, const double *at, size_t n,
@@ -167,7 +161,9 @@ static size_t drop_folding_runs(const fl_flow *f, const double *at, size_t n,
         double best = INFINITY;
         size_t run = 0;
         for (size_t i = 0; i < f->n_ridges; i++) {
-            const double d = segment_distance(&f->ridges[i], at[2 * k], at[2 * k + 1]);
+            const fl_focus *g = &f->ridges[i];
+            const double d = fl_segment_distance(at[2 * k], at[2 * k + 1], g->ax, g->ay,
+                                                 g->bx, g->by);
             if (d < best) {
                 best = d;
                 run = f->ridge_run[i];
@@ -230,7 +226,6 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
         if (st == FL_OK && (*out)->legs_flow) {
             /* every run moves: what folds near them is repaired as far as
              * the rounds go */
-            (*out)->leg_runs_moved = (*out)->leg_runs;
             double at[2 * FL_FOLDS_LOOKED_AT];
             const long folds =
                 folds_near_legs(*out, n_threads, NULL, at, FL_FOLDS_LOOKED_AT);
@@ -244,7 +239,7 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
         return st;
     }
     unsigned char *use = NULL; /* NULL: every run */
-    size_t runs = 0, moving = 0;
+    size_t runs = 0;
     double at[2 * FL_FOLDS_LOOKED_AT];
     fl_status st = FL_OK;
     for (;;) {
@@ -253,10 +248,7 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
         st = fl_flow_build_with(model, &choice, n_threads, &f, err);
         if (st != FL_OK)
             break;
-        if (!use)
-            runs = moving = f->leg_runs;
-        f->leg_runs = runs;
-        f->leg_runs_moved = f->legs_flow ? moving : 0;
+        runs = f->leg_runs;
         long folds =
             f->legs_flow ? folds_near_legs(f, n_threads, NULL, at, FL_FOLDS_LOOKED_AT) : 0;
         if (folds > 0)
@@ -280,13 +272,10 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
             }
             memset(use, 1, runs);
         }
-        size_t dropped = drop_folding_runs(
-            f, at, folds < FL_FOLDS_LOOKED_AT ? (size_t)folds : FL_FOLDS_LOOKED_AT, use);
-        if (dropped == 0) { /* cannot happen: every fold has a nearest run */
-            memset(use, 0, runs);
-            dropped = moving;
-        }
-        moving -= dropped;
+        if (drop_folding_runs(f, at,
+                              folds < FL_FOLDS_LOOKED_AT ? (size_t)folds : FL_FOLDS_LOOKED_AT,
+                              use) == 0)
+            memset(use, 0, runs); /* cannot happen: every fold has a nearest run */
         fl_flow_free(f);
     }
     free(use);
