@@ -125,6 +125,7 @@ typedef struct fl_flow_turn {
     double ease;         /* length over which its slope eases to 1 */
     double rf;           /* nothing moves from rf on */
     double fade_angle;   /* angle over which it fades beyond each arm */
+    double own_opening;  /* between the segments that meet at the vertex */
 } fl_flow_turn;
 
 /* A roundabout enlarged about its centre (flow_rings.c). */

@@ -34,6 +34,17 @@
  * more than w0 / 4 and that lies more than 10 degrees off the arms'
  * chords (an arm that bends, the route coming back) leaves the turn to
  * the flow, and so does a turn whose zoom would reach the frame's border.
+ *
+ * A corner drawn with more than one vertex (a chamfer, a kerb rounded
+ * with a few short segments) turns by little at each of them: where the
+ * segments that meet at a vertex open more than 20 degrees wider than
+ * the arms' chords, the apex is the point where the arms' lines (through
+ * their points at arc lengths w1 and 2 w1) meet, if the vertex lies
+ * within the zoom's uniform part about it; the straight arms are rays
+ * from it, and the drawn corner is magnified with its shape. Zooms whose
+ * apexes lie within each other's reach would zoom about points the other
+ * has moved: of those, only the one at the vertex that turns most by
+ * itself is kept (the others are left to it and the flow).
  */
 #include "fl_flow.h"
 
@@ -155,14 +166,32 @@ static double angle_off(double dx, double dy, double a)
     return fabs(d);
 }
 
-/* Whether the zoom keeps the route's shape: near the apex (up to
- * r0 + ease) it is a uniform zoom, and farther out every route point that
- * it moves by more than w0 / 4 lies within 10 degrees of an arm's chord
- * (seen from the apex), so that the zoom slides it along the arm. */
+/* The angle between the direction (ux, uy) at (x, y) and the ray from
+ * the apex through (x, y), in [0, pi / 2]. */
+static double off_ray(const fl_flow_turn *t, double x, double y, double ux, double uy)
+{
+    const double rx = x - t->vx, ry = y - t->vy;
+    const double den = hypot(rx, ry) * hypot(ux, uy);
+    return den > 0.0 ? acos(fmin(1.0, fabs(rx * ux + ry * uy) / den)) : 0.0;
+}
+
+/* Whether the zoom keeps the route's shape: near the apex (up to r0) it
+ * is a uniform zoom, and farther out every route point that it moves by
+ * more than w0 / 4 lies within 10 degrees of an arm's chord (seen from
+ * the apex), so that the zoom slides it along the arm, and its segment
+ * there runs within 45 degrees of the ray through it after the zoom.
+ * The zoom's fade stretches the map across its rays by more than along
+ * them, so a segment that crosses the rays is turned further across
+ * them: an arm that wiggles (half a metre to either side every 2 m, as
+ * a recorded track does: 27 degrees off its rays, 66 after the zoom)
+ * would become a zigzag, while a straight arm stays on its ray (the
+ * Munich route's zoomed turn: at most 31 degrees, a segment 98 m out
+ * that runs 23 degrees off its ray). */
 static int keeps_route(const fl_flow_turn *t, const turns_ctx *c)
 {
-    const double step = 0.25 * c->w0, small = 0.25 * c->w0;
-    const double near = t->r0 + t->ease, off_max = 10.0 * FL_PI / 180.0;
+    const double step = 0.25 * c->w0, small = 0.25 * c->w0, probe = 1e-3 * c->w0;
+    const double near = t->r0, off_max = 10.0 * FL_PI / 180.0;
+    const double across_max = 45.0 * FL_PI / 180.0;
     for (size_t k = 0; k < c->n; k++) {
         const fl_focus *s = &c->route[k];
         /* segments wholly beyond the zoom's reach */
@@ -181,12 +210,59 @@ static int keeps_route(const fl_flow_turn *t, const turns_ctx *c)
                 continue;
             const double off = fmin(angle_off(dx, dy, t->bisector - t->half),
                                     angle_off(dx, dy, t->bisector + t->half));
-            if (off > off_max) {
+            if (off > off_max)
                 return 0;
-            }
+            /* the segment's direction after the zoom, by a short probe */
+            double ex = px + probe * s->ux, ey = py + probe * s->uy;
+            fl_flow_turn_map(t, &ex, &ey);
+            if (off_ray(t, qx, qy, ex - qx, ey - qy) > across_max)
+                return 0;
         }
     }
     return 1;
+}
+
+/* The arm leaving by `end`: its points at arc lengths s and s + len. */
+static void arm_line(const fl_route_graph *g, size_t end, double s, double len,
+                     double p[4])
+{
+    fl_route_graph_arm_point(g, end, s, &p[0], &p[1]);
+    fl_route_graph_arm_point(g, end, s + len, &p[2], &p[3]);
+}
+
+/* The corner of a turn drawn with more than one vertex: the point where
+ * the lines of its arms (through their points at w1 and 2 w1) meet, on
+ * the vertex's side of those points and within the uniform part of the
+ * zoom about it (w0 / sin(half the lines' opening)) from the vertex. If
+ * there is one, (vx, vy), the first arm's direction ua and the opening
+ * become the lines'. */
+static void corner_of(const fl_route_graph *g, size_t a, size_t b, double w0,
+                      double w1, double *vx, double *vy, double *ua, double *open)
+{
+    double la[4], lb[4];
+    arm_line(g, a, w1, w1, la);
+    arm_line(g, b, w1, w1, lb);
+    const double dax = la[2] - la[0], day = la[3] - la[1];
+    const double dbx = lb[2] - lb[0], dby = lb[3] - lb[1];
+    const double den = dax * dby - day * dbx;
+    if (!(fabs(den) > 1e-9 * hypot(dax, day) * hypot(dbx, dby)))
+        return; /* parallel */
+    /* la0 + s da = lb0 + t db */
+    const double ex = lb[0] - la[0], ey = lb[1] - la[1];
+    const double s = (ex * dby - ey * dbx) / den, t = (ex * day - ey * dax) / den;
+    const double ang_a = atan2(day, dax);
+    double op = atan2(dby, dbx) - ang_a;
+    if (op <= 0.0)
+        op += 2.0 * FL_PI;
+    if (!(s < 0.0 && t < 0.0 && op < FL_PI))
+        return;
+    const double cx = la[0] + s * dax, cy = la[1] + s * day;
+    if (!(hypot(cx - *vx, cy - *vy) <= w0 / sin(0.5 * op)))
+        return;
+    *vx = cx;
+    *vy = cy;
+    *ua = ang_a;
+    *open = op;
 }
 
 static int turn_at(const fl_route_graph *g, size_t a, size_t b, double theta,
@@ -202,10 +278,12 @@ static int turn_at(const fl_route_graph *g, size_t a, size_t b, double theta,
     fl_route_graph_end_xy(g, a, &vx, &vy);
     fl_route_graph_arm_point(g, a, c->w1, &ax, &ay);
     fl_route_graph_arm_point(g, b, c->w1, &bx, &by);
-    const double ua = atan2(ay - vy, ax - vx), ub = atan2(by - vy, bx - vx);
-    double open = ub - ua;
+    double ua = atan2(ay - vy, ax - vx);
+    double open = atan2(by - vy, bx - vx) - ua;
     if (open <= 0.0)
         open += 2.0 * FL_PI;
+    if (theta - open > 20.0 * FL_PI / 180.0)
+        corner_of(g, a, b, c->w0, c->w1, &vx, &vy, &ua, &open);
     if (!(open > 1e-6 && open < open_max))
         return 1;
     fl_flow_turn t;
@@ -220,6 +298,7 @@ static int turn_at(const fl_route_graph *g, size_t a, size_t b, double theta,
     /* the cubic fade's steepest slope is -1.5 top / len: -0.5 */
     t.rf = t.r0 + t.ease + 3.0 * k * (t.r0 + 0.5 * t.ease);
     t.fade_angle = 0.5 * FL_PI;
+    t.own_opening = theta;
     /* the frame's border does not move: the zoom's reach stays inside */
     if (!fl_frame_holds_disc(c->frame, vx, vy, t.rf) || !keeps_route(&t, c))
         return 1;
@@ -236,6 +315,63 @@ static int turn_at(const fl_route_graph *g, size_t a, size_t b, double theta,
     return 1;
 }
 
+/* A zoom's rank where zooms clash: the vertex that turns most by itself
+ * first, then the sharper zoom, then the route's order. */
+typedef struct turn_rank {
+    double own, half;
+    size_t index;
+} turn_rank;
+
+static int by_rank(const void *pa, const void *pb)
+{
+    const turn_rank *a = pa, *b = pb;
+    if (a->own != b->own)
+        return a->own < b->own ? -1 : 1;
+    if (a->half != b->half)
+        return a->half < b->half ? -1 : 1;
+    return a->index < b->index ? -1 : (a->index > b->index);
+}
+
+/* Drops the zooms whose apex lies within the reach of a kept one (or the
+ * kept one's within theirs), taking them by rank; the kept stay in the
+ * route's order. 0 out of memory. */
+static int keep_apart(fl_flow_turn *t, size_t *n)
+{
+    if (*n < 2)
+        return 1;
+    turn_rank *rank = malloc(*n * sizeof *rank);
+    unsigned char *kept = calloc(*n, 1);
+    if (!rank || !kept) {
+        free(rank);
+        free(kept);
+        return 0;
+    }
+    for (size_t i = 0; i < *n; i++)
+        rank[i] = (turn_rank){t[i].own_opening, t[i].half, i};
+    qsort(rank, *n, sizeof *rank, by_rank);
+    size_t n_kept = 0; /* rank[0, n_kept) holds the kept */
+    for (size_t k = 0; k < *n; k++) {
+        const fl_flow_turn *p = &t[rank[k].index];
+        int clash = 0;
+        for (size_t q = 0; q < n_kept && !clash; q++) {
+            const fl_flow_turn *o = &t[rank[q].index];
+            clash = hypot(p->vx - o->vx, p->vy - o->vy) < fmax(p->rf, o->rf);
+        }
+        if (!clash) {
+            kept[rank[k].index] = 1;
+            rank[n_kept++] = rank[k];
+        }
+    }
+    size_t m = 0;
+    for (size_t i = 0; i < *n; i++)
+        if (kept[i])
+            t[m++] = t[i];
+    *n = m;
+    free(rank);
+    free(kept);
+    return 1;
+}
+
 fl_status fl_flow_turns(const fl_frame *frame, const fl_focus *route, size_t n,
                         double w0, double w1, fl_flow_turn **out,
                         size_t *n_out, fl_error *err)
@@ -249,6 +385,10 @@ fl_status fl_flow_turns(const fl_frame *frame, const fl_focus *route, size_t n,
     if (st != FL_OK) {
         free(c.out);
         return st;
+    }
+    if (!keep_apart(c.out, &c.n_out)) {
+        free(c.out);
+        return fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the route's turns");
     }
     *out = c.out;
     *n_out = c.n_out;

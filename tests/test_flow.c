@@ -757,6 +757,27 @@ static double route_points_off_route(const fl_model *m, const double *x,
     return worst;
 }
 
+/* Samples inside a turn at (0, 0) of opening 2 h (bisector along x), in
+ * the overlap of its arms' new corridors and farther than w0 from both
+ * arms' lines, counted, and those of them that end within w1 of the
+ * polyline rx, ry (n vertices) after the warp. */
+static void overlap_left(const fl_model *m, double h, const double *rx,
+                         const double *ry, size_t n, long *samples, long *inside)
+{
+    *samples = *inside = 0;
+    for (double py = -25.0; py <= 25.0; py += 0.5)
+        for (double px = 5.0; px <= 60.0; px += 0.5) {
+            const double da = px * sin(h) - py * cos(h);
+            const double db = px * sin(h) + py * cos(h);
+            if (!(da > 4.0 && db > 4.0 && da < 20.0 && db < 20.0))
+                continue;
+            double wx = px, wy = py;
+            fl_warp_xy(m, &wx, sizeof wx, &wy, sizeof wy, 1, NULL, NULL);
+            (*samples)++;
+            *inside += polyline_distance(rx, ry, n, wx, wy) < 20.0 - 1e-6;
+        }
+}
+
 /* A turn of 45 degrees at (0, 0), arms of 200 m at +-22.5 degrees from
  * the x axis (the bisector); zoom as given. */
 static fl_model *acute_turn(int zoom)
@@ -785,22 +806,9 @@ static void test_acute_turn_is_zoomed_clear(void **state)
     const double x[3] = {200.0 * cos(h), 0.0, 200.0 * cos(h)};
     const double y[3] = {200.0 * sin(h), 0.0, -200.0 * sin(h)};
     fl_model *zoomed = acute_turn(1), *flow = acute_turn(0);
-    long samples = 0, inside_zoomed = 0, inside_flow = 0;
-    for (double py = -25.0; py <= 25.0; py += 0.5)
-        for (double px = 5.0; px <= 60.0; px += 0.5) {
-            /* distances to the two arms' lines (inside the turn) */
-            const double da = px * sin(h) - py * cos(h);
-            const double db = px * sin(h) + py * cos(h);
-            /* in the overlap, farther than w0 from both arms */
-            if (!(da > 4.0 && db > 4.0 && da < 20.0 && db < 20.0))
-                continue;
-            double zx = px, zy = py, fx = px, fy = py;
-            fl_warp_xy(zoomed, &zx, sizeof zx, &zy, sizeof zy, 1, NULL, NULL);
-            fl_warp_xy(flow, &fx, sizeof fx, &fy, sizeof fy, 1, NULL, NULL);
-            samples++;
-            inside_zoomed += polyline_distance(x, y, 3, zx, zy) < 20.0 - 1e-6;
-            inside_flow += polyline_distance(x, y, 3, fx, fy) < 20.0 - 1e-6;
-        }
+    long samples, inside_zoomed, inside_flow;
+    overlap_left(flow, h, x, y, 3, &samples, &inside_flow);
+    overlap_left(zoomed, h, x, y, 3, &samples, &inside_zoomed);
     assert_true(samples > 1000);
     assert_int_equal(inside_zoomed, 0);
     assert_true(inside_flow > samples / 2);
@@ -857,6 +865,102 @@ static void test_neighbouring_turns_are_zoomed_in_turn(void **state)
     fl_model_free(m);
 }
 
+/* The distance of (px, py) from the line through (0, 0) at angle a. */
+static double off_line(double px, double py, double a)
+{
+    return fabs(py * cos(a) - px * sin(a));
+}
+
+/* The 45-degree turn drawn with a chamfer: the corner cut by a segment
+ * between the arms' points 2 m from (0, 0), as corners often are in the
+ * data. Each of its two vertices turns by 67.5 degrees, the arms' chords
+ * by 135: the turn is zoomed once, about the point where the arms' lines
+ * meet, so the arms stay on their lines, the chamfer is magnified with
+ * its shape (by w1 / w0 = 5), the overlap is cleared and nothing folds.
+ * (Zoomed about each of its vertices in turn, as before, the map folded
+ * along the chamfer.) */
+static void test_a_chamfered_turn_is_zoomed_about_its_corner(void **state)
+{
+    (void)state;
+    const double h = 22.5 * FL_TEST_PI / 180.0, cut = 2.0;
+    const double x[4] = {200.0 * cos(h), cut * cos(h), cut * cos(h), 200.0 * cos(h)};
+    const double y[4] = {200.0 * sin(h), cut * sin(h), -cut * sin(h), -200.0 * sin(h)};
+    fl_model *m = flow_model(x, y, 4, 1000.0, 1);
+    /* the chamfer's ends and middle, zoomed about (0, 0) */
+    FL_ASSERT_WARP(m, x[1], y[1], 5.0 * x[1], 5.0 * y[1], 1e-9);
+    FL_ASSERT_WARP(m, x[2], y[2], 5.0 * x[2], 5.0 * y[2], 1e-9);
+    FL_ASSERT_WARP(m, cut * cos(h), 0.0, 5.0 * cut * cos(h), 0.0, 1e-9);
+    /* the arms' points stay on the arms' lines */
+    for (double r = 12.0; r <= 200.0; r += 0.5) {
+        double ax = r * cos(h), ay = r * sin(h), bx = ax, by = -ay;
+        fl_warp_xy(m, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+        fl_warp_xy(m, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+        assert_true(off_line(ax, ay, h) < 1e-9);
+        assert_true(off_line(bx, by, -h) < 1e-9);
+    }
+    const double rx[4] = {x[0], 5.0 * x[1], 5.0 * x[2], x[3]};
+    const double ry[4] = {y[0], 5.0 * y[1], 5.0 * y[2], y[3]};
+    long samples, inside;
+    overlap_left(m, h, rx, ry, 4, &samples, &inside);
+    assert_true(samples > 1000);
+    assert_int_equal(inside, 0);
+    assert_int_equal(folded_triangles(m, -100.0, -150.0, 250.5, 150.5, 1.0), 0);
+    fl_model_free(m);
+}
+
+/* A turn of 60 degrees whose corner is rounded (an arc of radius R = 4 m
+ * tangent to both arms, in 6 segments): zoomed about the point where the
+ * arms' lines meet, R / sin 30 - R = 4 m beyond the arc's middle, which
+ * the zoom moves out to 20 m from it; the arms stay on their lines and
+ * nothing folds. */
+static void test_a_rounded_turn_is_zoomed_about_its_corner(void **state)
+{
+    (void)state;
+    const double h = 30.0 * FL_TEST_PI / 180.0, rad = 4.0;
+    const double cx = rad / sin(h), tan_len = rad / tan(h);
+    double x[9], y[9];
+    x[0] = 200.0 * cos(h);
+    y[0] = 200.0 * sin(h);
+    /* the arc from the tangent point on the first arm to the one on the
+     * second, round the centre (cx, 0) on the bisector */
+    const double a0 = atan2(tan_len * sin(h), tan_len * cos(h) - cx);
+    for (int k = 0; k <= 6; k++) {
+        const double a = a0 + (2.0 * (FL_TEST_PI - a0)) * k / 6.0;
+        x[1 + k] = cx + rad * cos(a);
+        y[1 + k] = rad * sin(a);
+    }
+    x[8] = 200.0 * cos(h);
+    y[8] = -200.0 * sin(h);
+    fl_model *m = flow_model(x, y, 9, 1000.0, 1);
+    /* the arc's middle (cx - rad, 0), 4 m from the corner, goes to 20 m */
+    assert_true(fabs(y[4]) < 1e-12 && fabs(x[4] - (cx - rad)) < 1e-12);
+    FL_ASSERT_WARP(m, x[4], 0.0, 5.0 * (cx - rad), 0.0, 1e-9);
+    for (double r = 12.0; r <= 200.0; r += 0.5) {
+        double ax = r * cos(h), ay = r * sin(h);
+        fl_warp_xy(m, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+        assert_true(off_line(ax, ay, h) < 1e-9);
+    }
+    assert_int_equal(folded_triangles(m, -100.0, -150.0, 250.5, 150.5, 1.0), 0);
+    fl_model_free(m);
+}
+
+/* The route x, y (n vertices, a turn at (0, 0)) gives the same map with
+ * the zoom of acute turns as without it (the turn is left to the flow),
+ * and that map moves. */
+static void assert_left_to_the_flow(const double *x, const double *y, size_t n)
+{
+    fl_error err;
+    fl_model *a = flow_model(x, y, n, 1000.0, 1);
+    fl_model *b = flow_model(x, y, n, 1000.0, 0);
+    assert_int_equal(fl_model_set_zoom_turns(b, 0, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(b, 0, &err), FL_OK);
+    double moved;
+    assert_true(largest_difference(a, b, -50.0, -100.0, 150.0, 150.0, 2.5, &moved) == 0.0);
+    assert_true(moved > 10.0);
+    fl_model_free(a);
+    fl_model_free(b);
+}
+
 /* An arm that bends within the zoom's reach (by 30 degrees, 40 m from the
  * apex) would be moved across itself: that turn is left to the flow, and
  * the map is the flow's alone. */
@@ -868,16 +972,34 @@ static void test_a_turn_with_a_bent_arm_is_left_to_the_flow(void **state)
                          200.0 * cos(h)};
     const double y[4] = {40.0 * sin(h) + 160.0 * sin(bend), 40.0 * sin(h), 0.0,
                          -200.0 * sin(h)};
-    fl_error err;
-    fl_model *a = flow_model(x, y, 4, 1000.0, 1);
-    fl_model *b = flow_model(x, y, 4, 1000.0, 0);
-    assert_int_equal(fl_model_set_zoom_turns(b, 0, &err), FL_OK);
-    assert_int_equal(fl_model_prepare(b, 0, &err), FL_OK);
-    double moved;
-    assert_true(largest_difference(a, b, -50.0, -100.0, 150.0, 150.0, 2.5, &moved) == 0.0);
-    assert_true(moved > 10.0);
-    fl_model_free(a);
-    fl_model_free(b);
+    assert_left_to_the_flow(x, y, 4);
+}
+
+/* An arm that wiggles across its line within the zoom's reach (0.5 m to
+ * either side every 2 m, from 10 to 60 m from the apex, as a recorded
+ * track does; its segments run 27 degrees off the rays from the apex):
+ * the zoom's fade stretches the map across its rays more than along
+ * them and would turn the wiggles into a zigzag (66 degrees off the
+ * rays), so the turn is left to the flow, and the map is the flow's
+ * alone. */
+static void test_a_turn_with_a_wiggling_arm_is_left_to_the_flow(void **state)
+{
+    (void)state;
+    const double h = 22.5 * FL_TEST_PI / 180.0;
+    double x[32], y[32];
+    size_t n = 0;
+    x[n] = 200.0 * cos(h);
+    y[n++] = -200.0 * sin(h);
+    x[n] = 0.0;
+    y[n++] = 0.0;
+    for (int k = 0; k <= 25; k++) {
+        const double r = 10.0 + 2.0 * k, side = k % 2 ? 0.5 : -0.5;
+        x[n] = r * cos(h) - side * sin(h);
+        y[n++] = r * sin(h) + side * cos(h);
+    }
+    x[n] = 200.0 * cos(h);
+    y[n++] = 200.0 * sin(h);
+    assert_left_to_the_flow(x, y, n);
 }
 
 /* The model is prepared after the last change and before warping. */
@@ -1043,7 +1165,10 @@ int main(void)
         cmocka_unit_test(test_route_vertices_in_awkward_coordinates_stay),
         cmocka_unit_test(test_acute_turn_is_zoomed_clear),
         cmocka_unit_test(test_neighbouring_turns_are_zoomed_in_turn),
+        cmocka_unit_test(test_a_chamfered_turn_is_zoomed_about_its_corner),
+        cmocka_unit_test(test_a_rounded_turn_is_zoomed_about_its_corner),
         cmocka_unit_test(test_a_turn_with_a_bent_arm_is_left_to_the_flow),
+        cmocka_unit_test(test_a_turn_with_a_wiggling_arm_is_left_to_the_flow),
         cmocka_unit_test(test_prepare_is_required),
         cmocka_unit_test(test_free_foci_after_the_route),
         cmocka_unit_test(test_focus_points_before_the_route),

@@ -322,22 +322,52 @@ def test_legs_takes_auto_separate_or_keep(tmp_path):
     assert not (tmp_path / "out.gpkg").exists()
 
 
-def u_turn_route(path):
-    """A U-turn in the demo town whose legs run 15 m apart for 300 m, its
-    second leg turning north at its end: moved apart, the legs fold the
-    map where the first one meets the turn."""
+def route_file(path, wkt):
+    """A GeoPackage at path with one route line (EPSG:25833, the demo
+    town's CRS)."""
     from osgeo import ogr, osr
     srs = osr.SpatialReference()
     srs.ImportFromEPSG(25833)
     ds = ogr.GetDriverByName("GPKG").CreateDataSource(str(path))
     layer = ds.CreateLayer("route", srs, ogr.wkbLineString)
     f = ogr.Feature(layer.GetLayerDefn())
-    f.SetGeometry(ogr.CreateGeometryFromWkt(
-        "LINESTRING (500400 5800400, 500700 5800400, 500700 5800415, 500400 5800415, "
-        "500400 5800600)"))
+    f.SetGeometry(ogr.CreateGeometryFromWkt(wkt))
     layer.CreateFeature(f)
     ds = None
     return path
+
+
+def u_turn_route(path):
+    """A U-turn in the demo town whose legs run 15 m apart for 300 m, its
+    second leg turning north at its end: moved apart, the legs fold the
+    map where the first one meets the turn."""
+    return route_file(path, "LINESTRING (500400 5800400, 500700 5800400, 500700 5800415, "
+                            "500400 5800415, 500400 5800600)")
+
+
+def test_a_chamfered_acute_turn_is_zoomed_like_a_sharp_one(tmp_path):
+    """The demo route with its 45-degree turn at Station Road drawn with a
+    chamfer (the corner cut 3 m along both arms, as corners often are in
+    the data): the turn is zoomed once, about the point where the arms'
+    lines meet, and the map is as clear as with the sharp corner. Zoomed
+    about both of the chamfer's vertices, as before, it folded 16 cells."""
+    route = route_file(tmp_path / "chamfer.gpkg", (
+        "LINESTRING (500300 5800310, 500300 5800500, 500300 5800665, 500300 5800690, "
+        "500500 5800690, 500697 5800690, 500697.825 5800687.934, 500500 5800500, "
+        "500500 5800310, 500700 5800310, 500700 5800475, 500706.47 5800475.852, "
+        "500712.5 5800478.349, 500717.678 5800482.322, 500721.651 5800487.5, "
+        "500724.148 5800493.53, 500725 5800500, 500800 5800500)"))
+    r = report(tmp_path, "-route", route, TOWN)
+    assert r["route_segments"] == 17
+    assert r["corridor_intrusions"]["count"] == 0
+    assert r["folds"]["count"] == 0
+    # on the fine grid, 7 cells fold where the sharp corner's 5 do (test
+    # above): on the turn's bisector, inside the zoom's fade
+    fine = r["folds"]["fine"]
+    assert fine["count"] == 7 and fine["confirmed"] == 5 and fine["within_w_old"] == 0
+    assert all(500600 < x < 500660 and 5800640 < y < 5800690 for x, y in fine["first"])
+    assert r["new_crossings"]["count"] == 0
+    assert r["polygons_made_invalid"]["count"] == 0
 
 
 def test_auto_keeps_legs_whose_moving_folds_the_map(tmp_path):
