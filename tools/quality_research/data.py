@@ -9,6 +9,10 @@ CITIES = {
     'munich': dict(path=SHARED + '/munich_altstadt/munchen.osm.pbf', epsg=25832,
                    bbox=(11.5656571, 48.1314385, 11.5861277, 48.143394)),
     'helsinki': dict(path=SHARED + '/helsinki_centre/Helsinki.osm.pbf', epsg=3067, bbox=None),
+    # the old town of Krems an der Donau (the extract's JOSM bounds are
+    # 5.3 x 3 km of town, shore and vineyards)
+    'krems': dict(path='/vsigzip/' + SHARED + '/krems_altstadt/krems.osm.gz', epsg=25833,
+                  bbox=(15.5950, 48.4050, 15.6200, 48.4170)),
 }
 CACHE = OUT + '/cache'
 BAD = re.compile(r'"tunnel"=>"(yes|building_passage|culvert)"|"indoor"=>|"level"=>"-|"layer"=>"-|"location"=>"underground"')

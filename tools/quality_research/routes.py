@@ -138,7 +138,8 @@ if __name__ == '__main__':
     gp = np.concatenate(rb).mean(axis=0)
     print('gaertnerplatz', gp)
     for city, seed, near, nm in [('munich', 3, gp, 'munich_gaertnerplatz'), ('munich', 5, None, 'munich_loop'),
-                                 ('helsinki', 7, None, 'helsinki_a'), ('helsinki', 11, None, 'helsinki_b')]:
+                                 ('helsinki', 7, None, 'helsinki_a'), ('helsinki', 11, None, 'helsinki_b'),
+                                 ('krems', 13, None, 'krems_a'), ('krems', 17, None, 'krems_b')]:
         f, dd = search(city, n_try=int(sys.argv[1]) if len(sys.argv) > 1 else 1500, seed=seed, must_near=near)
         for sc, s, wps, P in f[:3]:
             print(city, nm, sc, s, wps)
