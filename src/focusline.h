@@ -242,10 +242,14 @@ FL_API fl_status fl_model_set_separate_legs(fl_model *model, int mode,
  * within a few new widths, so that what lies between its arms moves out
  * of the overlap of their corridors. Straight arms stay on their lines
  * (their points slide along them), the turn keeps its angle, and the
- * corner near the apex keeps its shape, magnified; a turn whose zoom
- * would move route points lying off the arms' lines (an arm that bends
- * within its reach, the route coming back) is left to the flow. On by default (a new model); 0 leaves every turn to
- * the flow. Drops what fl_model_prepare built.
+ * corner near the apex keeps its shape, magnified. A corner drawn with
+ * a chamfer or a few short segments is zoomed once, about the point where
+ * its arms' lines meet, and of turns within each other's reach only one
+ * is zoomed. A turn whose zoom would move route points lying off the
+ * arms' lines (an arm that bends within its reach, the route coming
+ * back) or turn an arm's wiggles into a zigzag is left to the flow. On by
+ * default (a new model); 0 leaves every turn to the flow. Drops what
+ * fl_model_prepare built.
  * Fails with FL_ERR_INVALID_ARGUMENT on a NULL model.
  */
 FL_API fl_status fl_model_set_zoom_turns(fl_model *model, int on,
