@@ -128,7 +128,24 @@ def traumpfad():
     return P[keep]
 
 
-if __name__ == '__main__':
+# more routes for a wider look (`routes.py 600 more`): one per seed, named
+# <city>_<seed>
+MORE = (('munich', (21, 23, 29, 31)), ('helsinki', (37, 41, 43)), ('krems', (47, 53, 59)))
+
+
+def more(n_try):
+    for city, seeds in MORE:
+        for sd in seeds:
+            f, dd = search(city, n_try=n_try, seed=sd, want=1)
+            if f:
+                sc, s, wps, P = f[0]
+                write(f'{city}_{sd}', P, dd['epsg'], dict(name=f'{city}_{sd}', waypoints=wps))
+                print(city, sd, s)
+
+
+if __name__ == '__main__' and sys.argv[2:3] == ['more']:
+    more(int(sys.argv[1]))
+elif __name__ == '__main__':
     P = traumpfad()
     print('traumpfad', stats(P))
     write('munich_traumpfad', P, 25832, dict(name='Traumpfad Muenchen-Venedig (part inside frame)', source='OSM relation'))
