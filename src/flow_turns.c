@@ -32,8 +32,10 @@
  * little inside them. A turn is zoomed only where the zoom keeps the
  * route's shape: a route point beyond the uniform part that it moves by
  * more than w0 / 4 and that lies more than 10 degrees off the arms'
- * chords (an arm that bends, the route coming back) leaves the turn to
- * the flow, and so does a turn whose zoom would reach the frame's border.
+ * chords (an arm that bends, the route coming back), or whose segment
+ * would run more than 45 degrees off its ray after the zoom (an arm that
+ * wiggles), leaves the turn to the flow, and so does a turn whose zoom
+ * would reach the frame's border.
  *
  * A corner drawn with more than one vertex (a chamfer, a kerb rounded
  * with a few short segments) turns by little at each of them: where the
