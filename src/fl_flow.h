@@ -148,6 +148,13 @@ typedef struct fl_flow_turn_index {
     size_t *items;
 } fl_flow_turn_index;
 
+/* The pocket of an acute turn closed by its mouth (flow_mouths.c): the
+ * polygon pocket_xy[2 first .. 2 (first + n)) of the flow, its box. */
+typedef struct fl_flow_pocket {
+    double xmin, ymin, xmax, ymax;
+    size_t first, n;
+} fl_flow_pocket;
+
 typedef struct fl_flow {
     fl_flow_params p;
     fl_frame frame;
@@ -170,6 +177,10 @@ typedef struct fl_flow {
                             * lines and before the route's map */
     size_t n_turns;
     fl_flow_turn_index turn_index;
+    fl_flow_pocket *pockets; /* the acute turns' closed pockets: nothing
+                              * in them moves */
+    size_t n_pockets;
+    double *pocket_xy;
     fl_focus *free_foci;   /* free focus lines, applied after it, their
                             * geometry moved by the maps before them */
     size_t n_free;
@@ -207,12 +218,15 @@ int fl_flow_sample_exact(const fl_flow *f, double x, double y, double *c,
  * (offsetof(fl_flow_node, ...)); `missing` where a node is missing. */
 double fl_flow_bilinear(const fl_flow *flow, double x, double y,
                         size_t field, double missing);
-/* The same near the route, without the nodes on its other side: those
- * where the level c at (x, y), continued along the gradient (gx, gy), is
- * below 0 (the blockage cap changes across the route, and a point next to
- * it takes its own side's). */
+/* The same near the route, from the nodes on the point's own side only:
+ * those whose straight line to (x, y) crosses no segment of the route (as
+ * d_s sees it: with the mouths of acute turns and the kept lines). The
+ * blockage cap changes across the route, and a point next to it takes its
+ * own side's; where no node of its cell is on its side (a sliver between
+ * route lines closer than the node spacing, the corner of a closed
+ * pocket), 0: nothing there has room to move. */
 double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
-                             double missing, double c, double gx, double gy);
+                             double missing);
 /* Calls fn for every node of the listed tiles (NULL: of every allocated
  * tile), the tiles shared out over n_threads threads; fn may write only
  * the node it is given. */
@@ -268,8 +282,16 @@ fl_status fl_route_visit_turns(const fl_focus *route, size_t n,
  * than a right angle, where the arms are W0 (2 w0) apart, at most 4 w0
  * from the vertex: the flow keeps them like the route. *out is the
  * caller's (free); NULL, 0 when there are none. */
-fl_status fl_flow_mouths(const fl_focus *route, size_t n, double w0,
-                         fl_focus **out, size_t *n_out, fl_error *err);
+/* With pockets non-NULL, also the pockets they close (the arms from the
+ * vertex to the mouth, sampled every w0/20, and the mouth; their points
+ * in *xy), one per mouth: *pockets and *xy are the caller's (free), NULL
+ * when there are none. */
+fl_status fl_flow_pockets(const fl_focus *route, size_t n, double w0,
+                          fl_focus **out, size_t *n_out,
+                          fl_flow_pocket **pockets, double **xy,
+                          fl_error *err);
+/* Whether (x, y) lies inside one of the flow's pockets. */
+int fl_flow_in_pocket(const fl_flow *flow, double x, double y);
 
 /* flow_rings.c: roundabouts enlarged about their centre. */
 /* The enlargement of the ring whose vertices lie between r_lo and r_hi
@@ -323,9 +345,10 @@ void fl_flow_base(const fl_flow *flow, double x, double y, double *dx,
  * frame stays where it is and nothing crosses it. */
 double fl_flow_border(const fl_flow *flow, double x, double y);
 /* The share of the repair's reference displacement used at (x, y): 0 on
- * the route and on the frame's border (and outside it), 1 from keep_level
- * away from both (exact d_s near the route), so that the repair never
- * moves the route or the frame. */
+ * the route, inside the closed pockets of acute turns and on the frame's
+ * border (and outside it), 1 from keep_level away from the route and the
+ * border (exact d_s near the route), so that the repair never moves the
+ * route, the pockets or the frame. */
 double fl_flow_keep(const fl_flow *flow, double x, double y);
 
 /* flow_repair.c: smooths the node displacements and grows the repair

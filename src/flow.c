@@ -51,13 +51,13 @@ static void psi_shift_slope(const fl_flow_params *p, double c0, double y,
 
 /* Fade length F and motion weight rho at (x, y), level c. */
 static void fade_at(const fl_flow *f, double x, double y, double c, double c0,
-                    double gx, double gy, double *fade, double *rho)
+                    double *fade, double *rho)
 {
     const fl_flow_params *p = &f->p;
     const double a1 = p->fmax;
     const double a2 =
         c < 2.0 * p->h
-            ? fl_flow_bilinear_side(f, x, y, offsetof(fl_flow_node, ell), p->fmax, c, gx, gy)
+            ? fl_flow_bilinear_side(f, x, y, offsetof(fl_flow_node, ell), p->fmax)
             : fl_flow_bilinear(f, x, y, offsetof(fl_flow_node, ell), p->fmax);
     /* the soft minimum m - T log(exp(-(a1 - m) / T) + exp(-(a2 - m) / T)),
      * whose term at the minimum is exp(-0) = 1 */
@@ -94,6 +94,9 @@ static void velocity(const fl_flow *f, double x, double y, double t,
     const fl_flow_params *p = &f->p;
     double c, gx, gy;
     *vx = *vy = 0.0;
+    /* an acute turn's closed pocket stays as it is */
+    if (f->n_pockets && fl_flow_in_pocket(f, x, y))
+        return;
     if (!(exact ? fl_flow_sample_exact(f, x, y, &c, &gx, &gy)
                 : fl_flow_sample(f, x, y, &c, &gx, &gy)))
         return;
@@ -110,7 +113,7 @@ static void velocity(const fl_flow *f, double x, double y, double t,
     if (c0 > p->c1)
         c0 = p->c1;
     double F, rho;
-    fade_at(f, x, y, c, c0, gx, gy, &F, &rho);
+    fade_at(f, x, y, c, c0, &F, &rho);
     if (c >= F || rho == 0.0)
         return;
     double w = *z;
@@ -213,6 +216,8 @@ double fl_flow_keep(const fl_flow *f, double x, double y)
 {
     double keep = fl_flow_border(f, x, y);
     double c, gx, gy;
+    if (keep > 0.0 && f->n_pockets && fl_flow_in_pocket(f, x, y))
+        return 0.0; /* a closed pocket stays, as the route does */
     if (keep > 0.0 && fl_flow_sample(f, x, y, &c, &gx, &gy) &&
         c < 3.0 * f->p.h && fl_flow_sample_exact(f, x, y, &c, &gx, &gy))
         keep *= smoothstep(c / f->p.keep_level);
@@ -394,6 +399,8 @@ void fl_flow_free(fl_flow *f)
     free(f->points);
     fl_flow_free(f->legs_flow);
     free(f->turns);
+    free(f->pockets);
+    free(f->pocket_xy);
     free(f->rings);
     free(f->ridges);
     free(f->ridge_run);
@@ -616,12 +623,16 @@ static fl_status add_kept(const fl_flow *f, const fl_model *model,
 }
 
 /* The mouths of the route's acute turns (flow_mouths.c), appended to the
- * route as it was moved. */
-static fl_status add_mouths(fl_focus **route, size_t *n_route, fl_error *err)
+ * route as it was moved; the pockets they close are the flow's. */
+static fl_status add_mouths(fl_flow *f, fl_focus **route, size_t *n_route,
+                            fl_error *err)
 {
     fl_focus *mouths = NULL;
     size_t n = 0;
-    fl_status st = fl_flow_mouths(*route, *n_route, (*route)[0].w0, &mouths, &n, err);
+    fl_status st = fl_flow_pockets(*route, *n_route, (*route)[0].w0, &mouths, &n,
+                                   &f->pockets, &f->pocket_xy, err);
+    if (st == FL_OK)
+        f->n_pockets = n;
     if (st == FL_OK)
         st = append_route(route, n_route, mouths, n, err);
     free(mouths);
@@ -825,7 +836,7 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
     if (st == FL_OK && f->n_rings)
         st = move_route_by(f, &route, &n_route, map_by_rings, NULL, err);
     if (st == FL_OK && n_route && route[0].w1 > route[0].w0)
-        st = add_mouths(&route, &n_route, err);
+        st = add_mouths(f, &route, &n_route, err);
     if (st == FL_OK && n_route && model->n_kept)
         st = add_kept(f, model, &route, &n_route, err);
     if (st != FL_OK)

@@ -223,34 +223,66 @@ double fl_flow_bilinear(const fl_flow *f, double x, double y, size_t field,
            t * ((1.0 - s) * field_of(n01, field) + s * field_of(n11, field));
 }
 
+/* Whether the segment from P to Q crosses one of the segments of d_s
+ * listed (indices into the field's). Touching counts as crossing. */
+static int crosses(const fl_flow *f, const size_t *seg, size_t n, double px,
+                   double py, double qx, double qy)
+{
+    for (size_t k = 0; k < n; k++) {
+        const double *s = f->field.seg + FL_SEG * seg[k];
+        /* P and Q on either side of the segment's line, and its ends on
+         * either side of PQ's */
+        const double ex = s[2] - s[0], ey = s[3] - s[1];
+        const double p_side = ex * (py - s[1]) - ey * (px - s[0]);
+        const double q_side = ex * (qy - s[1]) - ey * (qx - s[0]);
+        const double a_side = (qx - px) * (s[1] - py) - (qy - py) * (s[0] - px);
+        const double b_side = (qx - px) * (s[3] - py) - (qy - py) * (s[2] - px);
+        if ((p_side > 0.0) != (q_side > 0.0) && (a_side > 0.0) != (b_side > 0.0))
+            return 1;
+    }
+    return 0;
+}
+
+/* At most this many segments of d_s through one cell are looked at (more
+ * meet only where a route of very short pieces winds within a cell). */
+#define FL_CELL_SEGMENTS 64
+
 double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
-                             double missing, double c, double gx, double gy)
+                             double missing)
 {
     long i, j;
     double s, t;
     if (!cell_at(f, x, y, &i, &j, &s, &t))
         return missing;
-    const double g = hypot(gx, gy);
-    double sum = 0.0, wsum = 0.0, all = 0.0;
+    const fl_flow_node *n[4];
+    for (int q = 0; q < 4; q++)
+        if (!(n[q] = fl_flow_node_at(f, i + (q & 1), j + (q >> 1))))
+            return missing;
+    /* the segments of d_s that meet the cell (its nodes' tile lists the
+     * terms near it), where every line from (x, y) to a node lies */
+    double x0, y0;
+    fl_flow_node_xy(f, i, j, &x0, &y0);
+    const double x1 = x0 + f->p.h, y1 = y0 + f->p.h;
+    const fl_sdist_near *near = &f->near[(j / FL_TILE) * f->ti + i / FL_TILE];
+    size_t seg[FL_CELL_SEGMENTS], n_seg = 0;
+    for (size_t k = 0; k < near->n_seg && n_seg < FL_CELL_SEGMENTS; k++) {
+        const double *g = f->field.seg + FL_SEG * near->seg[k];
+        /* g[7..10]: the segment's box */
+        if (g[9] >= x0 && g[7] <= x1 && g[10] >= y0 && g[8] <= y1)
+            seg[n_seg++] = near->seg[k];
+    }
+    double sum = 0.0, wsum = 0.0;
     for (int q = 0; q < 4; q++) {
         const int a = q & 1, b = q >> 1;
-        const fl_flow_node *n = fl_flow_node_at(f, i + a, j + b);
-        if (!n)
-            return missing;
-        const double w = (a ? s : 1.0 - s) * (b ? t : 1.0 - t);
-        const double value = field_of(n, field);
-        all += w * value;
-        /* the level at the node, continued linearly from (x, y): below 0
-         * beyond the route, on its other side */
         double nx, ny;
         fl_flow_node_xy(f, i + a, j + b, &nx, &ny);
-        const double level = g > 0.0 ? c + ((nx - x) * gx + (ny - y) * gy) / g : c;
-        if (level >= 0.0) {
-            sum += w * value;
+        if (!crosses(f, seg, n_seg, x, y, nx, ny)) {
+            const double w = (a ? s : 1.0 - s) * (b ? t : 1.0 - t);
+            sum += w * field_of(n[q], field);
             wsum += w;
         }
     }
-    return wsum > 0.0 ? sum / wsum : all;
+    return wsum > 0.0 ? sum / wsum : 0.0;
 }
 
 /* Filling tiles: each lists the terms within the field's window of it,

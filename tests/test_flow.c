@@ -778,18 +778,24 @@ static void overlap_left(const fl_model *m, double h, const double *rx,
         }
 }
 
-/* A turn of 45 degrees at (0, 0), arms of 200 m at +-22.5 degrees from
- * the x axis (the bisector); zoom as given. */
-static fl_model *acute_turn(int zoom)
+/* A turn of the given opening (degrees) at (0, 0), arms of the given
+ * length symmetric about the x axis (the bisector); zoom as given. */
+static fl_model *turn_model(double opening, double arm, int zoom)
 {
-    const double h = 22.5 * FL_TEST_PI / 180.0;
-    const double x[3] = {200.0 * cos(h), 0.0, 200.0 * cos(h)};
-    const double y[3] = {200.0 * sin(h), 0.0, -200.0 * sin(h)};
+    const double h = 0.5 * opening * FL_TEST_PI / 180.0;
+    const double x[3] = {arm * cos(h), 0.0, arm * cos(h)};
+    const double y[3] = {arm * sin(h), 0.0, -arm * sin(h)};
     fl_error err;
     fl_model *m = flow_model(x, y, 3, 1000.0, 0);
     assert_int_equal(fl_model_set_zoom_turns(m, zoom, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     return m;
+}
+
+/* A turn of 45 degrees, arms of 200 m; zoom as given. */
+static fl_model *acute_turn(int zoom)
+{
+    return turn_model(45.0, 200.0, zoom);
 }
 
 /* Inside the turn the arms' new corridors overlap out to w1 / sin(22.5)
@@ -823,6 +829,30 @@ static void test_acute_turn_is_zoomed_clear(void **state)
     assert_int_equal(folded_triangles(zoomed, -100.0, -150.0, 250.5, 150.5, 1.0), 0);
     fl_model_free(zoomed);
     fl_model_free(flow);
+}
+
+/* The pocket of an acute turn, closed by its mouth, lies within w0 of the
+ * route: route information. With the flow alone it stays exactly as it
+ * is, and with the zoom it is magnified with the corner; either way no
+ * triangle folds on a grid of centimetres about the apex. (Before, the
+ * blockage cap near the route was read from nodes across the mouth or an
+ * arm, and parts of the pocket moved: 6,562 and 90 triangles folded.) */
+static void test_an_acute_turns_pocket_stays_as_it_is(void **state)
+{
+    (void)state;
+    /* 60 degrees: the arms are W0 apart 8 m out, where the mouth closes
+     * the pocket between them */
+    fl_model *flow = turn_model(60.0, 300.0, 0), *zoomed = turn_model(60.0, 300.0, 1);
+    for (double r = 0.5; r < 7.0; r += 0.5)
+        for (double a = -25.0; a <= 25.0; a += 5.0) {
+            const double px = r * cos(a * FL_TEST_PI / 180.0);
+            const double py = r * sin(a * FL_TEST_PI / 180.0);
+            FL_ASSERT_WARP(flow, px, py, px, py, 0.0);
+        }
+    assert_int_equal(folded_triangles(flow, -3.0, -3.0, 3.0, 3.0, 0.02), 0);
+    assert_int_equal(folded_triangles(zoomed, -8.0, -8.0, 8.0, 8.0, 0.04), 0);
+    fl_model_free(flow);
+    fl_model_free(zoomed);
 }
 
 /* A sawtooth of five 60-degree turns 150 m apart, arms of 300 m: the
@@ -1165,6 +1195,7 @@ int main(void)
         cmocka_unit_test(test_route_vertices_in_awkward_coordinates_stay),
         cmocka_unit_test(test_acute_turn_is_zoomed_clear),
         cmocka_unit_test(test_neighbouring_turns_are_zoomed_in_turn),
+        cmocka_unit_test(test_an_acute_turns_pocket_stays_as_it_is),
         cmocka_unit_test(test_a_chamfered_turn_is_zoomed_about_its_corner),
         cmocka_unit_test(test_a_rounded_turn_is_zoomed_about_its_corner),
         cmocka_unit_test(test_a_turn_with_a_bent_arm_is_left_to_the_flow),

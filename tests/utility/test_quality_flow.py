@@ -202,13 +202,14 @@ def test_helsinki_with_the_flow_model(tmp_path):
     # 7 polygons made invalid
     assert c["count"] == 1600 and c["moved_out"] == 13375
     assert r["folds"]["count"] == 0
-    # both within W0/2 of the route, under its own symbol (36 along the
+    # within W0/2 of the route, under its own symbol (36 along the
     # carriageways when the blockage cap next to the route mixed in the
-    # nodes across it)
-    assert r["folds"]["fine"]["count"] == 2 and r["folds"]["fine"]["within_w_old"] == 2
-    # one folds on its sub-cells of 0.25 m; the other is real too (9 cells
-    # of 0.1 m turn over), smaller than a sub-cell
-    assert r["folds"]["fine"]["confirmed"] == 1
+    # nodes across it, 2 while it took the nodes whose level continued
+    # along the gradient stays above 0)
+    assert r["folds"]["fine"]["count"] == 1 and r["folds"]["fine"]["within_w_old"] == 1
+    # real (9 cells of 0.1 m turn over), but smaller than a sub-cell of
+    # 0.25 m
+    assert r["folds"]["fine"]["confirmed"] == 0
     # all 5 pairs and the polygon (a 2 mm sliver of way 22466181) were
     # closer than the densify tolerance before
     assert r["new_crossings"]["count"] == 5
