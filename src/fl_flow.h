@@ -219,8 +219,9 @@ int fl_flow_sample_exact(const fl_flow *f, double x, double y, double *c,
 double fl_flow_bilinear(const fl_flow *flow, double x, double y,
                         size_t field, double missing);
 /* The same near the route, from the nodes on the point's own side only:
- * those whose straight line to (x, y) crosses no segment of the route (as
- * d_s sees it: with the mouths of acute turns and the kept lines). The
+ * those whose straight line to (x, y) crosses or touches no segment of
+ * the route (as d_s sees it: with the mouths of acute turns and the kept
+ * lines; a node on the route has no side). The
  * blockage cap changes across the route, and a point next to it takes its
  * own side's; where no node of its cell is on its side (a sliver between
  * route lines closer than the node spacing, the corner of a closed

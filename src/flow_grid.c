@@ -230,15 +230,23 @@ static int crosses(const fl_flow *f, const size_t *seg, size_t n, double px,
 {
     for (size_t k = 0; k < n; k++) {
         const double *s = f->field.seg + FL_SEG * seg[k];
-        /* P and Q on either side of the segment's line, and its ends on
-         * either side of PQ's */
+        /* P and Q on either side of the segment's line or on it, and its
+         * ends on either side of PQ's or on it */
         const double ex = s[2] - s[0], ey = s[3] - s[1];
         const double p_side = ex * (py - s[1]) - ey * (px - s[0]);
         const double q_side = ex * (qy - s[1]) - ey * (qx - s[0]);
         const double a_side = (qx - px) * (s[1] - py) - (qy - py) * (s[0] - px);
         const double b_side = (qx - px) * (s[3] - py) - (qy - py) * (s[2] - px);
-        if ((p_side > 0.0) != (q_side > 0.0) && (a_side > 0.0) != (b_side > 0.0))
+        if (p_side == 0.0 && q_side == 0.0) {
+            /* on the segment's line: whether the two overlap */
+            const double tp = (px - s[0]) * ex + (py - s[1]) * ey;
+            const double tq = (qx - s[0]) * ex + (qy - s[1]) * ey;
+            const double len2 = ex * ex + ey * ey;
+            if (fmax(tp, tq) >= 0.0 && fmin(tp, tq) <= len2)
+                return 1;
+        } else if (p_side * q_side <= 0.0 && a_side * b_side <= 0.0) {
             return 1;
+        }
     }
     return 0;
 }

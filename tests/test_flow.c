@@ -855,6 +855,26 @@ static void test_an_acute_turns_pocket_stays_as_it_is(void **state)
     fl_model_free(zoomed);
 }
 
+/* Where the mouth of a 60-degree turn left to the flow meets its arms, the
+ * route has concave corners of 120 degrees, and the points just outside
+ * the mouth move by about 11 times their distance from it. With one arm
+ * along a row of the grid's nodes, the nodes on that arm (whose cap
+ * means nothing) were taken as on the points' side, and 2,313 triangles
+ * of a 5 cm grid folded there. A node on the route, or on the line of a
+ * route segment within it, is now on no point's side. */
+static void test_an_acute_turns_mouth_meets_its_arms_without_folds(void **state)
+{
+    (void)state;
+    const double a = 60.0 * FL_TEST_PI / 180.0;
+    const double x[3] = {300.0, 0.0, 300.0 * cos(a)}, y[3] = {0.0, 0.0, 300.0 * sin(a)};
+    fl_model *m = flow_model(x, y, 3, 1000.0, 0);
+    fl_error err;
+    assert_int_equal(fl_model_set_zoom_turns(m, 0, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    assert_int_equal(folded_triangles(m, -12.0, -12.0, 12.0, 12.0, 0.05), 0);
+    fl_model_free(m);
+}
+
 /* A sawtooth of five 60-degree turns 150 m apart, arms of 300 m: the
  * zooms of neighbouring turns overlap (each reaches 111 m) and apply one
  * after the other. Inside every tooth the overlap of the arms' corridors
@@ -1196,6 +1216,7 @@ int main(void)
         cmocka_unit_test(test_acute_turn_is_zoomed_clear),
         cmocka_unit_test(test_neighbouring_turns_are_zoomed_in_turn),
         cmocka_unit_test(test_an_acute_turns_pocket_stays_as_it_is),
+        cmocka_unit_test(test_an_acute_turns_mouth_meets_its_arms_without_folds),
         cmocka_unit_test(test_a_chamfered_turn_is_zoomed_about_its_corner),
         cmocka_unit_test(test_a_rounded_turn_is_zoomed_about_its_corner),
         cmocka_unit_test(test_a_turn_with_a_bent_arm_is_left_to_the_flow),
