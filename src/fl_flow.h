@@ -221,7 +221,8 @@ double fl_flow_bilinear(const fl_flow *flow, double x, double y,
 /* The same near the route, from the nodes on the point's own side only:
  * those whose straight line to (x, y) crosses or touches no segment of
  * the route (as d_s sees it: with the mouths of acute turns and the kept
- * lines; a node on the route has no side). The
+ * lines; a node on the route has no side), each weighted less within
+ * h/4 of the route, where its cap was traced from a poor spline. The
  * blockage cap changes across the route, and a point next to it takes its
  * own side's; where no node of its cell is on its side (a sliver between
  * route lines closer than the node spacing, the corner of a closed

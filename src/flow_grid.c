@@ -285,7 +285,11 @@ double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
         double nx, ny;
         fl_flow_node_xy(f, i + a, j + b, &nx, &ny);
         if (!crosses(f, seg, n_seg, x, y, nx, ny)) {
-            const double w = (a ? s : 1.0 - s) * (b ? t : 1.0 - t);
+            /* a node next to the route traced its cap from where the
+             * spline of d_s is poor: within h/4 of it, it counts less */
+            const double u = sqrt(n[q]->q) / (0.25 * f->p.h);
+            const double trust = u >= 1.0 ? 1.0 : u * u * (3.0 - 2.0 * u);
+            const double w = trust * (a ? s : 1.0 - s) * (b ? t : 1.0 - t);
             sum += w * field_of(n[q], field);
             wsum += w;
         }

@@ -855,13 +855,14 @@ static void test_an_acute_turns_pocket_stays_as_it_is(void **state)
     fl_model_free(zoomed);
 }
 
-/* Where the mouth of a 60-degree turn left to the flow meets its arms, the
- * route has concave corners of 120 degrees, and the points just outside
- * the mouth move by about 11 times their distance from it. With one arm
- * along a row of the grid's nodes, the nodes on that arm (whose cap
- * means nothing) were taken as on the points' side, and 2,313 triangles
- * of a 5 cm grid folded there. A node on the route, or on the line of a
- * route segment within it, is now on no point's side. */
+/* Where the mouth of an acute turn left to the flow meets its arms, the
+ * route has concave corners (of 120 degrees at a 60-degree turn), and
+ * the points just outside the mouth move by about 11 times their
+ * distance from it. With one arm along a row of the grid's nodes, the
+ * nodes on that arm (whose cap means nothing) were taken as on the
+ * points' side, and 2,313 triangles of a 5 cm grid folded there. A node
+ * on the route, or on the line of a route segment within it, is now on
+ * no point's side. */
 static void test_an_acute_turns_mouth_meets_its_arms_without_folds(void **state)
 {
     (void)state;
@@ -869,6 +870,18 @@ static void test_an_acute_turns_mouth_meets_its_arms_without_folds(void **state)
     const double x[3] = {300.0, 0.0, 300.0 * cos(a)}, y[3] = {0.0, 0.0, 300.0 * sin(a)};
     fl_model *m = flow_model(x, y, 3, 1000.0, 0);
     fl_error err;
+    assert_int_equal(fl_model_set_zoom_turns(m, 0, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    assert_int_equal(folded_triangles(m, -12.0, -12.0, 12.0, 12.0, 0.05), 0);
+    fl_model_free(m);
+    /* a 45-degree turn whose apex lies 0.37 m off the nodes' columns: a
+     * node 2 cm from its other arm, its cap traced from a poor spline of
+     * d_s, counted fully, and 2,577 triangles folded where the mouth
+     * meets that arm; within h/4 of the route a node now counts less */
+    const double b = 45.0 * FL_TEST_PI / 180.0;
+    const double bx[3] = {300.37, 0.37, 0.37 + 300.0 * cos(b)};
+    const double by[3] = {0.0, 0.0, 300.0 * sin(b)};
+    m = flow_model(bx, by, 3, 1000.0, 0);
     assert_int_equal(fl_model_set_zoom_turns(m, 0, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     assert_int_equal(folded_triangles(m, -12.0, -12.0, 12.0, 12.0, 0.05), 0);

@@ -174,14 +174,15 @@ def test_munich_with_the_flow_model(tmp_path):
     # within the zoom's reach: left to the flow)
     assert c["count"] == 29 and c["moved_out"] == 14446
     assert r["folds"]["count"] == 0
-    # 6 of the 7 lie within W0/2 of the route, under its own symbol (13
+    # 3 of the 4 lie within W0/2 of the route, under its own symbol (13
     # and 12 when the blockage cap next to the route mixed in the nodes
-    # across it)
-    assert r["folds"]["fine"]["count"] == 7 and r["folds"]["fine"]["within_w_old"] == 6
+    # across it; 7 and 6 when it took the nodes within centimetres of the
+    # route at full weight)
+    assert r["folds"]["fine"]["count"] == 4 and r["folds"]["fine"]["within_w_old"] == 3
     # the one at the route vertex (239, -388) does not on its sub-cells:
     # the map bends there so strongly that the 1 m cell's straight-edged
     # image flips while it stays one-to-one
-    assert r["folds"]["fine"]["confirmed"] == 6
+    assert r["folds"]["fine"]["confirmed"] == 3
     # the 8 pairs were 0.5 to 24 mm apart before the warp (lines that nearly
     # touch in the data): within the densify tolerance of 0.1 m
     x = r["new_crossings"]
