@@ -282,12 +282,10 @@ fl_status fl_route_visit_turns(const fl_focus *route, size_t n,
 
 /* flow_mouths.c: segments across the mouths of the route's turns sharper
  * than a right angle, where the arms are W0 (2 w0) apart, at most 4 w0
- * from the vertex: the flow keeps them like the route. *out is the
- * caller's (free); NULL, 0 when there are none. */
-/* With pockets non-NULL, also the pockets they close (the arms from the
- * vertex to the mouth, sampled every w0/20, and the mouth; their points
- * in *xy), one per mouth: *pockets and *xy are the caller's (free), NULL
- * when there are none. */
+ * from the vertex: the flow keeps them like the route; and the pockets
+ * they close (the arms from the vertex to the mouth, sampled every w0/20,
+ * and the mouth; their points in *xy), one per mouth. *out, *pockets and
+ * *xy are the caller's (free); NULL, 0 when there are none. */
 fl_status fl_flow_pockets(const fl_focus *route, size_t n, double w0,
                           fl_focus **out, size_t *n_out,
                           fl_flow_pocket **pockets, double **xy,

@@ -23,8 +23,7 @@ typedef struct mouths_ctx {
     double w0;
     fl_focus *out;
     size_t n, cap;
-    int want_pockets;
-    fl_flow_pocket *pockets; /* one per mouth when wanted */
+    fl_flow_pocket *pockets; /* one per mouth */
     size_t pocket_cap;
     double *xy;              /* their points, 2 doubles each */
     size_t n_xy, xy_cap;
@@ -111,7 +110,7 @@ static int mouth_of(const fl_route_graph *g, size_t a, size_t b, mouths_ctx *c)
     }
     if (best < 2.0 * step || (m[0] == m[2] && m[1] == m[3]))
         return 1;
-    if (c->want_pockets && !add_pocket(g, a, b, best, step, c))
+    if (!add_pocket(g, a, b, best, step, c))
         return 0;
     fl_focus *out = with_room(c->out, &c->cap, c->n + 1, sizeof *out);
     if (!out)
@@ -137,13 +136,11 @@ fl_status fl_flow_pockets(const fl_focus *route, size_t n, double w0,
 {
     *out = NULL;
     *n_out = 0;
-    if (pockets)
-        *pockets = NULL;
-    if (xy)
-        *xy = NULL;
+    *pockets = NULL;
+    *xy = NULL;
     if (n < 2)
         return FL_OK;
-    mouths_ctx c = {.w0 = w0, .want_pockets = pockets != NULL};
+    mouths_ctx c = {.w0 = w0};
     const fl_status st = fl_route_visit_turns(route, n, mouth_at_turn, &c, err);
     if (st != FL_OK) {
         free(c.out);
@@ -153,10 +150,8 @@ fl_status fl_flow_pockets(const fl_focus *route, size_t n, double w0,
     }
     *out = c.out;
     *n_out = c.n;
-    if (pockets) {
-        *pockets = c.pockets;
-        *xy = c.xy;
-    }
+    *pockets = c.pockets;
+    *xy = c.xy;
     return FL_OK;
 }
 
