@@ -301,6 +301,12 @@ int fl_flow_ring_make(const fl_frame *frame, double cx, double cy, double r_lo,
                       double r_hi, double w0, double w1, fl_flow_ring *out);
 /* Applies the enlargement to (x, y). */
 void fl_flow_ring_map(const fl_flow_ring *g, double *x, double *y);
+/* Whether the enlargement keeps the shape of the route route[0..n) (not
+ * owned): no point of it off the ring that the map moves by more than
+ * w0/4 lies on a segment running more than 45 degrees off the ray from
+ * the centre through it (such a point is pushed across the route). */
+int fl_flow_ring_keeps_route(const fl_flow_ring *g, const fl_focus *route,
+                             size_t n);
 /* Whether (x, y), after the map, lies inside the moved ring. */
 int fl_flow_ring_inside(const fl_flow_ring *g, double x, double y);
 

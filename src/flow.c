@@ -659,7 +659,8 @@ static void drop_turns_at_rings(fl_flow *f, double w1)
 }
 
 /* The enlargements of the model's roundabouts that apply. */
-static fl_status make_rings(fl_flow *f, const fl_model *model, double w0,
+static fl_status make_rings(fl_flow *f, const fl_model *model,
+                            const fl_focus *route, size_t n_route, double w0,
                             double w1, fl_error *err)
 {
     f->rings = malloc(model->n_rings * sizeof *f->rings);
@@ -673,9 +674,11 @@ static fl_status make_rings(fl_flow *f, const fl_model *model, double w0,
             fl_blend_foci(&f->frame, f->points, f->n_points, &cx, &cy);
         if (f->legs_flow)
             fl_flow_warp_point(f->legs_flow, &cx, &cy);
-        f->n_rings += (size_t)fl_flow_ring_make(&f->frame, cx, cy, g->r_lo,
-                                                g->r_hi, w0, w1,
-                                                &f->rings[f->n_rings]);
+        f->n_rings += (size_t)(fl_flow_ring_make(&f->frame, cx, cy, g->r_lo,
+                                                 g->r_hi, w0, w1,
+                                                 &f->rings[f->n_rings]) &&
+                               fl_flow_ring_keeps_route(&f->rings[f->n_rings],
+                                                        route, n_route));
     }
     /* of rings whose enlargements meet (a path round the island's
      * fountain inside the ring of the road), only the largest */
@@ -816,7 +819,7 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
     /* the roundabouts to enlarge (centres as the points and legs moved
      * them) */
     if (st == FL_OK && model->n_rings && n_route)
-        st = make_rings(f, model, route[0].w0, route[0].w1, err);
+        st = make_rings(f, model, route, n_route, route[0].w0, route[0].w1, err);
     /* acute turns zoomed next (found on the route as the legs left it),
      * but for those the roundabouts make room at */
     if (st == FL_OK && model->zoom_turns && n_route) {

@@ -27,6 +27,11 @@
  * entering the roundabout radially stay on their lines. Inside the moved
  * ring the flow then does nothing (its level map starts at c1 there,
  * flow.c): what lies inside is already w1 from the ring.
+ * A ring is enlarged only when that keeps the route's shape: where the
+ * route runs near the ring without being on it (along it, past it), the
+ * radial shift would push the route sideways by up to w1 - w0
+ * (fl_flow_ring_keeps_route, as the zoom of a turn is refused where it
+ * would bend the route, flow_turns.c).
  */
 #include "fl_flow.h"
 
@@ -72,6 +77,33 @@ void fl_flow_ring_map(const fl_flow_ring *g, double *x, double *y)
     const double k = ring_shift(g, r) / r;
     *x += k * dx;
     *y += k * dy;
+}
+
+int fl_flow_ring_keeps_route(const fl_flow_ring *g, const fl_focus *route,
+                             size_t n)
+{
+    const double moved = 0.25 * g->w0, band = 0.25 * g->w0;
+    const double cos_limit = sqrt(0.5); /* 45 degrees */
+    for (size_t i = 0; i < n; i++) {
+        const fl_focus *s = &route[i];
+        const double ux = s->bx - s->ax, uy = s->by - s->ay;
+        const double len = hypot(ux, uy);
+        if (!(len > 0.0))
+            continue;
+        const long steps = (long)ceil(len / band);
+        for (long k = 0; k <= steps; k++) {
+            const double t = (double)k / (double)steps;
+            const double dx = s->ax + t * ux - g->cx, dy = s->ay + t * uy - g->cy;
+            const double r = hypot(dx, dy);
+            if (r >= g->r_lo - band && r <= g->r_hi + band)
+                continue; /* on the ring: it moves out with it */
+            if (!(ring_shift(g, r) > moved))
+                continue;
+            if (fabs(dx * ux + dy * uy) < cos_limit * r * len)
+                return 0; /* pushed sideways: across the route */
+        }
+    }
+    return 1;
 }
 
 int fl_flow_ring_inside(const fl_flow_ring *g, double x, double y)

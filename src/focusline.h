@@ -279,8 +279,11 @@ FL_API fl_status fl_model_add_kept_line(fl_model *model, const double *x,
  * farther than W0/2 inside it as it is, so that the ring, drawn W1 wide,
  * leaves its inside free (docs/quality.md, "Roundabouts"). Add the part of
  * the ring off the route with fl_model_add_kept_line too, so that it stays
- * round. A ring whose radius is at most W0/2, or whose enlargement would
- * reach the frame's border, is left as it is. ogrfocusline finds the
+ * round. A ring whose radius is at most W0/2, whose enlargement would
+ * reach the frame's border, or whose enlargement would push the route
+ * sideways where it runs off the ring (a point moved by more than W0/8
+ * on a segment more than 45 degrees off the ray from the centre), is left
+ * as it is. ogrfocusline finds the
  * roundabouts itself (-roundabouts). The paper blend ignores it. Copies
  * nothing but the fitted circle; drops what fl_model_prepare built. Fails,
  * adding nothing, on a NULL model or array, fewer than 3 vertices,

@@ -545,7 +545,10 @@ static void test_auto_moves_legs_whose_fold_the_repair_undoes(void **state)
  * its bottom point counter-clockwise, and a model whose route comes up a
  * south arm, runs along the ring to its east point and leaves east
  * (route[0..9) receives it), the rest of the ring a kept line. */
-static fl_model *ring_model(double *rx, double *ry, double *x, double *y)
+/* The route of ring_model (n of x, y: 9, or 10 when it leaves the ring
+ * tangentially) and the ring's 25 vertices rx, ry. */
+static fl_model *ring_route_model(double *rx, double *ry, double *x, double *y,
+                                  int tangential)
 {
     fl_error err;
     const double r = 25.0, step = 8.0 * atan(1.0) / 24.0; /* 2 pi / 24 */
@@ -557,7 +560,12 @@ static fl_model *ring_model(double *rx, double *ry, double *x, double *y)
     x[n] = 0.0, y[n++] = -300.0;
     for (int k = 0; k <= 6; k++)
         x[n] = rx[k], y[n++] = ry[k];
-    x[n] = 300.0, y[n++] = 0.0;
+    if (tangential) {
+        x[n] = 27.0, y[n++] = 40.0;
+        x[n] = 27.0, y[n++] = 300.0;
+    } else {
+        x[n] = 300.0, y[n++] = 0.0;
+    }
     fl_model *m = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
     assert_non_null(m);
     assert_int_equal(fl_model_add_polyline(m, FL_FOCUS_ROUTE, x, sizeof x[0], y,
@@ -569,6 +577,11 @@ static fl_model *ring_model(double *rx, double *ry, double *x, double *y)
                                             sizeof ry[0], 19, &err),
                      FL_OK);
     return m;
+}
+
+static fl_model *ring_model(double *rx, double *ry, double *x, double *y)
+{
+    return ring_route_model(rx, ry, x, y, 0);
 }
 
 /* A route that runs along a quarter of a roundabout (radius 25 m) between
@@ -671,6 +684,30 @@ static void test_roundabout_is_enlarged(void **state)
     FL_ASSERT_ERROR(fl_model_add_roundabout(m, rx, sizeof rx[0], bad, sizeof bad[0], 3, &err),
                     err, FL_ERR_NON_FINITE, "vertex 1 is not finite");
     assert_int_equal(fl_model_roundabout_count(m), 1);
+    fl_model_free(m);
+}
+
+/* A route that reaches the same ring radially, runs along a quarter of
+ * it and then leaves it tangentially, northwards 2 m outside the ring
+ * (a path past a round lawn, the route brushing its edge): enlarging the
+ * ring would push that part of the route sideways by up to w1 - w0 = 16 m,
+ * so the ring is not enlarged (fl_flow_ring_keeps_route) and stays where
+ * it is, like the route. */
+static void test_roundabout_passed_alongside_is_not_enlarged(void **state)
+{
+    (void)state;
+    fl_error err;
+    double rx[25], ry[25], x[10], y[10];
+    fl_model *m = ring_route_model(rx, ry, x, y, 1);
+    assert_int_equal(fl_model_add_roundabout(m, rx, sizeof rx[0], ry, sizeof ry[0],
+                                             25, &err),
+                     FL_OK);
+    assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    for (int k = 0; k <= 24; k++) /* the ring, on the route's arc or not */
+        FL_ASSERT_WARP(m, rx[k], ry[k], rx[k], ry[k], 1e-6);
+    FL_ASSERT_WARP(m, 27.0, 40.0, 27.0, 40.0, 1e-6); /* the route past it */
+    FL_ASSERT_WARP(m, 0.0, 5.0, 0.0, 5.0, 0.0);      /* the island */
     fl_model_free(m);
 }
 
@@ -1224,6 +1261,7 @@ int main(void)
         cmocka_unit_test(test_auto_moves_legs_whose_fold_the_repair_undoes),
         cmocka_unit_test(test_kept_line_stays_like_the_route),
         cmocka_unit_test(test_roundabout_is_enlarged),
+        cmocka_unit_test(test_roundabout_passed_alongside_is_not_enlarged),
         cmocka_unit_test(test_curved_route_stays_put),
         cmocka_unit_test(test_route_vertices_in_awkward_coordinates_stay),
         cmocka_unit_test(test_acute_turn_is_zoomed_clear),
