@@ -93,6 +93,9 @@ typedef struct fl_flow_params {
                           * its first (gentle) rounds */
     double sigma_strong; /* and in the rounds after them */
     int gentle_rounds;
+    int sided_rounds;    /* up to this round the reference is smoothed
+                          * side by side of the route, then across it
+                          * too */
     double r_win, r_in;  /* repair window radius (grows) and full core */
     int repair_iterations;
     double exact_level;  /* below it d_s is evaluated exactly (not gridded) */
@@ -229,6 +232,25 @@ double fl_flow_bilinear(const fl_flow *flow, double x, double y,
  * pocket), 0: nothing there has room to move. */
 double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
                              double missing);
+/* fl_flow_bilinear_side in the cells that have a node within 2 h of the
+ * route (those the route meets among them), fl_flow_bilinear elsewhere,
+ * where the two are the same. */
+double fl_flow_bilinear_near(const fl_flow *f, double x, double y, size_t field,
+                             double missing);
+/* At most this many segments of d_s near one place are looked at (more
+ * meet only where a route of very short pieces winds there). */
+#define FL_CELL_SEGMENTS 64
+/* The segments of d_s near node (i, j)'s tile whose boxes meet the box
+ * (x0, y0)-(x1, y1), at most max of them, into seg (indices into the
+ * field's); their number. */
+size_t fl_flow_segments_in_box(const fl_flow *f, long i, long j, double x0,
+                               double y0, double x1, double y1, size_t *seg,
+                               size_t max);
+/* Whether the segment from P to Q crosses one of the segments of d_s
+ * seg[0..n). Touching counts as crossing; so does overlapping, for a PQ
+ * on a segment's line. */
+int fl_flow_crosses(const fl_flow *f, const size_t *seg, size_t n, double px,
+                    double py, double qx, double qy);
 /* Calls fn for every node of the listed tiles (NULL: of every allocated
  * tile), the tiles shared out over n_threads threads; fn may write only
  * the node it is given. */

@@ -232,10 +232,11 @@ static void route_map(const fl_flow *f, double *x, double *y)
     const double k =
         fl_flow_bilinear(f, *x, *y, offsetof(fl_flow_node, k), 0.0);
     if (k > 0.0) {
+        /* the reference from this side of the route (flow_repair.c) */
         const double sx =
-            fl_flow_bilinear(f, *x, *y, offsetof(fl_flow_node, sx), 0.0);
+            fl_flow_bilinear_near(f, *x, *y, offsetof(fl_flow_node, sx), 0.0);
         const double sy =
-            fl_flow_bilinear(f, *x, *y, offsetof(fl_flow_node, sy), 0.0);
+            fl_flow_bilinear_near(f, *x, *y, offsetof(fl_flow_node, sy), 0.0);
         const double keep = fl_flow_keep(f, *x, *y);
         dx = (1.0 - k) * dx + k * keep * sx;
         dy = (1.0 - k) * dy + k * keep * sy;
@@ -331,6 +332,7 @@ static fl_flow_params params_for(double w0, double w1)
     p.sigma = h;
     p.sigma_strong = 1.5 * h;
     p.gentle_rounds = 4;
+    p.sided_rounds = 10;
     p.r_win = 3.0 * h;
     p.r_in = 1.5 * h;
     p.repair_iterations = 12;

@@ -205,28 +205,33 @@ static int cell_at(const fl_flow *f, double x, double y, long *i, long *j, doubl
     return 1;
 }
 
+/* The four nodes of the cell of (x, y), n[q] at (i + (q & 1), j + (q >> 1)),
+ * and the offsets in it; 0 outside the grid or where a node is missing. */
+static int cell_nodes(const fl_flow *f, double x, double y, long *i, long *j,
+                      double *s, double *t, const fl_flow_node *n[4])
+{
+    if (!cell_at(f, x, y, i, j, s, t))
+        return 0;
+    for (int q = 0; q < 4; q++)
+        if (!(n[q] = fl_flow_node_at(f, *i + (q & 1), *j + (q >> 1))))
+            return 0;
+    return 1;
+}
+
+/* How a cell's nodes are read. */
+typedef enum { READ_PLAIN, READ_SIDE, READ_NEAR } cell_read;
+
+static double read_cell(const fl_flow *f, double x, double y, size_t field,
+                        double missing, cell_read how);
+
 double fl_flow_bilinear(const fl_flow *f, double x, double y, size_t field,
                         double missing)
 {
-    long i, j;
-    double s, t;
-    if (!cell_at(f, x, y, &i, &j, &s, &t))
-        return missing;
-    const fl_flow_node *n00 = fl_flow_node_at(f, i, j);
-    const fl_flow_node *n10 = fl_flow_node_at(f, i + 1, j);
-    const fl_flow_node *n01 = fl_flow_node_at(f, i, j + 1);
-    const fl_flow_node *n11 = fl_flow_node_at(f, i + 1, j + 1);
-    if (!n00 || !n10 || !n01 || !n11)
-        return missing;
-    return (1.0 - t) * ((1.0 - s) * field_of(n00, field) +
-                        s * field_of(n10, field)) +
-           t * ((1.0 - s) * field_of(n01, field) + s * field_of(n11, field));
+    return read_cell(f, x, y, field, missing, READ_PLAIN);
 }
 
-/* Whether the segment from P to Q crosses one of the segments of d_s
- * listed (indices into the field's). Touching counts as crossing. */
-static int crosses(const fl_flow *f, const size_t *seg, size_t n, double px,
-                   double py, double qx, double qy)
+int fl_flow_crosses(const fl_flow *f, const size_t *seg, size_t n, double px,
+                    double py, double qx, double qy)
 {
     for (size_t k = 0; k < n; k++) {
         const double *s = f->field.seg + FL_SEG * seg[k];
@@ -251,40 +256,58 @@ static int crosses(const fl_flow *f, const size_t *seg, size_t n, double px,
     return 0;
 }
 
-/* At most this many segments of d_s through one cell are looked at (more
- * meet only where a route of very short pieces winds within a cell). */
-#define FL_CELL_SEGMENTS 64
+size_t fl_flow_segments_in_box(const fl_flow *f, long i, long j, double x0,
+                               double y0, double x1, double y1, size_t *seg,
+                               size_t max)
+{
+    if (i < 0 || j < 0 || i >= f->ni || j >= f->nj)
+        return 0;
+    const fl_sdist_near *near = &f->near[(j / FL_TILE) * f->ti + i / FL_TILE];
+    size_t n = 0;
+    for (size_t k = 0; k < near->n_seg && n < max; k++) {
+        const double *g = f->field.seg + FL_SEG * near->seg[k];
+        /* g[7..10]: the segment's box */
+        if (g[9] >= x0 && g[7] <= x1 && g[10] >= y0 && g[8] <= y1)
+            seg[n++] = near->seg[k];
+    }
+    return n;
+}
 
-double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
-                             double missing)
+static double read_cell(const fl_flow *f, double x, double y, size_t field,
+                        double missing, cell_read how)
 {
     long i, j;
     double s, t;
-    if (!cell_at(f, x, y, &i, &j, &s, &t))
-        return missing;
     const fl_flow_node *n[4];
-    for (int q = 0; q < 4; q++)
-        if (!(n[q] = fl_flow_node_at(f, i + (q & 1), j + (q >> 1))))
-            return missing;
+    if (!cell_nodes(f, x, y, &i, &j, &s, &t, n))
+        return missing;
+    if (how == READ_NEAR) {
+        /* a cell that the route meets, or whose nodes lie within h/4 of
+         * it, has a node nearer than 2 h; elsewhere both readings are the
+         * same */
+        how = READ_PLAIN;
+        for (int q = 0; q < 4; q++)
+            if (n[q]->q < 4.0 * f->p.h * f->p.h)
+                how = READ_SIDE;
+    }
+    if (how == READ_PLAIN)
+        return (1.0 - t) * ((1.0 - s) * field_of(n[0], field) +
+                            s * field_of(n[1], field)) +
+               t * ((1.0 - s) * field_of(n[2], field) + s * field_of(n[3], field));
     /* the segments of d_s that meet the cell (its nodes' tile lists the
      * terms near it), where every line from (x, y) to a node lies */
     double x0, y0;
     fl_flow_node_xy(f, i, j, &x0, &y0);
-    const double x1 = x0 + f->p.h, y1 = y0 + f->p.h;
-    const fl_sdist_near *near = &f->near[(j / FL_TILE) * f->ti + i / FL_TILE];
-    size_t seg[FL_CELL_SEGMENTS], n_seg = 0;
-    for (size_t k = 0; k < near->n_seg && n_seg < FL_CELL_SEGMENTS; k++) {
-        const double *g = f->field.seg + FL_SEG * near->seg[k];
-        /* g[7..10]: the segment's box */
-        if (g[9] >= x0 && g[7] <= x1 && g[10] >= y0 && g[8] <= y1)
-            seg[n_seg++] = near->seg[k];
-    }
+    size_t seg[FL_CELL_SEGMENTS];
+    const size_t n_seg = fl_flow_segments_in_box(f, i, j, x0, y0, x0 + f->p.h,
+                                                 y0 + f->p.h, seg,
+                                                 FL_CELL_SEGMENTS);
     double sum = 0.0, wsum = 0.0;
     for (int q = 0; q < 4; q++) {
         const int a = q & 1, b = q >> 1;
         double nx, ny;
         fl_flow_node_xy(f, i + a, j + b, &nx, &ny);
-        if (!crosses(f, seg, n_seg, x, y, nx, ny)) {
+        if (!fl_flow_crosses(f, seg, n_seg, x, y, nx, ny)) {
             /* a node next to the route traced its cap from where the
              * spline of d_s is poor: within h/4 of it, it counts less */
             const double u = sqrt(n[q]->q) / (0.25 * f->p.h);
@@ -295,6 +318,18 @@ double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
         }
     }
     return wsum > 0.0 ? sum / wsum : 0.0;
+}
+
+double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
+                             double missing)
+{
+    return read_cell(f, x, y, field, missing, READ_SIDE);
+}
+
+double fl_flow_bilinear_near(const fl_flow *f, double x, double y, size_t field,
+                             double missing)
+{
+    return read_cell(f, x, y, field, missing, READ_NEAR);
 }
 
 /* Filling tiles: each lists the terms within the field's window of it,

@@ -11,19 +11,28 @@
  * folds are looked for on the node grid, on the grid of cell centres and
  * on cells of 2 h with a node at each corner;
  * each round adds the cells still folded with a radius 1.5 times larger.
+ * The copy is smoothed side by side of the route: a node takes only the
+ * nodes whose straight line to it crosses no segment of d_s (weights
+ * normalised over them), and points read it from their own side
+ * (fl_flow_bilinear_near), so that a side of a route line that the flow
+ * does not move (blocked by another leg) or moves less does not take the
+ * other side's push towards the line.
  * The first rounds' Gaussian is narrow (sigma = h): it keeps most of the
  * displacement, so that what the flow moved out of the corridor stays
- * out. What they leave folded is repaired as before with a wider one
- * (1.5 h), from a window of r_win again; the reference moves to it only
- * across those windows (so it stays continuous).
+ * out. What they leave folded is repaired with a wider one (1.5 h), from
+ * a window of r_win again; what those rounds leave folded (up to round
+ * sided_rounds) is repaired with the wider one smoothed across the route
+ * too, from a window of r_win again. The reference moves to each copy
+ * only across the windows of its rounds (so it stays continuous).
  * keep (fl_flow_keep) fades S out towards the route and the frame's
  * border, which never move.
- * k and S live on the nodes and are read bilinearly, so the map checked
- * here is the map applied.
+ * k and S live on the nodes and are read bilinearly (S from the point's
+ * side near the route), so the map checked here is the map applied.
  */
 #include "fl_flow.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 
 static double smoothstep(double t)
@@ -36,23 +45,46 @@ typedef struct smoothing {
     const double *w; /* kernel weights, 2 radius + 1 */
     long radius;
     int pass;        /* 0: along x into t, 1: along y into s */
+    int sided;       /* only the nodes on a node's side of the route */
 } smoothing;
+
+/* At most this many segments of d_s within a kernel's reach of a node
+ * are looked at. */
+#define SMOOTH_SEGMENTS 256
 
 static void smooth_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
                         double y, void *arg)
 {
-    (void)x;
-    (void)y;
     const smoothing *sm = arg;
-    double sx = 0.0, sy = 0.0;
+    /* within the kernel's reach of the route, only the nodes on this
+     * node's side of it, those whose straight line to it crosses no
+     * segment of d_s, take part (weights normalised over them): a side
+     * that does not move must not take the other side's push */
+    const double h = f->p.h, reach = (double)sm->radius * h;
+    size_t seg[SMOOTH_SEGMENTS], n_seg = 0;
+    if (sm->sided && n->q < (reach + h) * (reach + h))
+        n_seg = fl_flow_segments_in_box(f, i, j, x - reach, y - reach, x + reach,
+                                        y + reach, seg, SMOOTH_SEGMENTS);
+    double sx = 0.0, sy = 0.0, wsum = 0.0;
     for (long r = -sm->radius; r <= sm->radius; r++) {
-        const fl_flow_node *m = sm->pass == 0 ? fl_flow_node_at(f, i + r, j)
-                                              : fl_flow_node_at(f, i, j + r);
+        const long mi = sm->pass == 0 ? i + r : i, mj = sm->pass == 0 ? j : j + r;
+        const fl_flow_node *m = fl_flow_node_at(f, mi, mj);
+        const double w = sm->w[r + sm->radius];
+        if (n_seg && r != 0) {
+            double mx, my;
+            fl_flow_node_xy(f, mi, mj, &mx, &my);
+            if (fl_flow_crosses(f, seg, n_seg, x, y, mx, my))
+                continue;
+        }
+        wsum += w;
         if (!m)
             continue; /* beyond the grid nothing moves */
-        const double w = sm->w[r + sm->radius];
         sx += w * (sm->pass == 0 ? m->dx : m->tx);
         sy += w * (sm->pass == 0 ? m->dy : m->ty);
+    }
+    if (n_seg) {
+        sx /= wsum;
+        sy /= wsum;
     }
     if (sm->pass == 0) {
         n->tx = sx;
@@ -65,7 +97,7 @@ static void smooth_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
 
 /* Smooths every node's displacement into (rx, ry) with a Gaussian of
  * sigma (in metres), truncated at 4 sigma. */
-static fl_status smooth_all(fl_flow *f, double sigma, int n_threads,
+static fl_status smooth_all(fl_flow *f, double sigma, int sided, int n_threads,
                             fl_error *err)
 {
     const long radius = (long)(4.0 * sigma / f->p.h + 0.5);
@@ -79,7 +111,7 @@ static fl_status smooth_all(fl_flow *f, double sigma, int n_threads,
         sum += w[r + radius] = exp(-0.5 * (double)(r * r) / (s * s));
     for (long r = -radius; r <= radius; r++)
         w[r + radius] /= sum;
-    smoothing sm = {w, radius, 0};
+    smoothing sm = {w, radius, 0, sided};
     fl_status st = fl_flow_for_nodes(f, NULL, 0, n_threads, smooth_node, &sm, err);
     sm.pass = 1;
     if (st == FL_OK)
@@ -115,12 +147,15 @@ static void centre_disp(const fl_flow *f, long i, long j, double *dx,
     if (!n[0] || !n[1] || !n[2] || !n[3])
         return;
     *ok = 1;
-    double k = 0.0, sx = 0.0, sy = 0.0;
-    for (int q = 0; q < 4; q++) {
+    double k = 0.0, x, y;
+    for (int q = 0; q < 4; q++)
         k += 0.25 * n[q]->k;
-        sx += 0.25 * n[q]->sx;
-        sy += 0.25 * n[q]->sy;
-    }
+    /* the reference as the map reads it there (route_map, flow.c) */
+    fl_flow_node_xy(f, i, j, &x, &y);
+    x += 0.5 * f->p.h;
+    y += 0.5 * f->p.h;
+    const double sx = fl_flow_bilinear_near(f, x, y, offsetof(fl_flow_node, sx), 0.0);
+    const double sy = fl_flow_bilinear_near(f, x, y, offsetof(fl_flow_node, sy), 0.0);
     *dx = (1.0 - k) * n[0]->cx + k * n[0]->ckeep * sx;
     *dy = (1.0 - k) * n[0]->cy + k * n[0]->ckeep * sy;
 }
@@ -307,7 +342,7 @@ fl_status fl_flow_repair_around(fl_flow *f, const double *xy, size_t n,
 fl_status fl_flow_repair(fl_flow *f, int n_threads, fl_error *err)
 {
     centres c = {0};
-    fl_status st = smooth_all(f, f->p.sigma, n_threads, err);
+    fl_status st = smooth_all(f, f->p.sigma, 1, n_threads, err);
     if (st == FL_OK)
         st = reference_all(f, REF_START, n_threads, err);
     double r = f->p.r_win;
@@ -321,9 +356,12 @@ fl_status fl_flow_repair(fl_flow *f, int n_threads, fl_error *err)
         if (c.n == 0 || f->repair_rounds == f->p.repair_iterations)
             break;
         /* folds that the gentle rounds left: smoothed more strongly, from
-         * a small window again */
-        if (f->repair_rounds == f->p.gentle_rounds) {
-            st = smooth_all(f, f->p.sigma_strong, n_threads, err);
+         * a small window again; those that this left, across the route
+         * too, from a small window again */
+        if (f->repair_rounds == f->p.gentle_rounds ||
+            f->repair_rounds == f->p.sided_rounds) {
+            st = smooth_all(f, f->p.sigma_strong,
+                            f->repair_rounds < f->p.sided_rounds, n_threads, err);
             if (st == FL_OK)
                 st = reference_all(f, REF_CLEAR, n_threads, err);
             if (st != FL_OK)

@@ -352,6 +352,31 @@ static void test_parallel_legs_keep_their_order(void **state)
     fl_model_free(m);
 }
 
+/* A right-angled turn (arms of 200 m along +x and +y) and a second route
+ * piece 35 m outside its first arm: between them the flow has no room
+ * and moves nothing, while inside the turn it pushes the map away from
+ * the arm. The repair runs round the turn (past its gentle rounds), and
+ * its reference, smoothed side by side of the route, leaves the blocked
+ * side as it is: before, smoothed across the arm, it carried the inside's
+ * push over the line and pulled points 2 m outside it 0.9 m towards it. */
+static void test_a_blocked_side_stays_in_the_repair_too(void **state)
+{
+    (void)state;
+    const double x[3] = {200.0, 0.0, 0.0}, y[3] = {0.0, 0.0, 200.0};
+    const double px[2] = {-20.0, 180.0}, py[2] = {-35.0, -35.0};
+    fl_model *m = with_second_piece(x, y, 3, px, py, 2);
+    int rounds = 0;
+    fl_model_flow_stats(m, NULL, &rounds);
+    assert_true(rounds > 4);
+    for (double qx = 8.0; qx <= 120.0; qx += 2.0)
+        for (double qy = -0.5; qy >= -8.0; qy -= 0.5)
+            FL_ASSERT_WARP(m, qx, qy, qx, qy, 1e-9);
+    double wx = 10.0, wy = 5.0; /* inside the turn: pushed away from the arm */
+    fl_warp_xy(m, &wx, sizeof wx, &wy, sizeof wy, 1, NULL, NULL);
+    assert_true(wy > 10.0);
+    fl_model_free(m);
+}
+
 /* The two carriageways of a street, 9 m apart, as separate pieces: what
  * lies between them has no room to move and stays; next to either line
  * the blockage cap is its own side's (not the outer side's, across the
@@ -1255,6 +1280,7 @@ int main(void)
         cmocka_unit_test(test_far_route_pieces_change_nothing),
         cmocka_unit_test(test_parallel_legs_keep_their_order),
         cmocka_unit_test(test_close_carriageways_leave_the_street_between),
+        cmocka_unit_test(test_a_blocked_side_stays_in_the_repair_too),
         cmocka_unit_test(test_separate_legs_move_apart),
         cmocka_unit_test(test_legs_of_one_piece_move_apart_when_asked),
         cmocka_unit_test(test_auto_keeps_legs_whose_moving_folds),
