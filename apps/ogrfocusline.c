@@ -84,6 +84,13 @@ static void print_summary(const fl_warp_stats *s, const char *dest)
                     "closer than the densify tolerance (%g) before: a smaller -densify "
                     "keeps them apart\n",
                     s->n_new_crossings_close, s->n_made_invalid_close, s->densify);
+        if (s->n_folds || s->n_fine_folds)
+            fprintf(stderr,
+                    "  folded cells that fold on their 4 x 4 sub-cells too: %lld of %lld "
+                    "(W0/2), %lld of %lld (W0/8); the others lie where the map bends "
+                    "strongly but stays one-to-one at a quarter of their size\n",
+                    s->n_folds_confirmed, s->n_folds, s->n_fine_folds_confirmed,
+                    s->n_fine_folds);
     }
     if (s->n_invalid || s->n_non_finite)
         fprintf(stderr, "  %lld invalid source polygons, %lld non-finite vertices\n",

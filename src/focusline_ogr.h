@@ -95,6 +95,9 @@ typedef struct fl_warp_stats {
                                  * near the route) */
     size_t n_leg_runs;          /* runs of close route legs found (flow) */
     size_t n_leg_runs_moved;    /* of them, moved apart (-legs) */
+    long long n_folds_confirmed; /* of the folded grid cells, those whose
+                                 * 4 x 4 sub-cells fold too */
+    long long n_fine_folds_confirmed; /* the same for the fine grid's */
 } fl_warp_stats;
 
 /**

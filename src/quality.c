@@ -775,6 +775,8 @@ int fl_quality_finish(fl_quality *q, fl_warp_stats *stats)
     stats->n_intrusions = q->n_intrusions;
     stats->n_folds = q->coarse.folds;
     stats->n_fine_folds = q->fine.folds;
+    stats->n_folds_confirmed = q->coarse.confirmed;
+    stats->n_fine_folds_confirmed = q->fine.confirmed;
     stats->n_new_crossings = q->n_new_crossings;
     stats->n_new_crossings_close = q->n_crossings_close;
     stats->n_made_invalid = q->n_made_invalid;

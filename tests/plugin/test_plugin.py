@@ -249,6 +249,9 @@ def test_warp_map_writes_the_quality_report_and_layers(qgis_app, town_layer, tmp
     fine = "95 folded grid cells (%d of W0/8 near the route)" % r["folds"]["fine"]["count"]
     assert r["folds"]["fine"]["count"] > 95
     assert any(fine in line for line in log.lines)
+    confirmed = ("Folded cells that fold on their 4 x 4 sub-cells too: 95 of 95 (W0/2), %d of %d"
+                 % (r["folds"]["fine"]["confirmed"], r["folds"]["fine"]["count"]))
+    assert any(confirmed in line for line in log.lines)
     assert len(features(out, "conflicts")) == 69
     assert len(features(out, "corridor")) == 1
 

@@ -43,6 +43,7 @@ def test_a_parallel_street_inside_the_new_corridor_moves_out(tmp_path):
     assert c["moved_out"] == 41 and c["moved_out_share"] == 1.0
     assert "quality: 0 corridor intrusions (100.0 %" in err
     assert "0 folded grid cells (0 of W0/8 near the route)" in err
+    assert "sub-cells" not in err  # nothing folds: no line on the folds
 
 
 def test_a_street_continuing_the_route_is_an_intrusion_on_the_axis(tmp_path):
@@ -104,10 +105,13 @@ def test_no_report_is_left_by_a_failed_run(tmp_path):
 
 def test_the_demo_town_with_the_paper_model(tmp_path):
     out, rep = tmp_path / "town.gpkg", tmp_path / "town.json"
-    run_ok("-route_layer", "route", "-report", rep, *PAPER, out, TOWN)
+    _, err = run_ok("-route_layer", "route", "-report", rep, *PAPER, out, TOWN)
     with open(rep, encoding="utf-8") as fh:
         r = json.load(fh)
     assert r["blend"] == "paper" and r["route_segments"] == 16
+    # the summary tells how many folded cells fold on their sub-cells too
+    assert ("folded cells that fold on their 4 x 4 sub-cells too: 95 of 95 (W0/2), %d of %d"
+            % (r["folds"]["fine"]["confirmed"], r["folds"]["fine"]["count"])) in err
     c = r["corridor_intrusions"]
     # Station Circle, the roundabout on the route, is route information:
     # its samples are not counted (-roundabouts none: 14114, 81, 783, 864)

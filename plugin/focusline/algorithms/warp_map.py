@@ -132,3 +132,10 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
                 "Of these, %d crossings and %d invalid polygons come from parts closer "
                 "than the densify tolerance (%g) before: a smaller tolerance keeps them "
                 "apart" % (close[0], close[1], r["new_crossings"]["tolerance"]))
+        folds = r["folds"]
+        if folds["count"] or folds["fine"]["count"]:
+            feedback.pushInfo(
+                "Folded cells that fold on their 4 x 4 sub-cells too: %d of %d (W0/2), %d of %d "
+                "(W0/8); the others lie where the map bends strongly but stays one-to-one at a "
+                "quarter of their size" % (folds["confirmed"], folds["count"],
+                                           folds["fine"]["confirmed"], folds["fine"]["count"]))
