@@ -18,6 +18,7 @@ add_library(focusline SHARED
   flow_mouths.c
   flow_rings.c
   flow_turns.c
+  flow_index.c
   parallel.c
   densify.c
   options.c

@@ -142,14 +142,14 @@ typedef struct fl_flow_ring {
     double fade;     /* the shift fades from r_hi to r_hi + fade */
 } fl_flow_ring;
 
-/* The turns by bucket of a uniform grid (flow_turns.c): each bucket lists,
- * in increasing order, the turns whose reach meets it. */
-typedef struct fl_flow_turn_index {
+/* Items with a box by bucket of a uniform grid (flow_index.c): each
+ * bucket lists, in increasing order, the items whose box meets it. */
+typedef struct fl_flow_box_index {
     double x0, y0, cell;
     long nx, ny;
     size_t *first; /* bucket b: items[first[b] .. first[b + 1]) */
     size_t *items;
-} fl_flow_turn_index;
+} fl_flow_box_index;
 
 /* The pocket of an acute turn closed by its mouth (flow_mouths.c): the
  * polygon pocket_xy[2 first .. 2 (first + n)) of the flow, its box. */
@@ -179,11 +179,12 @@ typedef struct fl_flow {
     fl_flow_turn *turns;   /* zooms of acute turns, applied after the legs'
                             * lines and before the route's map */
     size_t n_turns;
-    fl_flow_turn_index turn_index;
+    fl_flow_box_index turn_index; /* the turns by their reach */
     fl_flow_pocket *pockets; /* the acute turns' closed pockets: nothing
                               * in them moves */
     size_t n_pockets;
     double *pocket_xy;
+    fl_flow_box_index pocket_index; /* the pockets by their box */
     fl_focus *free_foci;   /* free focus lines, applied after it, their
                             * geometry moved by the maps before them */
     size_t n_free;
@@ -232,11 +233,13 @@ double fl_flow_bilinear(const fl_flow *flow, double x, double y,
  * pocket), 0: nothing there has room to move. */
 double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
                              double missing);
-/* fl_flow_bilinear_side in the cells that have a node within 2 h of the
- * route (those the route meets among them), fl_flow_bilinear elsewhere,
- * where the two are the same. */
-double fl_flow_bilinear_near(const fl_flow *f, double x, double y, size_t field,
-                             double missing);
+/* Two fields of the nodes at (x, y) into *a and *b: as
+ * fl_flow_bilinear_side in the cells that have a node within 2 h of the
+ * route (those the route meets among them), as fl_flow_bilinear
+ * elsewhere, where the two are the same. */
+void fl_flow_bilinear_near_pair(const fl_flow *f, double x, double y,
+                                size_t field_a, size_t field_b, double missing,
+                                double *a, double *b);
 /* At most this many segments of d_s near one place are looked at (more
  * meet only where a route of very short pieces winds there). */
 #define FL_CELL_SEGMENTS 64
@@ -312,7 +315,11 @@ fl_status fl_flow_pockets(const fl_focus *route, size_t n, double w0,
                           fl_focus **out, size_t *n_out,
                           fl_flow_pocket **pockets, double **xy,
                           fl_error *err);
-/* Whether (x, y) lies inside one of the flow's pockets. */
+/* An fl_flow_box_of for an array of pockets. */
+void fl_flow_pocket_box(const void *pockets, size_t k, double box[4],
+                        double *half);
+/* Whether (x, y) lies inside one of the flow's pockets (looked up in its
+ * pocket_index). */
 int fl_flow_in_pocket(const fl_flow *flow, double x, double y);
 
 /* flow_rings.c: roundabouts enlarged about their centre. */
@@ -346,16 +353,25 @@ void fl_flow_turn_map(const fl_flow_turn *t, double *x, double *y);
 /* The zoom's radial scale r' / r at the zoomed point (x, y): how much it
  * widened the neighbourhood of (x, y); 1 beyond its reach. */
 double fl_flow_turn_scale(const fl_flow_turn *t, double x, double y);
-/* Builds the index of turns t[0..n) (borrowed); release with
- * fl_flow_turn_index_free. */
-fl_status fl_flow_turn_index_build(fl_flow_turn_index *ix,
-                                   const fl_flow_turn *t, size_t n,
-                                   fl_error *err);
-void fl_flow_turn_index_free(fl_flow_turn_index *ix);
-/* The turns (indices, increasing) whose reach may contain (x, y); NULL and
+/* An fl_flow_box_of for an array of turns: the box of turn k's reach. */
+void fl_flow_turn_box(const void *turns, size_t k, double box[4], double *half);
+
+/* flow_index.c: items by bucket of a uniform grid. */
+/* The box (xmin, ymin, xmax, ymax) of item k of items, and half its
+ * larger side (or more). */
+typedef void (*fl_flow_box_of)(const void *items, size_t k, double box[4],
+                               double *half);
+/* Builds the index of n items (borrowed: only their boxes are read, here)
+ * into *ix; release with fl_flow_box_index_free. `what` names the items
+ * in the out-of-memory message. */
+fl_status fl_flow_box_index_build(fl_flow_box_index *ix, size_t n,
+                                  fl_flow_box_of box_of, const void *items,
+                                  const char *what, fl_error *err);
+void fl_flow_box_index_free(fl_flow_box_index *ix);
+/* The items (indices, increasing) whose box may contain (x, y); NULL and
  * *count = 0 when none. */
-const size_t *fl_flow_turn_index_query(const fl_flow_turn_index *ix, double x,
-                                       double y, size_t *count);
+const size_t *fl_flow_box_index_query(const fl_flow_box_index *ix, double x,
+                                      double y, size_t *count);
 
 /* flow.c: the flow's displacement of (x, y), integrated (no repair), with
  * d_s from the grid or (exact) from fl_flow_sample_exact. */

@@ -104,7 +104,7 @@ static void velocity(const fl_flow *f, double x, double y, double t,
      * the route's information reaches: the level map starts there */
     double c0 = p->c0;
     size_t n_near;
-    const size_t *near = fl_flow_turn_index_query(&f->turn_index, x, y, &n_near);
+    const size_t *near = fl_flow_box_index_query(&f->turn_index, x, y, &n_near);
     for (size_t k = 0; k < n_near; k++)
         c0 *= fl_flow_turn_scale(&f->turns[near[k]], x, y);
     for (size_t k = 0; k < f->n_rings; k++)
@@ -233,10 +233,9 @@ static void route_map(const fl_flow *f, double *x, double *y)
         fl_flow_bilinear(f, *x, *y, offsetof(fl_flow_node, k), 0.0);
     if (k > 0.0) {
         /* the reference from this side of the route (flow_repair.c) */
-        const double sx =
-            fl_flow_bilinear_near(f, *x, *y, offsetof(fl_flow_node, sx), 0.0);
-        const double sy =
-            fl_flow_bilinear_near(f, *x, *y, offsetof(fl_flow_node, sy), 0.0);
+        double sx, sy;
+        fl_flow_bilinear_near_pair(f, *x, *y, offsetof(fl_flow_node, sx),
+                                   offsetof(fl_flow_node, sy), 0.0, &sx, &sy);
         const double keep = fl_flow_keep(f, *x, *y);
         dx = (1.0 - k) * dx + k * keep * sx;
         dy = (1.0 - k) * dy + k * keep * sy;
@@ -253,7 +252,7 @@ static void turns_map(const fl_flow *f, double *x, double *y)
     size_t done = 0; /* zooms [0, done) are behind */
     for (;;) {
         size_t n_near;
-        const size_t *near = fl_flow_turn_index_query(&f->turn_index, *x, *y, &n_near);
+        const size_t *near = fl_flow_box_index_query(&f->turn_index, *x, *y, &n_near);
         size_t k = 0;
         while (k < n_near && near[k] < done)
             k++;
@@ -406,7 +405,8 @@ void fl_flow_free(fl_flow *f)
     free(f->rings);
     free(f->ridges);
     free(f->ridge_run);
-    fl_flow_turn_index_free(&f->turn_index);
+    fl_flow_box_index_free(&f->turn_index);
+    fl_flow_box_index_free(&f->pocket_index);
     fl_sdist_free(&f->field);
     free(f);
 }
@@ -636,6 +636,9 @@ static fl_status add_mouths(fl_flow *f, fl_focus **route, size_t *n_route,
     if (st == FL_OK)
         f->n_pockets = n;
     if (st == FL_OK)
+        st = fl_flow_box_index_build(&f->pocket_index, n, fl_flow_pocket_box,
+                                     f->pockets, "pockets", err);
+    if (st == FL_OK)
         st = append_route(route, n_route, mouths, n, err);
     free(mouths);
     return st;
@@ -830,7 +833,8 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
         if (st == FL_OK)
             drop_turns_at_rings(f, route[0].w1);
         if (st == FL_OK)
-            st = fl_flow_turn_index_build(&f->turn_index, f->turns, f->n_turns, err);
+            st = fl_flow_box_index_build(&f->turn_index, f->n_turns, fl_flow_turn_box,
+                                         f->turns, "turns", err);
         if (st == FL_OK && f->n_turns)
             st = move_route_by(f, &route, &n_route, map_by_turns, NULL, err);
     }

@@ -221,13 +221,15 @@ static int cell_nodes(const fl_flow *f, double x, double y, long *i, long *j,
 /* How a cell's nodes are read. */
 typedef enum { READ_PLAIN, READ_SIDE, READ_NEAR } cell_read;
 
-static double read_cell(const fl_flow *f, double x, double y, size_t field,
-                        double missing, cell_read how);
+static void read_cell(const fl_flow *f, double x, double y, const size_t *fields,
+                      int k, double missing, cell_read how, double *out);
 
 double fl_flow_bilinear(const fl_flow *f, double x, double y, size_t field,
                         double missing)
 {
-    return read_cell(f, x, y, field, missing, READ_PLAIN);
+    double v;
+    read_cell(f, x, y, &field, 1, missing, READ_PLAIN, &v);
+    return v;
 }
 
 int fl_flow_crosses(const fl_flow *f, const size_t *seg, size_t n, double px,
@@ -273,14 +275,18 @@ size_t fl_flow_segments_in_box(const fl_flow *f, long i, long j, double x0,
     return n;
 }
 
-static double read_cell(const fl_flow *f, double x, double y, size_t field,
-                        double missing, cell_read how)
+/* Reads fields[0..k) (k at most 2) of the cell of (x, y) into out[]. */
+static void read_cell(const fl_flow *f, double x, double y, const size_t *fields,
+                      int k, double missing, cell_read how, double *out)
 {
     long i, j;
     double s, t;
     const fl_flow_node *n[4];
-    if (!cell_nodes(f, x, y, &i, &j, &s, &t, n))
-        return missing;
+    if (!cell_nodes(f, x, y, &i, &j, &s, &t, n)) {
+        for (int m = 0; m < k; m++)
+            out[m] = missing;
+        return;
+    }
     if (how == READ_NEAR) {
         /* a cell that the route meets, or whose nodes lie within h/4 of
          * it, has a node nearer than 2 h; elsewhere both readings are the
@@ -290,10 +296,14 @@ static double read_cell(const fl_flow *f, double x, double y, size_t field,
             if (n[q]->q < 4.0 * f->p.h * f->p.h)
                 how = READ_SIDE;
     }
-    if (how == READ_PLAIN)
-        return (1.0 - t) * ((1.0 - s) * field_of(n[0], field) +
-                            s * field_of(n[1], field)) +
-               t * ((1.0 - s) * field_of(n[2], field) + s * field_of(n[3], field));
+    if (how == READ_PLAIN) {
+        for (int m = 0; m < k; m++)
+            out[m] = (1.0 - t) * ((1.0 - s) * field_of(n[0], fields[m]) +
+                                  s * field_of(n[1], fields[m])) +
+                     t * ((1.0 - s) * field_of(n[2], fields[m]) +
+                          s * field_of(n[3], fields[m]));
+        return;
+    }
     /* the segments of d_s that meet the cell (its nodes' tile lists the
      * terms near it), where every line from (x, y) to a node lies */
     double x0, y0;
@@ -302,7 +312,7 @@ static double read_cell(const fl_flow *f, double x, double y, size_t field,
     const size_t n_seg = fl_flow_segments_in_box(f, i, j, x0, y0, x0 + f->p.h,
                                                  y0 + f->p.h, seg,
                                                  FL_CELL_SEGMENTS);
-    double sum = 0.0, wsum = 0.0;
+    double sum[2] = {0.0, 0.0}, wsum = 0.0;
     for (int q = 0; q < 4; q++) {
         const int a = q & 1, b = q >> 1;
         double nx, ny;
@@ -313,23 +323,32 @@ static double read_cell(const fl_flow *f, double x, double y, size_t field,
             const double u = sqrt(n[q]->q) / (0.25 * f->p.h);
             const double trust = u >= 1.0 ? 1.0 : u * u * (3.0 - 2.0 * u);
             const double w = trust * (a ? s : 1.0 - s) * (b ? t : 1.0 - t);
-            sum += w * field_of(n[q], field);
+            for (int m = 0; m < k; m++)
+                sum[m] += w * field_of(n[q], fields[m]);
             wsum += w;
         }
     }
-    return wsum > 0.0 ? sum / wsum : 0.0;
+    for (int m = 0; m < k; m++)
+        out[m] = wsum > 0.0 ? sum[m] / wsum : 0.0;
 }
 
 double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
                              double missing)
 {
-    return read_cell(f, x, y, field, missing, READ_SIDE);
+    double v;
+    read_cell(f, x, y, &field, 1, missing, READ_SIDE, &v);
+    return v;
 }
 
-double fl_flow_bilinear_near(const fl_flow *f, double x, double y, size_t field,
-                             double missing)
+void fl_flow_bilinear_near_pair(const fl_flow *f, double x, double y,
+                                size_t field_a, size_t field_b, double missing,
+                                double *a, double *b)
 {
-    return read_cell(f, x, y, field, missing, READ_NEAR);
+    const size_t fields[2] = {field_a, field_b};
+    double v[2];
+    read_cell(f, x, y, fields, 2, missing, READ_NEAR, v);
+    *a = v[0];
+    *b = v[1];
 }
 
 /* Filling tiles: each lists the terms within the field's window of it,

@@ -155,10 +155,23 @@ fl_status fl_flow_pockets(const fl_focus *route, size_t n, double w0,
     return FL_OK;
 }
 
+void fl_flow_pocket_box(const void *pockets, size_t k, double box[4],
+                        double *half)
+{
+    const fl_flow_pocket *p = (const fl_flow_pocket *)pockets + k;
+    box[0] = p->xmin;
+    box[1] = p->ymin;
+    box[2] = p->xmax;
+    box[3] = p->ymax;
+    *half = 0.5 * fmax(p->xmax - p->xmin, p->ymax - p->ymin);
+}
+
 int fl_flow_in_pocket(const fl_flow *f, double x, double y)
 {
-    for (size_t k = 0; k < f->n_pockets; k++) {
-        const fl_flow_pocket *p = &f->pockets[k];
+    size_t n_near;
+    const size_t *near = fl_flow_box_index_query(&f->pocket_index, x, y, &n_near);
+    for (size_t m = 0; m < n_near; m++) {
+        const fl_flow_pocket *p = &f->pockets[near[m]];
         if (x < p->xmin || x > p->xmax || y < p->ymin || y > p->ymax)
             continue;
         /* crossings of a ray to +x */

@@ -14,7 +14,7 @@
  * The copy is smoothed side by side of the route: a node takes only the
  * nodes whose straight line to it crosses no segment of d_s (weights
  * normalised over them), and points read it from their own side
- * (fl_flow_bilinear_near), so that a side of a route line that the flow
+ * (fl_flow_bilinear_near_pair), so that a side of a route line that the flow
  * does not move (blocked by another leg) or moves less does not take the
  * other side's push towards the line.
  * The first rounds' Gaussian is narrow (sigma = h): it keeps most of the
@@ -154,8 +154,9 @@ static void centre_disp(const fl_flow *f, long i, long j, double *dx,
     fl_flow_node_xy(f, i, j, &x, &y);
     x += 0.5 * f->p.h;
     y += 0.5 * f->p.h;
-    const double sx = fl_flow_bilinear_near(f, x, y, offsetof(fl_flow_node, sx), 0.0);
-    const double sy = fl_flow_bilinear_near(f, x, y, offsetof(fl_flow_node, sy), 0.0);
+    double sx, sy;
+    fl_flow_bilinear_near_pair(f, x, y, offsetof(fl_flow_node, sx),
+                               offsetof(fl_flow_node, sy), 0.0, &sx, &sy);
     *dx = (1.0 - k) * n[0]->cx + k * n[0]->ckeep * sx;
     *dy = (1.0 - k) * n[0]->cy + k * n[0]->ckeep * sy;
 }

@@ -397,95 +397,12 @@ fl_status fl_flow_turns(const fl_frame *frame, const fl_focus *route, size_t n,
     return FL_OK;
 }
 
-void fl_flow_turn_index_free(fl_flow_turn_index *ix)
+void fl_flow_turn_box(const void *turns, size_t k, double box[4], double *half)
 {
-    free(ix->first);
-    free(ix->items);
-    *ix = (fl_flow_turn_index){0};
-}
-
-/* The bucket of (x, y), or -1 outside the index. */
-static long bucket_of(const fl_flow_turn_index *ix, double x, double y)
-{
-    const double u = (x - ix->x0) / ix->cell, v = (y - ix->y0) / ix->cell;
-    if (!(u >= 0.0 && v >= 0.0 && u < (double)ix->nx && v < (double)ix->ny))
-        return -1;
-    return (long)v * ix->nx + (long)u;
-}
-
-fl_status fl_flow_turn_index_build(fl_flow_turn_index *ix,
-                                   const fl_flow_turn *t, size_t n,
-                                   fl_error *err)
-{
-    *ix = (fl_flow_turn_index){0};
-    if (n == 0)
-        return FL_OK;
-    double xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY,
-           cell = 0.0;
-    for (size_t k = 0; k < n; k++) {
-        xmin = fmin(xmin, t[k].vx - t[k].rf);
-        xmax = fmax(xmax, t[k].vx + t[k].rf);
-        ymin = fmin(ymin, t[k].vy - t[k].rf);
-        ymax = fmax(ymax, t[k].vy + t[k].rf);
-        cell = fmax(cell, t[k].rf);
-    }
-    /* buckets of the largest reach (a disc meets at most 3 x 3 of them),
-     * fewer when they would be too many */
-    while ((xmax - xmin) / cell * ((ymax - ymin) / cell) > 4e6)
-        cell *= 2.0;
-    ix->x0 = xmin;
-    ix->y0 = ymin;
-    ix->cell = cell;
-    ix->nx = (long)((xmax - xmin) / cell) + 1;
-    ix->ny = (long)((ymax - ymin) / cell) + 1;
-    const size_t nb = (size_t)(ix->nx * ix->ny);
-    ix->first = calloc(nb + 1, sizeof *ix->first);
-    if (!ix->first)
-        return fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the turns' index");
-    /* two passes: count, then fill (turns in increasing order) */
-    for (int pass = 0; pass < 2; pass++) {
-        for (size_t k = 0; k < n; k++) {
-            const long i0 = (long)((t[k].vx - t[k].rf - xmin) / cell);
-            const long i1 = (long)((t[k].vx + t[k].rf - xmin) / cell);
-            const long j0 = (long)((t[k].vy - t[k].rf - ymin) / cell);
-            const long j1 = (long)((t[k].vy + t[k].rf - ymin) / cell);
-            for (long j = j0; j <= j1 && j < ix->ny; j++)
-                for (long i = i0; i <= i1 && i < ix->nx; i++) {
-                    const size_t b = (size_t)(j * ix->nx + i);
-                    if (pass == 0)
-                        ix->first[b + 1]++;
-                    else
-                        ix->items[ix->first[b]++] = k;
-                }
-        }
-        if (pass == 0) {
-            for (size_t b = 0; b < nb; b++)
-                ix->first[b + 1] += ix->first[b];
-            ix->items = malloc((ix->first[nb] ? ix->first[nb] : 1) * sizeof *ix->items);
-            if (!ix->items) {
-                fl_flow_turn_index_free(ix);
-                return fl_set_error(err, FL_ERR_NO_MEMORY,
-                                    "out of memory for the turns' index");
-            }
-        } else {
-            /* first[b] now ends bucket b: shift back */
-            for (size_t b = nb; b > 0; b--)
-                ix->first[b] = ix->first[b - 1];
-            ix->first[0] = 0;
-        }
-    }
-    return FL_OK;
-}
-
-const size_t *fl_flow_turn_index_query(const fl_flow_turn_index *ix, double x,
-                                       double y, size_t *count)
-{
-    *count = 0;
-    if (!ix->first)
-        return NULL;
-    const long b = bucket_of(ix, x, y);
-    if (b < 0)
-        return NULL;
-    *count = ix->first[b + 1] - ix->first[b];
-    return ix->items + ix->first[b];
+    const fl_flow_turn *t = (const fl_flow_turn *)turns + k;
+    box[0] = t->vx - t->rf;
+    box[1] = t->vy - t->rf;
+    box[2] = t->vx + t->rf;
+    box[3] = t->vy + t->rf;
+    *half = t->rf;
 }
