@@ -189,10 +189,13 @@ typedef struct fl_flow {
                             * geometry moved by the maps before them */
     size_t n_free;
     fl_focus *ridges;      /* the ridges of the legs' flow, NULL: none */
-    size_t *ridge_run;     /* the run of each of them */
+    size_t *ridge_piece;   /* the piece of each of them (the unit that
+                            * -legs auto moves or keeps) */
     size_t n_ridges;
     size_t leg_runs;       /* runs of close legs found (flow_legs.c) */
-    size_t leg_runs_moved; /* of them, moved apart (the runs of ridges) */
+    size_t leg_runs_moved; /* of them, moved apart in whole or in part */
+    size_t leg_pieces;     /* the runs' pieces (one ridge segment each) */
+    size_t leg_pieces_moved; /* of them, moved apart */
     long folds_left;       /* grid cells still folded after the repair */
     int repair_rounds;     /* repair iterations used */
 } fl_flow;
@@ -411,7 +414,8 @@ void fl_flow_pre_map(const fl_flow *flow, double *x, double *y);
  * ends) that use marks, all of them when use is NULL. */
 typedef struct fl_legs_choice {
     int separate;
-    const unsigned char *use; /* n_use flags, one per run; NULL: all */
+    const unsigned char *use; /* n_use flags, one per piece of a run (a
+                               * ridge segment); NULL: all */
     size_t n_use;
 } fl_legs_choice;
 

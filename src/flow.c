@@ -404,7 +404,7 @@ void fl_flow_free(fl_flow *f)
     free(f->pocket_xy);
     free(f->rings);
     free(f->ridges);
-    free(f->ridge_run);
+    free(f->ridge_piece);
     fl_flow_box_index_free(&f->turn_index);
     fl_flow_box_index_free(&f->pocket_index);
     fl_sdist_free(&f->field);
@@ -744,22 +744,30 @@ static int starts_run(const fl_focus *r, size_t k)
     return k == 0 || r[k - 1].bx != r[k].ax || r[k - 1].by != r[k].ay;
 }
 
-/* Keeps the ridge segments of the runs that choice uses (all when it
- * names none), their run numbers in run (n entries); *n_runs receives the
- * number of runs found. */
-static size_t chosen_ridges(fl_focus *r, size_t *run_of, size_t n,
-                            const fl_legs_choice *choice, size_t *n_runs)
+/* Keeps the ridge segments (the pieces of the runs) that choice uses (all
+ * when it names none), their piece numbers in piece_of (n entries); counts
+ * the runs and pieces found and moved into f. */
+static size_t chosen_ridges(fl_flow *f, fl_focus *r, size_t *piece_of, size_t n,
+                            const fl_legs_choice *choice)
 {
     size_t kept = 0, run = 0;
+    int run_moved = 0;
+    f->leg_runs = f->leg_runs_moved = f->leg_pieces = f->leg_pieces_moved = 0;
     for (size_t k = 0; k < n; k++) {
-        if (starts_run(r, k) && k > 0)
+        if (starts_run(r, k) && k > 0) {
             run++;
-        if (!choice->use || (run < choice->n_use && choice->use[run])) {
-            run_of[kept] = run;
+            run_moved = 0;
+        }
+        if (!choice->use || (k < choice->n_use && choice->use[k])) {
+            piece_of[kept] = k;
             r[kept++] = r[k];
+            f->leg_pieces_moved++;
+            f->leg_runs_moved += !run_moved;
+            run_moved = 1;
         }
     }
-    *n_runs = n ? run + 1 : 0;
+    f->leg_runs = n ? run + 1 : 0;
+    f->leg_pieces = n;
     return kept;
 }
 
@@ -800,22 +808,21 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
         st = fl_flow_leg_foci(route, n_route, route[0].w0, route[0].w1,
                               &ridges, &n_ridges, err);
         if (st == FL_OK && n_ridges) {
-            f->ridge_run = malloc(n_ridges * sizeof *f->ridge_run);
-            if (!f->ridge_run)
+            f->ridge_piece = malloc(n_ridges * sizeof *f->ridge_piece);
+            if (!f->ridge_piece)
                 st = fl_set_error(err, FL_ERR_NO_MEMORY,
                                   "out of memory for the route's legs");
         }
         if (st == FL_OK && n_ridges)
-            n_ridges = chosen_ridges(ridges, f->ridge_run, n_ridges, legs,
-                                     &f->leg_runs);
+            n_ridges = chosen_ridges(f, ridges, f->ridge_piece, n_ridges, legs);
         if (st == FL_OK && n_ridges)
             st = build_legs_flow(f, ridges, n_ridges, n_threads, err);
         if (st == FL_OK && f->legs_flow) {
             f->ridges = ridges; /* kept: which legs moved where */
             f->n_ridges = n_ridges;
             ridges = NULL;
-            for (size_t k = 0; k < n_ridges; k++) /* runs numbered upwards */
-                f->leg_runs_moved += k == 0 || f->ridge_run[k] != f->ridge_run[k - 1];
+        } else {
+            f->leg_runs_moved = f->leg_pieces_moved = 0;
         }
         free(ridges);
         if (st == FL_OK && f->legs_flow)

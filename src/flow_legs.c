@@ -6,23 +6,32 @@
  * side by side closer than W1 (a U-turn, an out-and-back stretch) would
  * leave no room for two corridors. Here the route is sampled every w1/4; a
  * sample whose nearest route point farther along the same piece of the
- * route (by more than 2 d + w0 in arc length, d the distance: another leg,
- * not the same one round a bend; hairpins count) lies within 2 w1 but not
- * within 2 w0, on a leg running within 20 degrees of the same or the
- * opposite way, pairs with it. Separate pieces side by side (the two
- * carriageways of one street, drawn as two ways) and the legs of an acute
- * turn keep their places. The midpoints of a run of pairs form the ridge
- * between the two legs, simplified (Douglas-Peucker, w0/2) so that
- * straight legs give one line. Each ridge segment carries the narrowest
- * gap along it; flow.c makes the ridges the route of a flow model of their
- * own that moves what lies at the narrowest gap's half from them to
- * 1.4 w1 (room for both corridors and for the route flow's fade between
- * them, which needs 1.3 w1), and so the legs apart.
+ * route (by more than 1.5 d + w0 in arc length, d the distance: another
+ * leg, not the same one round a bend; a hairpin's legs count beyond its
+ * half circle, pi d / 2) lies within 2 w1 but not within 2 w0, on a leg
+ * running within 40 degrees of the same or the opposite way (the two
+ * sides of a narrow V, not the arms of a right-angled turn), pairs with
+ * it. Separate pieces side by side (the two carriageways of one street,
+ * drawn as two ways) and the legs of an acute turn keep their places. The
+ * midpoints of a run of pairs form the ridge between the two legs,
+ * simplified (Douglas-Peucker, w0/2) so that straight legs give one line:
+ * the ridge's segments are the pieces of the run that -legs auto moves or
+ * keeps one by one (flow_legs_auto.c). Each ridge segment carries the
+ * narrowest gap along it; flow.c makes the ridges the route of a flow
+ * model of their own that moves what lies at the narrowest gap's half
+ * from them to 1.4 w1 (room for both corridors and for the route flow's
+ * fade between them, which needs 1.3 w1), and so the legs apart.
  */
 #include "fl_flow.h"
 
 #include <math.h>
 #include <stdlib.h>
+
+/* Another leg lies farther along the route than this many times the
+ * distance to it (plus w0), and runs alongside: its direction within
+ * acos(FL_LEGS_ALONGSIDE) = 40 degrees of the same or the opposite way. */
+#define FL_LEGS_ARC 1.5
+#define FL_LEGS_ALONGSIDE 0.766
 
 typedef struct sample {
     double x, y;   /* on the route */
@@ -57,10 +66,10 @@ static void pair(sample *a, const fl_focus *route, const double *start,
         if (start[j] + t - a->s > 1e11)
             continue; /* another piece of the route: separate ways side by
                        * side (the carriageways of one street) are kept */
-        if (start[j] + t - a->s <= 2.0 * d + w0)
+        if (start[j] + t - a->s <= FL_LEGS_ARC * d + w0)
             continue; /* the same leg, round a bend */
         const double cosine = own->ux * route[j].ux + own->uy * route[j].uy;
-        if (fabs(cosine) < 0.94)
+        if (fabs(cosine) < FL_LEGS_ALONGSIDE)
             continue; /* crossing or an acute turn, not running alongside */
         best = d;
         bx = route[j].ax + t * route[j].ux;

@@ -10,10 +10,12 @@
  * legs' flow are warped. Where cells fold, the flow's repair
  * (flow_repair.c) takes up to four more rounds around them (the creases
  * where moved legs meet a turn are narrow: smoothing the displacement
- * there usually unfolds them). When cells still fold, the runs nearest to
- * them are left where they are and the model is built again with the
- * others, until nothing folds near the moved legs or no run is left to
- * move (at most one build more than there are runs). FL_LEGS_SEPARATE
+ * there usually unfolds them). When cells still fold, the pieces of the
+ * runs nearest to them (a run's ridge is cut into straight pieces,
+ * flow_legs.c) are left where they are and the model is built again with
+ * the others, until nothing folds near the moved legs or no piece is left
+ * to move (at most one build more than there are pieces): where a run
+ * folds at one end, the rest of it can still move apart. FL_LEGS_SEPARATE
  * moves every run and takes the same repair rounds, but keeps what they
  * leave.
  */
@@ -144,33 +146,33 @@ static long folds_near_legs(const fl_flow *f, int n_threads, const double *box,
 }
 
 /* Repair rounds (fl_flow_repair_around) around what folds near the moved
- * legs before their runs are left where they were. */
+ * legs before pieces of their runs are left where they were. */
 #define FL_LEGS_REPAIR_ROUNDS 4
 
 /* Folded cells whose nearest ridge is looked up: enough to find the
- * runs that fold. */
+ * pieces that fold. */
 #define FL_FOLDS_LOOKED_AT 256
 
-/* Leaves in place (use[r] = 0) the run of the ridge nearest to each of
- * the n folded cells at; returns how many runs it left. */
-static size_t drop_folding_runs(const fl_flow *f, const double *at, size_t n,
-                                unsigned char *use)
+/* Leaves in place (use[p] = 0) the piece of a run (ridge segment) nearest
+ * to each of the n folded cells at; returns how many pieces it left. */
+static size_t drop_folding_pieces(const fl_flow *f, const double *at, size_t n,
+                                  unsigned char *use)
 {
     size_t dropped = 0;
     for (size_t k = 0; k < n; k++) {
         double best = INFINITY;
-        size_t run = 0;
+        size_t piece = 0;
         for (size_t i = 0; i < f->n_ridges; i++) {
             const fl_focus *g = &f->ridges[i];
             const double d = fl_segment_distance(at[2 * k], at[2 * k + 1], g->ax, g->ay,
                                                  g->bx, g->by);
             if (d < best) {
                 best = d;
-                run = f->ridge_run[i];
+                piece = f->ridge_piece[i];
             }
         }
-        if (isfinite(best) && use[run]) {
-            use[run] = 0;
+        if (isfinite(best) && use[piece]) {
+            use[piece] = 0;
             dropped++;
         }
     }
@@ -238,17 +240,17 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
         }
         return st;
     }
-    unsigned char *use = NULL; /* NULL: every run */
-    size_t runs = 0;
+    unsigned char *use = NULL; /* NULL: every piece of every run */
+    size_t pieces = 0;
     double at[2 * FL_FOLDS_LOOKED_AT];
     fl_status st = FL_OK;
     for (;;) {
-        const fl_legs_choice choice = {1, use, runs};
+        const fl_legs_choice choice = {1, use, pieces};
         fl_flow *f = NULL;
         st = fl_flow_build_with(model, &choice, n_threads, &f, err);
         if (st != FL_OK)
             break;
-        runs = f->leg_runs;
+        pieces = f->leg_pieces;
         long folds =
             f->legs_flow ? folds_near_legs(f, n_threads, NULL, at, FL_FOLDS_LOOKED_AT) : 0;
         if (folds > 0)
@@ -263,19 +265,19 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
             break;
         }
         if (!use) {
-            use = malloc(runs);
+            use = malloc(pieces);
             if (!use) {
                 fl_flow_free(f);
                 st = fl_set_error(err, FL_ERR_NO_MEMORY,
                                   "out of memory for the route's legs");
                 break;
             }
-            memset(use, 1, runs);
+            memset(use, 1, pieces);
         }
-        if (drop_folding_runs(f, at,
-                              folds < FL_FOLDS_LOOKED_AT ? (size_t)folds : FL_FOLDS_LOOKED_AT,
-                              use) == 0)
-            memset(use, 0, runs); /* cannot happen: every fold has a nearest run */
+        if (drop_folding_pieces(f, at,
+                                folds < FL_FOLDS_LOOKED_AT ? (size_t)folds : FL_FOLDS_LOOKED_AT,
+                                use) == 0)
+            memset(use, 0, pieces); /* cannot happen: every fold has a nearest piece */
         fl_flow_free(f);
     }
     free(use);

@@ -330,11 +330,22 @@ FL_API void fl_model_flow_stats(const fl_model *model, long *folds_left,
 /**
  * Close legs of the prepared flow model (fl_model_set_separate_legs):
  * *runs the runs of legs closer than W1 that it found, *moved how many of
- * them it moved apart. Any pointer may be NULL; both are 0 for a paper
- * model, and *runs is 0 with FL_LEGS_KEEP (nothing is looked for).
+ * them it moved apart, in whole or in part. Any pointer may be NULL; both
+ * are 0 for a paper model, and *runs is 0 with FL_LEGS_KEEP (nothing is
+ * looked for).
  */
 FL_API void fl_model_legs_stats(const fl_model *model, size_t *runs,
                                 size_t *moved);
+
+/**
+ * The same in pieces: a run's ridge (the line midway between its legs) is
+ * cut into straight pieces, and FL_LEGS_AUTO moves or keeps each piece of
+ * the legs on its own. *pieces the pieces found, *moved those moved apart.
+ * Any pointer may be NULL; both are 0 where fl_model_legs_stats gives 0
+ * runs.
+ */
+FL_API void fl_model_legs_pieces(const fl_model *model, size_t *pieces,
+                                 size_t *moved);
 
 /* ------------------------------------------------------------------ */
 /* Warping                                                             */

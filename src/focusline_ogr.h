@@ -94,10 +94,13 @@ typedef struct fl_warp_stats {
     long long n_fine_folds;     /* folded cells of the fine grid (W0/8,
                                  * near the route) */
     size_t n_leg_runs;          /* runs of close route legs found (flow) */
-    size_t n_leg_runs_moved;    /* of them, moved apart (-legs) */
+    size_t n_leg_runs_moved;    /* of them, moved apart in whole or in
+                                 * part (-legs) */
     long long n_folds_confirmed; /* of the folded grid cells, those whose
                                  * 4 x 4 sub-cells fold too */
     long long n_fine_folds_confirmed; /* the same for the fine grid's */
+    size_t n_leg_pieces;        /* the runs' pieces (fl_model_legs_pieces) */
+    size_t n_leg_pieces_moved;  /* of them, moved apart */
 } fl_warp_stats;
 
 /**

@@ -143,6 +143,15 @@ void fl_model_legs_stats(const fl_model *model, size_t *runs, size_t *moved)
         *moved = f ? f->leg_runs_moved : 0;
 }
 
+void fl_model_legs_pieces(const fl_model *model, size_t *pieces, size_t *moved)
+{
+    const fl_flow *f = model ? model->flow : NULL;
+    if (pieces)
+        *pieces = f ? f->leg_pieces : 0;
+    if (moved)
+        *moved = f ? f->leg_pieces_moved : 0;
+}
+
 /* Makes room for `extra` more segments in *array (n used, *capacity
  * allocated); `what` names them in the message. */
 static fl_status grow_segments(fl_focus **array, size_t *capacity, size_t n,

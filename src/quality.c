@@ -878,8 +878,10 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
     VSIFPrintfL(fp, "  \"route_segments\": %zu,\n  \"free_focus_lines\": %zu,\n"
                     "  \"focus_points\": %zu,\n",
                 s->n_route_segments, s->n_free_lines, s->n_focus_points);
-    VSIFPrintfL(fp, "  \"close_legs\": {\"runs\": %zu, \"moved_apart\": %zu},\n",
-                s->n_leg_runs, s->n_leg_runs_moved);
+    VSIFPrintfL(fp,
+                "  \"close_legs\": {\"runs\": %zu, \"moved_apart\": %zu, \"pieces\": %zu, "
+                "\"pieces_moved_apart\": %zu},\n",
+                s->n_leg_runs, s->n_leg_runs_moved, s->n_leg_pieces, s->n_leg_pieces_moved);
     VSIFPrintfL(fp,
                 "  \"corridor_intrusions\": {\n    \"sample_step\": %.17g,\n"
                 "    \"samples\": %lld,\n    \"samples_between_w_old_and_w_new\": %lld,\n"

@@ -843,6 +843,7 @@ static void fill_stats(run *r)
     s->w_new = r->w_new;
     s->blend = (int)fl_model_get_blend(r->model);
     fl_model_legs_stats(r->model, &s->n_leg_runs, &s->n_leg_runs_moved);
+    fl_model_legs_pieces(r->model, &s->n_leg_pieces, &s->n_leg_pieces_moved);
     s->damping = r->damping;
     s->densify = r->tolerance;
     s->n_vertices_in = (long long)r->warper.n_vertices_in;

@@ -138,7 +138,8 @@ def test_parallel_legs_with_the_flow_model_kept_in_place(tmp_path, option):
     assert c["count"] == 13 and c["moved_out"] == 229
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
-    assert r["close_legs"] == {"runs": 0, "moved_apart": 0}
+    assert r["close_legs"] == {"runs": 0, "moved_apart": 0, "pieces": 0,
+                               "pieces_moved_apart": 0}
 
 
 def test_an_acute_turn_is_not_a_pair_of_legs(tmp_path):
@@ -282,7 +283,8 @@ def test_separate_legs_moves_close_legs_apart(tmp_path, option):
     assert c["count"] == 2 and c["moved_out"] == 240
     assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
     assert r["folds"]["fine"]["count"] == 0
-    assert r["close_legs"] == {"runs": 1, "moved_apart": 1}
+    assert r["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
+                               "pieces_moved_apart": 1}
     ds = ogr.Open(str(tmp_path / "out.gpkg"))
     feature = ds.GetLayerByName("route_parallel").GetNextFeature()
     pts = feature.GetGeometryRef().GetPoints()
@@ -372,27 +374,74 @@ def test_a_chamfered_acute_turn_is_zoomed_like_a_sharp_one(tmp_path):
     assert r["polygons_made_invalid"]["count"] == 0
 
 
+def legs_reports(tmp_path, route, *legs):
+    """The demo town's reports along route with each -legs value of legs
+    ("" for the default), in directories of their own."""
+    out = []
+    for k, value in enumerate(legs):
+        d = tmp_path / ("legs%d" % k)
+        d.mkdir()
+        out.append(report(d, "-route", route, *(["-legs", value] if value else []), TOWN))
+    return out
+
+
 def test_auto_keeps_legs_whose_moving_folds_the_map(tmp_path):
     route = u_turn_route(tmp_path / "u_turn.gpkg")
-    (tmp_path / "a").mkdir()
-    (tmp_path / "b").mkdir()
-    a = report(tmp_path / "a", "-route", route, TOWN)
-    b = report(tmp_path / "b", "-route", route, "-legs", "separate", TOWN)
-    assert a["close_legs"] == {"runs": 1, "moved_apart": 0}
+    a, b = legs_reports(tmp_path, route, "", "separate")
+    assert a["close_legs"] == {"runs": 1, "moved_apart": 0, "pieces": 1,
+                               "pieces_moved_apart": 0}
     assert a["folds"]["count"] == 0 and a["corridor_intrusions"]["count"] == 28
     # moved anyway: fewer intrusions, but the map folds
-    assert b["close_legs"] == {"runs": 1, "moved_apart": 1}
+    assert b["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
+                               "pieces_moved_apart": 1}
     assert b["folds"]["count"] == 4 and b["corridor_intrusions"]["count"] == 5
     rc, _, err = run("-route", route, tmp_path / "c.gpkg", TOWN)
     assert rc == 0, err
-    assert ("close legs: 0 of 1 runs moved apart (moving the others folds the map; "
-            "-legs separate moves them all)") in err
+    assert ("close legs: 0 of 1 runs moved apart (0 of 1 pieces); moving the others "
+            "folds the map, -legs separate moves them all") in err
+
+
+def test_auto_moves_the_pieces_of_a_run_that_fold_nothing(tmp_path):
+    """A U-turn like u_turn_route's whose legs, 15 m apart, bend by 11
+    degrees half way: the ridge between them has two pieces. Moved apart
+    whole, they fold the map where the first leg meets the turn north, as
+    u_turn_route's do; auto keeps that piece where it is and moves the
+    other (before pieces, it kept the whole run: 41 intrusions)."""
+    route = route_file(tmp_path / "bent_u.gpkg", (
+        "LINESTRING (500400 5800400, 500550 5800400, 500700 5800430, 500700 5800445, "
+        "500550 5800415, 500400 5800415, 500400 5800600)"))
+    a, b, c = legs_reports(tmp_path, route, "", "separate", "keep")
+    assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 2,
+                               "pieces_moved_apart": 1}
+    assert a["folds"]["count"] == 0 and a["corridor_intrusions"]["count"] == 28
+    assert b["close_legs"]["pieces_moved_apart"] == 2
+    assert b["folds"]["count"] == 3 and b["corridor_intrusions"]["count"] == 11
+    assert c["close_legs"]["runs"] == 0
+    assert c["folds"]["count"] == 0 and c["corridor_intrusions"]["count"] == 41
+    rc, _, err = run("-route", route, tmp_path / "d.gpkg", TOWN)
+    assert rc == 0, err
+    assert ("close legs: 1 of 1 runs moved apart (1 of 2 pieces); moving the others "
+            "folds the map, -legs separate moves them all") in err
+
+
+def test_the_legs_of_a_narrow_v_shaped_u_turn_are_moved_apart(tmp_path):
+    """A U-turn whose legs diverge by 30 degrees from a 16 m connecting leg
+    (the sides of a narrow V): within 40 degrees of running the opposite
+    way, its legs pair and move apart. With 20 degrees, as before, they did
+    not: what lies between them stayed inside both corridors."""
+    route = route_file(tmp_path / "v_u.gpkg", (
+        "LINESTRING (500400 5800320, 500700 5800392, 500700 5800408, 500400 5800480)"))
+    a, b = legs_reports(tmp_path, route, "", "keep")
+    assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
+                               "pieces_moved_apart": 1}
+    assert a["corridor_intrusions"]["count"] == 8 and a["folds"]["count"] == 0
+    assert b["corridor_intrusions"]["count"] == 37 and b["folds"]["count"] == 0
 
 
 def test_the_summary_says_which_legs_moved(tmp_path):
     rc, _, err = run("-route_layer", "route_parallel", tmp_path / "out.gpkg", TOWN)
     assert rc == 0, err
-    assert "close legs: 1 of 1 runs moved apart" in err
+    assert "close legs: 1 of 1 runs moved apart (1 of 1 pieces)\n" in err
     rc, _, err = run("-route_layer", "route", tmp_path / "out2.gpkg", TOWN)
     assert rc == 0, err
     assert "close legs" not in err
