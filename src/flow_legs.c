@@ -10,9 +10,11 @@
  * leg, not the same one round a bend; a hairpin's legs count beyond its
  * half circle, pi d / 2) lies within 2 w1 but not within 2 w0, on a leg
  * running within 40 degrees of the same or the opposite way (the two
- * sides of a narrow V, not the arms of a right-angled turn), pairs with
- * it. Separate pieces side by side (the two carriageways of one street,
- * drawn as two ways) and the legs of an acute turn keep their places. The
+ * sides of a narrow V-shaped U-turn), pairs with it. Separate pieces side
+ * by side (the two carriageways of one street, drawn as two ways) and the
+ * arms of an acute turn at one vertex keep their places, unless they run
+ * within 20 degrees of each other (the zoom opens such a turn instead,
+ * flow_turns.c). The
  * midpoints of a run of pairs form the ridge between the two legs,
  * simplified (Douglas-Peucker, w0/2) so that straight legs give one line:
  * the ridge's segments are the pieces of the run that -legs auto moves or
@@ -29,9 +31,11 @@
 
 /* Another leg lies farther along the route than this many times the
  * distance to it (plus w0), and runs alongside: its direction within
- * acos(FL_LEGS_ALONGSIDE) = 40 degrees of the same or the opposite way. */
+ * acos(FL_LEGS_ALONGSIDE) = 40 degrees of the same or the opposite way,
+ * or within 20 degrees for the two arms of one vertex. */
 #define FL_LEGS_ARC 1.5
 #define FL_LEGS_ALONGSIDE 0.766
+#define FL_LEGS_ARMS_ALONGSIDE 0.94
 
 typedef struct sample {
     double x, y;   /* on the route */
@@ -69,7 +73,10 @@ static void pair(sample *a, const fl_focus *route, const double *start,
         if (start[j] + t - a->s <= FL_LEGS_ARC * d + w0)
             continue; /* the same leg, round a bend */
         const double cosine = own->ux * route[j].ux + own->uy * route[j].uy;
-        if (fabs(cosine) < FL_LEGS_ALONGSIDE)
+        /* the arms of one vertex's turn: an acute turn, which the zoom
+         * opens (flow_turns.c), unless they nearly fold back */
+        const int arms = j == a->seg + 1 && own->bx == route[j].ax && own->by == route[j].ay;
+        if (fabs(cosine) < (arms ? FL_LEGS_ARMS_ALONGSIDE : FL_LEGS_ALONGSIDE))
             continue; /* crossing or an acute turn, not running alongside */
         best = d;
         bx = route[j].ax + t * route[j].ux;

@@ -213,20 +213,25 @@ typedef enum fl_legs {
  * For FL_BLEND_FLOW: route legs that run side by side closer than the new
  * width W1 (U-turns, out-and-back stretches, hairpins) can first be moved
  * apart to at least 1.4 W1 by a flow of their own about the ridge between
- * them, so that both corridors fit; the route moves with them. Only legs
- * of one piece of the route pair up (consecutive route segments that
- * share their ends): separate pieces side by side, such as the two
- * carriageways of one street, keep their places.
+ * them, so that both corridors fit; the route moves with them. Legs pair
+ * when they run within 40 degrees of parallel (the arms of an acute turn
+ * at one vertex within 20 degrees) and lie farther apart along the route
+ * than 1.5 times their distance. Only legs of one piece of the route pair
+ * up (consecutive route segments that share their ends): separate pieces
+ * side by side, such as the two carriageways of one street, keep their
+ * places.
  *
  * FL_LEGS_KEEP leaves every leg; FL_LEGS_SEPARATE moves all of them
  * (where paired legs end at turns the moved route can fold the map,
  * docs/quality.md; the cells of the quality report's grid that fold near
  * them get up to four more rounds of the flow's repair); FL_LEGS_AUTO,
- * the default, moves each run of paired legs only when the map then folds
- * no cell of the quality report's grid (W0/2 over the frame) within the
- * reach of the legs' move after those repair rounds: all runs when
- * nothing folds, else it leaves the runs nearest to the folded cells and
- * tries the others, until nothing folds or no run is left. Each try
+ * the default, moves each piece of a run of paired legs (a straight
+ * segment of the ridge between them, fl_model_legs_pieces) only when the
+ * map then folds no cell of the quality report's grid (W0/2 over the
+ * frame) within the reach of the legs' move after those repair rounds:
+ * all pieces when nothing folds, else it leaves the pieces nearest to the
+ * folded cells and tries the others, until nothing folds or no piece is
+ * left. Each try
  * builds the model once more (fl_model_prepare takes that much longer on
  * routes with close legs). Any other non-zero value is FL_LEGS_SEPARATE.
  * Drops what fl_model_prepare built. Fails with FL_ERR_INVALID_ARGUMENT

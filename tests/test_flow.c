@@ -416,9 +416,12 @@ static double legs_level(double c)
  * legs' level map, runs runs of close legs found and all of them moved. */
 static void assert_legs_apart(const fl_model *m, double px, size_t n_runs)
 {
-    size_t runs = 0, moved = 0;
+    size_t runs = 0, moved = 0, pieces = 0, pieces_moved = 0;
     fl_model_legs_stats(m, &runs, &moved);
     assert_true(runs == n_runs && moved == n_runs);
+    /* straight legs: one piece a run */
+    fl_model_legs_pieces(m, &pieces, &pieces_moved);
+    assert_true(pieces == n_runs && pieces_moved == n_runs);
     FL_ASSERT_WARP(m, px, 0.0, px, 7.5 - legs_level(7.5), 0.05);
     FL_ASSERT_WARP(m, px, 15.0, px, 7.5 + legs_level(7.5), 0.05);
 }
@@ -488,6 +491,8 @@ static void test_legs_of_one_piece_move_apart_when_asked(void **state)
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     size_t runs = 9, moved = 9;
     fl_model_legs_stats(m, &runs, &moved);
+    assert_true(runs == 0 && moved == 0);
+    fl_model_legs_pieces(m, &runs, &moved);
     assert_true(runs == 0 && moved == 0);
     FL_ASSERT_WARP(m, 200.0, 0.0, 200.0, 0.0, 1e-9);
     FL_ASSERT_WARP(m, 200.0, 15.0, 200.0, 15.0, 1e-9);

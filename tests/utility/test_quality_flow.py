@@ -436,6 +436,14 @@ def test_the_legs_of_a_narrow_v_shaped_u_turn_are_moved_apart(tmp_path):
                                "pieces_moved_apart": 1}
     assert a["corridor_intrusions"]["count"] == 8 and a["folds"]["count"] == 0
     assert b["corridor_intrusions"]["count"] == 37 and b["folds"]["count"] == 0
+    # the same V closed at one vertex is an acute turn of 30 degrees: its
+    # arms keep their places (the zoom opens it), 1 intrusion left
+    turn = route_file(tmp_path / "v.gpkg", (
+        "LINESTRING (500400 5800320, 500700 5800400, 500400 5800480)"))
+    (tmp_path / "v").mkdir()
+    c = report(tmp_path / "v", "-route", turn, TOWN)
+    assert c["close_legs"]["runs"] == 0
+    assert c["corridor_intrusions"]["count"] == 1 and c["folds"]["count"] == 0
 
 
 def test_the_summary_says_which_legs_moved(tmp_path):
