@@ -219,8 +219,8 @@ def test_installed_plugin_finds_the_installed_library(tmp_path):
     assert len(features(out, "installed")) == 40
 
 
-def test_warp_map_writes_the_quality_report_and_layers(qgis_app, town_layer, tmp_path):
-    import json
+def info_log():
+    """A processing feedback that keeps the lines pushed to its log."""
     from qgis.core import QgsProcessingFeedback
 
     class Log(QgsProcessingFeedback):
@@ -232,8 +232,13 @@ def test_warp_map_writes_the_quality_report_and_layers(qgis_app, town_layer, tmp
             self.lines.append(info)
             super().pushInfo(info)
 
+    return Log()
+
+
+def test_warp_map_writes_the_quality_report_and_layers(qgis_app, town_layer, tmp_path):
+    import json
     out, rep = str(tmp_path / "q.gpkg"), str(tmp_path / "q.json")
-    log = Log()
+    log = info_log()
     result = run("focusline:warpmap", {
         "INPUTS": [town_layer(n) for n in ("streets", "pois", "buildings", "route_parallel",
                                            "frame")],
@@ -254,6 +259,17 @@ def test_warp_map_writes_the_quality_report_and_layers(qgis_app, town_layer, tmp
     assert any(confirmed in line for line in log.lines)
     assert len(features(out, "conflicts")) == 69
     assert len(features(out, "corridor")) == 1
+    assert not any("Close legs" in line for line in log.lines)
+
+
+def test_warp_map_says_which_close_legs_moved(qgis_app, town_layer, tmp_path):
+    log = info_log()
+    run("focusline:warpmap", {
+        "INPUTS": [town_layer(n) for n in ("streets", "pois")],
+        "ROUTE": town_layer("route_parallel"), "REPORT": str(tmp_path / "q.json"),
+        "OUTPUT": str(tmp_path / "q.gpkg")}, feedback=log)
+    # the flow model (the default) moves the demo's parallel legs apart
+    assert "Close legs: 1 of 1 runs moved apart (1 of 1 pieces)" in log.lines
 
 
 # ---------------------------------------------------------------------------

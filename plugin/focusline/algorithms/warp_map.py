@@ -117,6 +117,15 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
         import json
         with open(path, encoding="utf-8") as fh:
             r = json.load(fh)
+        legs = r.get("close_legs", {})
+        if legs.get("runs"):
+            # as ogrfocusline's summary (-legs, docs/ogrfocusline.rst)
+            feedback.pushInfo(
+                "Close legs: %d of %d runs moved apart (%d of %d pieces)%s"
+                % (legs["moved_apart"], legs["runs"], legs["pieces_moved_apart"],
+                   legs["pieces"],
+                   "; moving the others folds the map, legs \"separate\" moves them all"
+                   if legs["pieces_moved_apart"] < legs["pieces"] else ""))
         c = r["corridor_intrusions"]
         feedback.pushInfo(
             "Quality: %d corridor intrusions (%.1f %% of the samples between W0/2 and W1/2 "
