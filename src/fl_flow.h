@@ -274,7 +274,7 @@ double fl_flow_trace_cap(const fl_flow *flow, double x, double y);
 
 /* flow_legs.c: the segments of the ridges between route legs closer than
  * 2 w1 (kind FL_FOCUS_ROUTE, w0 half the narrowest gap along the segment,
- * w1 the half width 1.4 w1 to move the legs to). *out is the caller's
+ * w1 the half width 1.8 w1 to move the legs to). *out is the caller's
  * (free); NULL, 0 when there are none. */
 fl_status fl_flow_leg_foci(const fl_focus *route, size_t n, double w0,
                            double w1, fl_focus **out, size_t *n_out,

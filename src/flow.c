@@ -707,8 +707,9 @@ static fl_status make_rings(fl_flow *f, const fl_model *model,
 
 /* The flow that moves close legs apart (flow_legs.c): the ridges between
  * them are the route of a flow model of their own, with the narrowest gap
- * as old width and 2.8 w1 as new width. Its level map sends 0.84 of half
- * that gap to 1.4 w1, so the legs end farther than 1.4 w1 from the ridge;
+ * as old width and 3.6 w1 as new width (flow_legs.c). Its level map sends
+ * 0.84 of half that gap to 1.8 w1, so the legs end farther than 1.8 w1
+ * from the ridge;
  * it keeps the ridges and the frame's border in place. */
 static fl_status build_legs_flow(fl_flow *f, const fl_focus *ridges, size_t n,
                                  int n_threads, fl_error *err)

@@ -21,8 +21,8 @@
  * keeps one by one (flow_legs_auto.c). Each ridge segment carries the
  * narrowest gap along it; flow.c makes the ridges the route of a flow
  * model of their own that moves what lies at the narrowest gap's half
- * from them to 1.4 w1 (room for both corridors and for the route flow's
- * fade between them, which needs 1.3 w1), and so the legs apart.
+ * from them to FL_LEGS_APART = 1.8 w1 (room for both corridors and for
+ * the route flow's fade between them), and so the legs apart.
  */
 #include "fl_flow.h"
 
@@ -36,6 +36,14 @@
 #define FL_LEGS_ARC 1.5
 #define FL_LEGS_ALONGSIDE 0.766
 #define FL_LEGS_ARMS_ALONGSIDE 0.94
+
+/* How far from the ridge the legs' flow moves them, in w1: room for both
+ * corridors and for the route flow's fade between them (1.3 w1 where
+ * nothing blocks it; more, because the gradient lines of d_s meet the
+ * ridge's blockage before the ridge itself). Measured on the 17 derived
+ * routes of docs/quality.md: 1.4, 1.7, 1.8 and 1.9 w1 left 9,218, 8,580,
+ * 7,694 and 8,708 corridor intrusions. */
+#define FL_LEGS_APART 1.8
 
 typedef struct sample {
     double x, y;   /* on the route */
@@ -107,7 +115,7 @@ static fl_status push_line(fl_focus **out, size_t *n, size_t *cap,
         *cap = want;
     }
     fl_focus *f = &(*out)[(*n)++];
-    *f = (fl_focus){.kind = FL_FOCUS_ROUTE, .w0 = 0.5 * gap, .w1 = 1.4 * w1};
+    *f = (fl_focus){.kind = FL_FOCUS_ROUTE, .w0 = 0.5 * gap, .w1 = FL_LEGS_APART * w1};
     fl_focus_set_ends(f, ax, ay, bx, by);
     return FL_OK;
 }

@@ -212,8 +212,8 @@ typedef enum fl_legs {
 /**
  * For FL_BLEND_FLOW: route legs that run side by side closer than the new
  * width W1 (U-turns, out-and-back stretches, hairpins) can first be moved
- * apart to at least 1.4 W1 by a flow of their own about the ridge between
- * them, so that both corridors fit; the route moves with them. Legs pair
+ * apart to at least 1.8 W1 (each 0.9 W1 from the ridge between them) by a
+ * flow of their own about that ridge, so that both corridors fit; the route moves with them. Legs pair
  * when they run within 40 degrees of parallel (the arms of an acute turn
  * at one vertex within 20 degrees) and lie farther apart along the route
  * than 1.5 times their distance. Only legs of one piece of the route pair

@@ -394,11 +394,11 @@ static void test_close_carriageways_leave_the_street_between(void **state)
 }
 
 /* With fl_model_set_separate_legs the ridge between the legs is the route
- * of a flow of its own (old width the gap, 15 m, new width 2.8 w1 = 56 m):
+ * of a flow of its own (old width the gap, 15 m, new width 3.6 w1 = 72 m):
  * the legs, 7.5 m from the ridge, go to its level map's 7.5 + shift, the
- * paper's D across the fade 5 x 28 - 14 ln 2 (soft minimum of fmax with an
- * unblocked cap), with c0 = 0.84 x 7.5 and c1 = 28: 29.197 m from the
- * ridge, 58.39 m apart (room for both corridors and the fade between
+ * paper's D across the fade 5 x 36 - 18 ln 2 (soft minimum of fmax with an
+ * unblocked cap), with c0 = 0.84 x 7.5 and c1 = 36: 37.198 m from the
+ * ridge, 74.40 m apart (room for both corridors and the fade between
  * them), within 5 cm: the route flow keeps the moved legs as chords
  * within w0 / 800 of their image, and a point of the image up to that far
  * off a chord moves by the level map's slope there (about 6) times as
@@ -408,8 +408,8 @@ static void test_close_carriageways_leave_the_street_between(void **state)
  * grid (W0/2) sees no fold. */
 static double legs_level(double c)
 {
-    const double fade = 140.0 - 14.0 * log(2.0);
-    return fade * fl_distortion(c / fade, 0.84 * 7.5 / fade, 28.0 / fade);
+    const double fade = 180.0 - 18.0 * log(2.0);
+    return fade * fl_distortion(c / fade, 0.84 * 7.5 / fade, 36.0 / fade);
 }
 
 /* The legs y = 0 and y = 15 of a prepared model at x = px went to the
@@ -435,17 +435,20 @@ static void test_separate_legs_move_apart(void **state)
     assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_SEPARATE, &err), FL_OK);
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     const double lo = 7.5 - legs_level(7.5), hi = 7.5 + legs_level(7.5);
-    assert_true(fabs(lo + 21.697) < 1e-3 && fabs(hi - 36.697) < 1e-3);
+    assert_true(fabs(lo + 29.698) < 1e-3 && fabs(hi - 44.698) < 1e-3);
     for (double px = 0.0; px <= 350.0; px += 25.0) {
         double ax = px, ay = 0.0, bx = px, by = 15.0;
         fl_warp_xy(m, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
         fl_warp_xy(m, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
-        if (px >= 100.0 && px <= 300.0) {
-            /* along the legs' middle: the level map */
+        if (px >= 100.0 && px <= 275.0) {
+            /* along the legs' middle: the level map (the legs' flow fades
+             * over 5 x 36 m, from the ends and the connecting leg) */
             assert_true(fabs(ay - lo) < 0.05 && fabs(by - hi) < 0.05);
             assert_true(fabs(ax - px) < 0.01 && fabs(bx - px) < 0.01);
         }
         assert_true(by - ay > 2.0 * 28.0);
+        if (px == 0.0)
+            continue; /* the legs' ends: checked on a fine grid below */
         double last = ay;
         for (double py = 0.5; py < 15.0; py += 0.5) {
             double wx = px, wy = py;
@@ -466,6 +469,10 @@ static void test_separate_legs_move_apart(void **state)
     fl_model_flow_stats(m, &left, NULL);
     assert_int_equal(left, 0);
     assert_int_equal(folded_triangles(m, -150.0, -150.0, 550.0, 170.0, 4.0), 0);
+    /* at the legs' ends the round caps of d_s push what lies between them
+     * sideways too (its order across them changes, at x = 0 from y = 11.5
+     * on), but nothing folds, even on cells of 25 cm */
+    assert_int_equal(folded_triangles(m, -20.0, -5.0, 20.0, 20.0, 0.25), 0);
     fl_model_free(m);
 }
 

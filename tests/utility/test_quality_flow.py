@@ -280,7 +280,7 @@ def test_separate_legs_moves_close_legs_apart(tmp_path, option):
     c = r["corridor_intrusions"]
     # with -keep_legs: 13 intrusions, legs 35 m apart; moving them folds
     # nothing, so the default (auto) moves them too
-    assert c["count"] == 2 and c["moved_out"] == 240
+    assert c["count"] == 0 and c["moved_out"] == 242
     assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
     assert r["folds"]["fine"]["count"] == 0
     assert r["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
@@ -296,11 +296,11 @@ def test_separate_legs_moves_close_legs_apart(tmp_path, option):
     assert gap >= 40.0  # the new width W1
     # along the legs' middle, each 17.5 m from the ridge (x = 917.5) goes to
     # the level map of the legs' own flow: old width the gap, new width
-    # 2.8 w1 = 56 m, the paper's D across the fade 5 x 28 - 14 ln 2, c0 =
-    # 0.84 x 17.5, c1 = 28; 30.79 m
-    fade = 140.0 - 14.0 * math.log(2.0)
-    level = fade * distortion(17.5 / fade, 0.84 * 17.5 / fade, 28.0 / fade)
-    assert abs(level - 30.790) < 1e-3
+    # 3.6 w1 = 72 m, the paper's D across the fade 5 x 36 - 18 ln 2, c0 =
+    # 0.84 x 17.5, c1 = 36; 38.79 m
+    fade = 180.0 - 18.0 * math.log(2.0)
+    level = fade * distortion(17.5 / fade, 0.84 * 17.5 / fade, 36.0 / fade)
+    assert abs(level - 38.790) < 1e-3
     middle = [p for p in left if 5800420 < p[1] < 5800520]
     assert middle
     for p in middle:
@@ -394,7 +394,7 @@ def test_auto_keeps_legs_whose_moving_folds_the_map(tmp_path):
     # moved anyway: fewer intrusions, but the map folds
     assert b["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
                                "pieces_moved_apart": 1}
-    assert b["folds"]["count"] == 4 and b["corridor_intrusions"]["count"] == 5
+    assert b["folds"]["count"] == 3 and b["corridor_intrusions"]["count"] == 1
     rc, _, err = run("-route", route, tmp_path / "c.gpkg", TOWN)
     assert rc == 0, err
     assert ("close legs: 0 of 1 runs moved apart (0 of 1 pieces); moving the others "
@@ -413,9 +413,9 @@ def test_auto_moves_the_pieces_of_a_run_that_fold_nothing(tmp_path):
     a, b, c = legs_reports(tmp_path, route, "", "separate", "keep")
     assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 2,
                                "pieces_moved_apart": 1}
-    assert a["folds"]["count"] == 0 and a["corridor_intrusions"]["count"] == 28
+    assert a["folds"]["count"] == 0 and a["corridor_intrusions"]["count"] == 18
     assert b["close_legs"]["pieces_moved_apart"] == 2
-    assert b["folds"]["count"] == 3 and b["corridor_intrusions"]["count"] == 11
+    assert b["folds"]["count"] == 3 and b["corridor_intrusions"]["count"] == 0
     assert c["close_legs"]["runs"] == 0
     assert c["folds"]["count"] == 0 and c["corridor_intrusions"]["count"] == 41
     rc, _, err = run("-route", route, tmp_path / "d.gpkg", TOWN)
@@ -434,7 +434,7 @@ def test_the_legs_of_a_narrow_v_shaped_u_turn_are_moved_apart(tmp_path):
     a, b = legs_reports(tmp_path, route, "", "keep")
     assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
                                "pieces_moved_apart": 1}
-    assert a["corridor_intrusions"]["count"] == 8 and a["folds"]["count"] == 0
+    assert a["corridor_intrusions"]["count"] == 4 and a["folds"]["count"] == 0
     assert b["corridor_intrusions"]["count"] == 37 and b["folds"]["count"] == 0
     # the same V closed at one vertex is an acute turn of 30 degrees: its
     # arms keep their places (the zoom opens it), 1 intrusion left

@@ -60,7 +60,7 @@ inverse square of its distance; it opens the corridor only partly around
 turns and can fold the map at sharp turns.
 <b>Close route legs</b> (flow only, as ogrfocusline's -legs): legs of one
 piece of the route that run side by side closer than the new width (a
-U-turn, an out-and-back stretch, the sides of a narrow V) can first be moved apart to at least 1.4
+U-turn, an out-and-back stretch, the sides of a narrow V) can first be moved apart to at least 1.8
 times it, so that both corridors fit; the route moves with them. Separate
 pieces side by side (the two carriageways of one street) keep their places.
 <i>auto</i> (the default): each straight piece of a run of such legs is moved
