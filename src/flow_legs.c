@@ -14,9 +14,9 @@
  * by side (the two carriageways of one street, drawn as two ways) and the
  * arms of an acute turn at one vertex keep their places, unless they run
  * within 20 degrees of each other (the zoom opens such a turn instead,
- * flow_turns.c). The
- * midpoints of a run of pairs form the ridge between the two legs,
- * simplified (Douglas-Peucker, w0/2) so that straight legs give one line:
+ * flow_turns.c). The midpoints of a run of pairs form the ridge between
+ * the two legs, simplified (Douglas-Peucker, w0/2) so that straight legs
+ * give one line:
  * the ridge's segments are the pieces of the run that -legs auto moves or
  * keeps one by one (flow_legs_auto.c). Each ridge segment carries the
  * narrowest gap along it; flow.c makes the ridges the route of a flow
