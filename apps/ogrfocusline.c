@@ -78,6 +78,11 @@ static void print_summary(const fl_warp_stats *s, const char *dest)
                 "%lld new crossings, %lld polygons made invalid\n",
                 s->n_intrusions, 100.0 * s->moved_out_share, s->n_folds, s->n_fine_folds,
                 s->n_new_crossings, s->n_made_invalid);
+        if (s->n_intrusions)
+            fprintf(stderr,
+                    "  of the intrusions, %lld did not move (no room to push them, as between "
+                    "route legs closer than W1) and %lld moved too little\n",
+                    s->n_intrusions_not_moved, s->n_intrusions - s->n_intrusions_not_moved);
         if (s->n_new_crossings_close || s->n_made_invalid_close)
             fprintf(stderr,
                     "  of these, %lld crossings and %lld invalid polygons come from parts "

@@ -57,7 +57,7 @@ int fl_quality_write_json(const fl_quality *q, const char *path,
  * locations (working CRS), for the conflicts layer. */
 size_t fl_quality_intrusion_count(const fl_quality *q);
 void fl_quality_intrusion(const fl_quality *q, size_t i, double *x, double *y,
-                          double *d_before, double *d_after,
+                          double *d_before, double *d_after, double *moved,
                           const char **layer, long long *fid);
 size_t fl_quality_fold_count(const fl_quality *q);
 void fl_quality_fold(const fl_quality *q, size_t i, double *x, double *y);

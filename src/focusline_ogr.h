@@ -101,6 +101,9 @@ typedef struct fl_warp_stats {
     long long n_fine_folds_confirmed; /* the same for the fine grid's */
     size_t n_leg_pieces;        /* the runs' pieces (fl_model_legs_pieces) */
     size_t n_leg_pieces_moved;  /* of them, moved apart */
+    long long n_intrusions_not_moved; /* of the corridor intrusions, those
+                                 * that moved by less than 1 % of
+                                 * (W1 - W0) / 2: no room to push them */
 } fl_warp_stats;
 
 /**

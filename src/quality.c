@@ -28,8 +28,12 @@
 #define EPS 1e-6                /* distances within this of w1 are at w1 */
 #define FL_PI 3.14159265358979323846
 
+/* An intrusion that moved by less than this share of (w1 - w0) did not
+ * move: the map had no room to push it (docs/quality.md). */
+#define STILL_SHARE 0.01
+
 typedef struct located {
-    double x, y, d_before, d_after;
+    double x, y, d_before, d_after, moved;
     int layer;
     long long fid;
 } located;
@@ -77,7 +81,7 @@ struct fl_quality {
     double *sx, *sy, *wx, *wy; /* sample scratch */
     size_t sample_cap, n_scratch;
     /* corridor */
-    long long n_samples, n_band, n_moved_out, n_intrusions;
+    long long n_samples, n_band, n_moved_out, n_intrusions, n_intrusions_still;
     located *intrusions;
     size_t n_intrusions_kept, intrusions_cap;
     band bands[N_BANDS];
@@ -384,10 +388,11 @@ static void measure_corridor(fl_quality *q, OGRGeometryH before, int layer, long
         }
         if (da < q->w1 - EPS) {
             q->n_intrusions++;
+            q->n_intrusions_still += moved < STILL_SHARE * (q->w1 - q->w0);
             if (q->n_intrusions_kept < MAX_RECORDED) {
                 q->intrusions = grow(q->intrusions, &q->intrusions_cap,
                                      q->n_intrusions_kept + 1, sizeof *q->intrusions);
-                const located l = {q->wx[i], q->wy[i], db, da, layer, fid};
+                const located l = {q->wx[i], q->wy[i], db, da, moved, layer, fid};
                 q->intrusions[q->n_intrusions_kept++] = l;
             }
         }
@@ -608,8 +613,8 @@ static void count_folds(fl_quality *q, double x0, double y0, double gx, double g
                 c->t.under++;
             if (*c->n_at < c->max_at) {
                 *c->at = grow(*c->at, c->cap, *c->n_at + 1, sizeof **c->at);
-                const located l = {x0 + gx * ((double)i + 0.5), y0 + gy * ((double)j - 0.5),
-                                   0, 0, 0, 0};
+                const located l = {.x = x0 + gx * ((double)i + 0.5),
+                                   .y = y0 + gy * ((double)j - 0.5)};
                 (*c->at)[(*c->n_at)++] = l;
             }
         }
@@ -773,6 +778,7 @@ int fl_quality_finish(fl_quality *q, fl_warp_stats *stats)
         measure_junctions(q);
     stats->has_report = 1;
     stats->n_intrusions = q->n_intrusions;
+    stats->n_intrusions_not_moved = q->n_intrusions_still;
     stats->n_folds = q->coarse.folds;
     stats->n_fine_folds = q->fine.folds;
     stats->n_folds_confirmed = q->coarse.confirmed;
@@ -791,14 +797,15 @@ size_t fl_quality_intrusion_count(const fl_quality *q)
 }
 
 void fl_quality_intrusion(const fl_quality *q, size_t i, double *x, double *y,
-                          double *d_before, double *d_after, const char **layer,
-                          long long *fid)
+                          double *d_before, double *d_after, double *moved,
+                          const char **layer, long long *fid)
 {
     const located *l = &q->intrusions[i];
     *x = l->x;
     *y = l->y;
     *d_before = l->d_before;
     *d_after = l->d_after;
+    *moved = l->moved;
     *layer = q->layers[l->layer];
     *fid = l->fid;
 }
@@ -886,14 +893,15 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
                 "  \"corridor_intrusions\": {\n    \"sample_step\": %.17g,\n"
                 "    \"samples\": %lld,\n    \"samples_between_w_old_and_w_new\": %lld,\n"
                 "    \"moved_out\": %lld,\n    \"moved_out_share\": %.6f,\n"
-                "    \"count\": %lld,\n    \"first\": [",
+                "    \"count\": %lld,\n    \"not_moved\": %lld,\n    \"first\": [",
                 q->step, q->n_samples, q->n_band, q->n_moved_out,
-                q->n_band ? (double)q->n_moved_out / (double)q->n_band : 1.0, q->n_intrusions);
+                q->n_band ? (double)q->n_moved_out / (double)q->n_band : 1.0, q->n_intrusions,
+                q->n_intrusions_still);
     for (size_t i = 0; i < q->n_intrusions_kept && i < MAX_LISTED; i++) {
         const located *l = &q->intrusions[i];
         VSIFPrintfL(fp, "%s\n      {\"x\": %.3f, \"y\": %.3f, \"d_before\": %.3f, "
-                        "\"d_after\": %.3f, \"layer\": ",
-                    i ? "," : "", l->x, l->y, l->d_before, l->d_after);
+                        "\"d_after\": %.3f, \"moved\": %.3f, \"layer\": ",
+                    i ? "," : "", l->x, l->y, l->d_before, l->d_after, l->moved);
         json_string(fp, q->layers[l->layer]);
         VSIFPrintfL(fp, ", \"fid\": %lld}", l->fid);
     }

@@ -894,9 +894,10 @@ static int write_points_layer(run *r, const char *want, OGRSpatialReferenceH srs
         return 0;
     }
     if (conflicts) {
-        const char *names[4] = {"source_layer", "source_fid", "d_before", "d_after"};
-        const OGRFieldType types[4] = {OFTString, OFTInteger64, OFTReal, OFTReal};
-        for (int i = 0; i < 4; i++) {
+        const char *names[5] = {"source_layer", "source_fid", "d_before", "d_after",
+                                "moved"};
+        const OGRFieldType types[5] = {OFTString, OFTInteger64, OFTReal, OFTReal, OFTReal};
+        for (int i = 0; i < 5; i++) {
             OGRFieldDefnH fd = OGR_Fld_Create(names[i], types[i]);
             OGR_L_CreateField(l, fd, TRUE);
             OGR_Fld_Destroy(fd);
@@ -906,11 +907,11 @@ static int write_points_layer(run *r, const char *want, OGRSpatialReferenceH srs
                                : fl_quality_fold_count(r->quality);
     int ok = 1;
     for (size_t i = 0; ok && i < n; i++) {
-        double x, y, db = 0.0, da = 0.0;
+        double x, y, db = 0.0, da = 0.0, moved = 0.0;
         const char *layer = NULL;
         long long fid = 0;
         if (conflicts)
-            fl_quality_intrusion(r->quality, i, &x, &y, &db, &da, &layer, &fid);
+            fl_quality_intrusion(r->quality, i, &x, &y, &db, &da, &moved, &layer, &fid);
         else
             fl_quality_fold(r->quality, i, &x, &y);
         OGRFeatureH f = OGR_F_Create(OGR_L_GetLayerDefn(l));
@@ -924,6 +925,7 @@ static int write_points_layer(run *r, const char *want, OGRSpatialReferenceH srs
             OGR_F_SetFieldInteger64(f, 1, fid);
             OGR_F_SetFieldDouble(f, 2, db);
             OGR_F_SetFieldDouble(f, 3, da);
+            OGR_F_SetFieldDouble(f, 4, moved);
         }
         ok = OGR_L_CreateFeature(l, f) == OGRERR_NONE;
         OGR_F_Destroy(f);

@@ -251,6 +251,10 @@ def test_warp_map_writes_the_quality_report_and_layers(qgis_app, town_layer, tmp
     assert r["blend"] == "paper"
     assert r["corridor_intrusions"]["count"] == 69 and r["folds"]["count"] == 95
     assert any("Quality: 69 corridor intrusions" in line for line in log.lines)
+    # of them, the paper's blend leaves 9 where they were
+    assert r["corridor_intrusions"]["not_moved"] == 9
+    assert any("Of the intrusions, 9 did not move (no room to push them" in line
+               and "and 60 moved too little" in line for line in log.lines)
     fine = "95 folded grid cells (%d of W0/8 near the route)" % r["folds"]["fine"]["count"]
     assert r["folds"]["fine"]["count"] > 95
     assert any(fine in line for line in log.lines)

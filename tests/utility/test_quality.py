@@ -41,7 +41,9 @@ def test_a_parallel_street_inside_the_new_corridor_moves_out(tmp_path):
     assert c["count"] == 0
     assert c["samples_between_w_old_and_w_new"] == 41  # 60..140 every 2 m
     assert c["moved_out"] == 41 and c["moved_out_share"] == 1.0
+    assert c["not_moved"] == 0
     assert "quality: 0 corridor intrusions (100.0 %" in err
+    assert "of the intrusions" not in err  # none to tell apart
     assert "0 folded grid cells (0 of W0/8 near the route)" in err
     assert "sub-cells" not in err  # nothing folds: no line on the folds
 
@@ -55,6 +57,10 @@ def test_a_street_continuing_the_route_is_an_intrusion_on_the_axis(tmp_path):
     assert sorted(round(p["d_after"], 6) for p in c["first"]) == [6, 8, 10, 12, 14, 16, 18]
     assert all(p["layer"] == "streets" for p in c["first"])
     assert "quality: 7 corridor intrusions" in err
+    # none of them moves: on the axis the paper's blend cancels out
+    assert c["not_moved"] == 7 and all(p["moved"] == 0.0 for p in c["first"])
+    assert "of the intrusions, 7 did not move (no room to push them" in err
+    assert "and 0 moved too little" in err
 
 
 def test_route_features_are_not_samples(tmp_path):
@@ -85,12 +91,42 @@ def test_conflicts_and_corridor_layers(tmp_path):
     assert len(conflicts) == r["corridor_intrusions"]["count"] == 7
     _, attrs, geom = conflicts[0]
     assert attrs["source_layer"] == "streets" and 4 < attrs["d_before"] < 20
+    assert all(a["moved"] == 0.0 for _, a, _ in conflicts)  # on the axis nothing moves
     assert read_features(out, "folds") == []
     corridor = read_features(out, "corridor")
     assert len(corridor) == 1
     area = corridor[0][2].GetArea()
     # a 100 m route buffered by w1 = 20: 2 * 20 * 100 + pi * 20^2
     assert abs(area - (4000 + math.pi * 400)) / area < 0.005
+
+
+def test_the_conflicts_layer_tells_how_far_each_intrusion_moved(tmp_path):
+    # the flow model, in a frame only 25 m either side of the route: the
+    # fade is short, and a street 8 m off the route moves 8 to 9 m out,
+    # not the 12 m it needs (y = 120). Its samples at x = 60, 62, ..., 140
+    # keep their order; each lies at its warped point, `moved` from where
+    # it was
+    src = straight(tmp_path, ["LINESTRING (60 108, 140 108)"])
+    out, rep = tmp_path / "out.gpkg", tmp_path / "report.json"
+    _, err = run_ok("-route_layer", "route", "-frame", 0, 75, 200, 125, *WIDTH, "-report", rep,
+                    "-conflicts", out, src)
+    with open(rep, encoding="utf-8") as fh:
+        c = json.load(fh)["corridor_intrusions"]
+    conflicts = sorted(read_features(out, "conflicts"), key=lambda f: f[2].GetX())
+    assert len(conflicts) == c["count"] == 41
+    for k, (_, attrs, geom) in enumerate(conflicts):
+        x0 = 60.0 + 2.0 * k
+        assert attrs["d_before"] == pytest.approx(8.0, abs=1e-9)
+        assert attrs["moved"] == pytest.approx(math.hypot(geom.GetX() - x0, geom.GetY() - 108.0),
+                                               abs=1e-9)
+        assert 8.0 < attrs["moved"] < 12.0  # it moved, but too little
+    # the middle sample moves straight out, by symmetry
+    _, mid, geom = conflicts[20]
+    assert geom.GetX() == pytest.approx(100.0, abs=1e-6)
+    assert mid["moved"] == pytest.approx(mid["d_after"] - 8.0, abs=1e-6)
+    assert c["not_moved"] == 0
+    assert "of the intrusions, 0 did not move (no room to push them" in err
+    assert "and 41 moved too little" in err
 
 
 def test_no_report_is_left_by_a_failed_run(tmp_path):

@@ -136,6 +136,9 @@ def test_parallel_legs_with_the_flow_model_kept_in_place(tmp_path, option):
     c = r["corridor_intrusions"]
     # paper: 37 intrusions, 386 folds; legs moved apart (the default): 2
     assert c["count"] == 13 and c["moved_out"] == 229
+    # all 13 lie between the legs, where the flow has no room to push
+    assert c["not_moved"] == 13
+    assert all(p["moved"] == 0.0 and p["d_after"] == p["d_before"] for p in c["first"])
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
     assert r["close_legs"] == {"runs": 0, "moved_apart": 0, "pieces": 0,
@@ -174,6 +177,13 @@ def test_munich_with_the_flow_model(tmp_path):
     # (-turns none): 35 and 14440 (its 89-degree turn has an arm that bends
     # within the zoom's reach: left to the flow)
     assert c["count"] == 29 and c["moved_out"] == 14446
+    # every one moved, but not far enough (docs/quality.md): the 19 inside
+    # a right-angled turn by 0.7 to 2.3 m, the 10 at a junction of five
+    # short route pieces by 16.7 to 16.9 m
+    assert c["not_moved"] == 0
+    moved = sorted(p["moved"] for p in c["first"])
+    assert moved[0] == pytest.approx(0.699, abs=0.002) and moved[18] < 2.3
+    assert 16.6 < moved[19] and moved[-1] < 17.0
     assert r["folds"]["count"] == 0
     # 3 of the 4 lie within W0/2 of the route, under its own symbol (13
     # and 12 when the blockage cap next to the route mixed in the nodes
@@ -203,6 +213,9 @@ def test_helsinki_with_the_flow_model(tmp_path):
     # paper: 8432 intrusions, 43.7 % moved out, 83 folds, 848 new crossings,
     # 7 polygons made invalid
     assert c["count"] == 1600 and c["moved_out"] == 13375
+    # between and along the carriageways, separate pieces of the route
+    # that the flow does not move apart: nearly none of them moves
+    assert c["not_moved"] == 1598
     assert r["folds"]["count"] == 0
     # within W0/2 of the route, under its own symbol (36 along the
     # carriageways when the blockage cap next to the route mixed in the

@@ -134,6 +134,11 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
             % (c["count"], 100.0 * c["moved_out_share"], r["folds"]["count"],
                r["folds"]["fine"]["count"], r["new_crossings"]["count"],
                r["polygons_made_invalid"]["count"]))
+        if c["count"]:
+            feedback.pushInfo(
+                "Of the intrusions, %d did not move (no room to push them, as between route "
+                "legs closer than W1) and %d moved too little"
+                % (c["not_moved"], c["count"] - c["not_moved"]))
         close = (r["new_crossings"]["closer_than_tolerance"],
                  r["polygons_made_invalid"]["closer_than_tolerance"])
         if any(close):
