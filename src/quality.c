@@ -30,7 +30,7 @@
 
 /* An intrusion that moved by less than this share of (w1 - w0) did not
  * move: the map had no room to push it (docs/quality.md). */
-#define STILL_SHARE 0.01
+#define NOT_MOVED_SHARE 0.01
 
 typedef struct located {
     double x, y, d_before, d_after, moved;
@@ -81,7 +81,7 @@ struct fl_quality {
     double *sx, *sy, *wx, *wy; /* sample scratch */
     size_t sample_cap, n_scratch;
     /* corridor */
-    long long n_samples, n_band, n_moved_out, n_intrusions, n_intrusions_still;
+    long long n_samples, n_band, n_moved_out, n_intrusions, n_intrusions_not_moved;
     located *intrusions;
     size_t n_intrusions_kept, intrusions_cap;
     band bands[N_BANDS];
@@ -388,7 +388,7 @@ static void measure_corridor(fl_quality *q, OGRGeometryH before, int layer, long
         }
         if (da < q->w1 - EPS) {
             q->n_intrusions++;
-            q->n_intrusions_still += moved < STILL_SHARE * (q->w1 - q->w0);
+            q->n_intrusions_not_moved += moved < NOT_MOVED_SHARE * (q->w1 - q->w0);
             if (q->n_intrusions_kept < MAX_RECORDED) {
                 q->intrusions = grow(q->intrusions, &q->intrusions_cap,
                                      q->n_intrusions_kept + 1, sizeof *q->intrusions);
@@ -778,7 +778,7 @@ int fl_quality_finish(fl_quality *q, fl_warp_stats *stats)
         measure_junctions(q);
     stats->has_report = 1;
     stats->n_intrusions = q->n_intrusions;
-    stats->n_intrusions_not_moved = q->n_intrusions_still;
+    stats->n_intrusions_not_moved = q->n_intrusions_not_moved;
     stats->n_folds = q->coarse.folds;
     stats->n_fine_folds = q->fine.folds;
     stats->n_folds_confirmed = q->coarse.confirmed;
@@ -896,7 +896,7 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
                 "    \"count\": %lld,\n    \"not_moved\": %lld,\n    \"first\": [",
                 q->step, q->n_samples, q->n_band, q->n_moved_out,
                 q->n_band ? (double)q->n_moved_out / (double)q->n_band : 1.0, q->n_intrusions,
-                q->n_intrusions_still);
+                q->n_intrusions_not_moved);
     for (size_t i = 0; i < q->n_intrusions_kept && i < MAX_LISTED; i++) {
         const located *l = &q->intrusions[i];
         VSIFPrintfL(fp, "%s\n      {\"x\": %.3f, \"y\": %.3f, \"d_before\": %.3f, "
