@@ -37,6 +37,17 @@
  * wiggles), leaves the turn to the flow, and so does a turn whose zoom
  * would reach the frame's border.
  *
+ * The zoom's reach grows with its scale (about 17 w0 / sin(h) for
+ * w1 / w0 = 5: 115 m at 73 degrees), so on a street network the full zoom
+ * often meets the route bending away. Where it would, the half zoom (a
+ * uniform scale of (1 + w1 / w0) / 2, 3 for 8 and 40 m, reaching about
+ * 11 w0 / sin(h)) is tried with the same tests; the flow widens the rest,
+ * its level map starting at c0 times the zoom's scale as with the full
+ * zoom. Either zoom needs both arms to reach past the uniform part's image
+ * r1: an arm that ends within it (the route ending just after the turn)
+ * leaves the turn to the flow, as zooming there folded the map where the
+ * short arm's end meets the other arm's corridor.
+ *
  * A corner drawn with more than one vertex (a chamfer, a kerb rounded
  * with a few short segments) turns by little at each of them: where the
  * segments that meet at a vertex open more than 20 degrees wider than
@@ -267,6 +278,16 @@ static void corner_of(const fl_route_graph *g, size_t a, size_t b, double w0,
     *open = op;
 }
 
+/* Whether the arm leaving by `end` is longer than d (its point at arc
+ * length d is not its last vertex). */
+static int arm_reaches(const fl_route_graph *g, size_t end, double d)
+{
+    double x0, y0, x1, y1;
+    fl_route_graph_arm_point(g, end, d, &x0, &y0);
+    fl_route_graph_arm_point(g, end, d * (1.0 + 1e-6), &x1, &y1);
+    return x0 != x1 || y0 != y1;
+}
+
 static int turn_at(const fl_route_graph *g, size_t a, size_t b, double theta,
                    size_t degree, void *arg)
 {
@@ -294,15 +315,24 @@ static int turn_at(const fl_route_graph *g, size_t a, size_t b, double theta,
     t.half = 0.5 * open;
     t.bisector = ua + t.half;
     t.r0 = c->w0 / sin(t.half);
-    t.r1 = c->w1 / sin(t.half);
     t.ease = c->w0;
-    const double k = t.r1 / t.r0 - 1.0;
-    /* the cubic fade's steepest slope is -1.5 top / len: -0.5 */
-    t.rf = t.r0 + t.ease + 3.0 * k * (t.r0 + 0.5 * t.ease);
     t.fade_angle = 0.5 * FL_PI;
     t.own_opening = theta;
-    /* the frame's border does not move: the zoom's reach stays inside */
-    if (!fl_frame_holds_disc(c->frame, vx, vy, t.rf) || !keeps_route(&t, c))
+    /* the full zoom, else the half zoom */
+    const double full = c->w1 / c->w0;
+    const double scales[2] = {full, 0.5 * (1.0 + full)};
+    int q = 0;
+    for (; q < 2; q++) {
+        t.r1 = t.r0 * scales[q];
+        const double k = scales[q] - 1.0;
+        /* the cubic fade's steepest slope is -1.5 top / len: -0.5 */
+        t.rf = t.r0 + t.ease + 3.0 * k * (t.r0 + 0.5 * t.ease);
+        /* the frame's border does not move: the zoom's reach stays inside */
+        if (arm_reaches(g, a, t.r1) && arm_reaches(g, b, t.r1) &&
+            fl_frame_holds_disc(c->frame, vx, vy, t.rf) && keeps_route(&t, c))
+            break;
+    }
+    if (q == 2)
         return 1;
     if (c->n_out == c->cap) {
         const size_t want = c->cap ? 2 * c->cap : 8;

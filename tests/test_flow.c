@@ -1112,6 +1112,58 @@ static void test_a_turn_with_a_bent_arm_is_left_to_the_flow(void **state)
     assert_left_to_the_flow(x, y, 4);
 }
 
+/* A 60-degree turn whose second arm bends away (by 70 degrees, outward)
+ * 90 m from the apex: the full zoom reaches 132 m and would move the bent
+ * part across its rays, the half zoom (scale 3) reaches 72 m and keeps
+ * the route on its lines. So the turn is zoomed by half: a route point 5 m
+ * from the apex slides out to 15 m (the flow alone keeps it where it is),
+ * the route stays on its lines, half of the arms' overlap is left inside
+ * the new corridors where the flow alone leaves all of it, and nothing
+ * folds on a grid of 1 m. */
+static void test_a_turn_whose_arm_bends_beyond_the_half_zoom_is_zoomed_by_half(void **state)
+{
+    (void)state;
+    const double h = 30.0 * FL_TEST_PI / 180.0, bend = -h - 70.0 * FL_TEST_PI / 180.0;
+    const double x[4] = {300.0 * cos(h), 0.0, 90.0 * cos(h),
+                         90.0 * cos(h) + 200.0 * cos(bend)};
+    const double y[4] = {300.0 * sin(h), 0.0, -90.0 * sin(h),
+                         -90.0 * sin(h) + 200.0 * sin(bend)};
+    fl_model *m = flow_model(x, y, 4, 1000.0, 1);
+    fl_model *flow = flow_model(x, y, 4, 1000.0, 0);
+    fl_error err;
+    assert_int_equal(fl_model_set_zoom_turns(flow, 0, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(flow, 0, &err), FL_OK);
+    double px = 5.0 * cos(h), py = 5.0 * sin(h);
+    fl_warp_xy(m, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
+    assert_true(fabs(hypot(px, py) - 15.0) < 1e-9);
+    assert_true(off_line(px, py, h) < 1e-9);
+    FL_ASSERT_WARP(flow, 5.0 * cos(h), 5.0 * sin(h), 5.0 * cos(h), 5.0 * sin(h), 1e-9);
+    assert_true(route_points_off_route(m, x, y, 4, 400) < 1e-9);
+    long samples, inside_zoomed, inside_flow;
+    overlap_left(flow, h, x, y, 4, &samples, &inside_flow);
+    overlap_left(m, h, x, y, 4, &samples, &inside_zoomed);
+    /* measured: 590 of 1,184 (half zoom), all 1,184 (flow alone) */
+    assert_true(samples > 1000);
+    assert_true(inside_flow > 0.95 * (double)samples);
+    assert_true(inside_zoomed < 0.55 * (double)samples);
+    assert_int_equal(folded_triangles(m, -100.0, -150.0, 250.5, 200.5, 1.0), 0);
+    fl_model_free(m);
+    fl_model_free(flow);
+}
+
+/* A 60-degree turn whose second arm ends 15 m from the apex (the route's
+ * end), within the image of the zoom's uniform part (24 m for the half
+ * zoom, 40 m for the full one): the turn is left to the flow, and the map
+ * is the flow's alone. */
+static void test_a_turn_whose_arm_ends_within_the_zoom_is_left_to_the_flow(void **state)
+{
+    (void)state;
+    const double h = 30.0 * FL_TEST_PI / 180.0;
+    const double x[3] = {300.0 * cos(h), 0.0, 15.0 * cos(h)};
+    const double y[3] = {300.0 * sin(h), 0.0, -15.0 * sin(h)};
+    assert_left_to_the_flow(x, y, 3);
+}
+
 /* An arm that wiggles across its line within the zoom's reach (0.5 m to
  * either side every 2 m, from 10 to 60 m from the apex, as a recorded
  * track does; its segments run 27 degrees off the rays from the apex):
@@ -1310,6 +1362,8 @@ int main(void)
         cmocka_unit_test(test_a_rounded_turn_is_zoomed_about_its_corner),
         cmocka_unit_test(test_a_turn_with_a_bent_arm_is_left_to_the_flow),
         cmocka_unit_test(test_a_turn_with_a_wiggling_arm_is_left_to_the_flow),
+        cmocka_unit_test(test_a_turn_whose_arm_bends_beyond_the_half_zoom_is_zoomed_by_half),
+        cmocka_unit_test(test_a_turn_whose_arm_ends_within_the_zoom_is_left_to_the_flow),
         cmocka_unit_test(test_prepare_is_required),
         cmocka_unit_test(test_free_foci_after_the_route),
         cmocka_unit_test(test_focus_points_before_the_route),
