@@ -71,6 +71,13 @@ static void print_summary(const fl_warp_stats *s, const char *dest)
                 s->n_leg_pieces_moved < s->n_leg_pieces
                     ? "; moving the others folds the map, -legs separate moves them all"
                     : "");
+    if (s->n_acute_turns)
+        fprintf(stderr, "  acute turns: %zu of %zu zoomed (%zu of them by half)%s\n",
+                s->n_turns_zoomed, s->n_acute_turns, s->n_turns_zoomed_half,
+                s->n_turns_zoomed < s->n_acute_turns
+                    ? "; the others are left to the flow (their zoom would bend the route, "
+                      "pass an arm's end, reach the frame's border or meet another zoom)"
+                    : "");
     if (s->has_report) {
         fprintf(stderr,
                 "  quality: %lld corridor intrusions (%.1f %% of the samples between W0/2 "

@@ -179,6 +179,8 @@ typedef struct fl_flow {
     fl_flow_turn *turns;   /* zooms of acute turns, applied after the legs'
                             * lines and before the route's map */
     size_t n_turns;
+    size_t n_acute_turns;  /* acute turns found, zoomed or not */
+    size_t n_turns_half;   /* of the zoomed, those by the half zoom */
     fl_flow_box_index turn_index; /* the turns by their reach */
     fl_flow_pocket *pockets; /* the acute turns' closed pockets: nothing
                               * in them moves */
@@ -347,10 +349,13 @@ int fl_flow_ring_inside(const fl_flow_ring *g, double x, double y);
  * applied after the legs' flow and before the route's map. */
 /* The turns of route[0..n) (half-widths w0 < w1) whose zoom keeps the
  * route's shape and stays inside the frame. *out is the caller's (free);
- * NULL, 0 when none. */
+ * NULL, 0 when none. *n_acute receives the number of acute turns found,
+ * zoomed or not (a corner drawn with several vertices once). */
 fl_status fl_flow_turns(const fl_frame *frame, const fl_focus *route, size_t n,
                         double w0, double w1, fl_flow_turn **out,
-                        size_t *n_out, fl_error *err);
+                        size_t *n_out, size_t *n_acute, fl_error *err);
+/* Whether turn t is zoomed by less than w1 / w0 (the half zoom). */
+int fl_flow_turn_is_half(const fl_flow_turn *t, double w0, double w1);
 /* Applies the zoom of one turn to (x, y). */
 void fl_flow_turn_map(const fl_flow_turn *t, double *x, double *y);
 /* The zoom's radial scale r' / r at the zoomed point (x, y): how much it

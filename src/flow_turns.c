@@ -166,6 +166,8 @@ typedef struct turns_ctx {
     double w0, w1;
     fl_flow_turn *out;
     size_t n_out, cap;
+    size_t n_acute;              /* acute turns found */
+    double last_x, last_y, last_r0; /* the last one's apex and r0 */
 } turns_ctx;
 
 /* The angle between the direction of (dx, dy) and angle a, in [0, pi]. */
@@ -315,6 +317,13 @@ static int turn_at(const fl_route_graph *g, size_t a, size_t b, double theta,
     t.half = 0.5 * open;
     t.bisector = ua + t.half;
     t.r0 = c->w0 / sin(t.half);
+    /* a corner drawn with several vertices is found at each of them, about
+     * the same apex: counted once */
+    if (!(c->n_acute && hypot(vx - c->last_x, vy - c->last_y) < fmax(t.r0, c->last_r0)))
+        c->n_acute++;
+    c->last_x = vx;
+    c->last_y = vy;
+    c->last_r0 = t.r0;
     t.ease = c->w0;
     t.fade_angle = 0.5 * FL_PI;
     t.own_opening = theta;
@@ -406,13 +415,14 @@ static int keep_apart(fl_flow_turn *t, size_t *n)
 
 fl_status fl_flow_turns(const fl_frame *frame, const fl_focus *route, size_t n,
                         double w0, double w1, fl_flow_turn **out,
-                        size_t *n_out, fl_error *err)
+                        size_t *n_out, size_t *n_acute, fl_error *err)
 {
     *out = NULL;
     *n_out = 0;
+    *n_acute = 0;
     if (n < 2 || !(w1 > w0))
         return FL_OK;
-    turns_ctx c = {frame, route, n, w0, w1, NULL, 0, 0};
+    turns_ctx c = {frame, route, n, w0, w1, NULL, 0, 0, 0, 0.0, 0.0, 0.0};
     const fl_status st = fl_route_visit_turns(route, n, turn_at, &c, err);
     if (st != FL_OK) {
         free(c.out);
@@ -422,6 +432,7 @@ fl_status fl_flow_turns(const fl_frame *frame, const fl_focus *route, size_t n,
         free(c.out);
         return fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the route's turns");
     }
+    *n_acute = c.n_acute;
     *out = c.out;
     *n_out = c.n_out;
     return FL_OK;
@@ -435,4 +446,9 @@ void fl_flow_turn_box(const void *turns, size_t k, double box[4], double *half)
     box[2] = t->vx + t->rf;
     box[3] = t->vy + t->rf;
     *half = t->rf;
+}
+
+int fl_flow_turn_is_half(const fl_flow_turn *t, double w0, double w1)
+{
+    return t->r1 / t->r0 < w1 / w0 * (1.0 - 1e-9);
 }

@@ -352,6 +352,19 @@ FL_API void fl_model_legs_stats(const fl_model *model, size_t *runs,
 FL_API void fl_model_legs_pieces(const fl_model *model, size_t *pieces,
                                  size_t *moved);
 
+/**
+ * The acute turns of the prepared model's route (sharper than 80 degrees,
+ * fl_model_set_zoom_turns): *acute those found (a corner drawn with
+ * several vertices once), *zoomed those zoomed about their apex, *by_half
+ * of them those zoomed by half as much (where the full zoom would bend
+ * the route or reach the frame's border; docs/quality.md, "Acute turns").
+ * The others are left to the flow. Any pointer may be NULL; all are 0
+ * with the paper's blend, with zoom turned off and before
+ * fl_model_prepare.
+ */
+FL_API void fl_model_turns_stats(const fl_model *model, size_t *acute,
+                                 size_t *zoomed, size_t *by_half);
+
 /* ------------------------------------------------------------------ */
 /* Warping                                                             */
 /* ------------------------------------------------------------------ */

@@ -104,6 +104,10 @@ typedef struct fl_warp_stats {
     long long n_intrusions_not_moved; /* of the corridor intrusions, those
                                  * that moved by less than 1 % of
                                  * (W1 - W0) / 2: no room to push them */
+    size_t n_acute_turns;       /* acute turns of the route found
+                                 * (fl_model_turns_stats) */
+    size_t n_turns_zoomed;      /* of them, zoomed about their apex */
+    size_t n_turns_zoomed_half; /* of those, by the half zoom */
 } fl_warp_stats;
 
 /**

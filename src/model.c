@@ -143,6 +143,18 @@ void fl_model_legs_stats(const fl_model *model, size_t *runs, size_t *moved)
         *moved = f ? f->leg_runs_moved : 0;
 }
 
+void fl_model_turns_stats(const fl_model *model, size_t *acute, size_t *zoomed,
+                          size_t *by_half)
+{
+    const fl_flow *f = model ? model->flow : NULL;
+    if (acute)
+        *acute = f ? f->n_acute_turns : 0;
+    if (zoomed)
+        *zoomed = f ? f->n_turns : 0;
+    if (by_half)
+        *by_half = f ? f->n_turns_half : 0;
+}
+
 void fl_model_legs_pieces(const fl_model *model, size_t *pieces, size_t *moved)
 {
     const fl_flow *f = model ? model->flow : NULL;

@@ -890,6 +890,10 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_s
                 "\"pieces_moved_apart\": %zu},\n",
                 s->n_leg_runs, s->n_leg_runs_moved, s->n_leg_pieces, s->n_leg_pieces_moved);
     VSIFPrintfL(fp,
+                "  \"acute_turns\": {\"found\": %zu, \"zoomed\": %zu, "
+                "\"zoomed_by_half\": %zu},\n",
+                s->n_acute_turns, s->n_turns_zoomed, s->n_turns_zoomed_half);
+    VSIFPrintfL(fp,
                 "  \"corridor_intrusions\": {\n    \"sample_step\": %.17g,\n"
                 "    \"samples\": %lld,\n    \"samples_between_w_old_and_w_new\": %lld,\n"
                 "    \"moved_out\": %lld,\n    \"moved_out_share\": %.6f,\n"

@@ -901,6 +901,11 @@ static void test_acute_turn_is_zoomed_clear(void **state)
     fl_warp_xy(zoomed, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
     assert_true(fabs(hypot(px, py) - 25.0) < 1e-9);
     assert_int_equal(folded_triangles(zoomed, -100.0, -150.0, 250.5, 150.5, 1.0), 0);
+    size_t acute, n_zoomed, by_half;
+    fl_model_turns_stats(zoomed, &acute, &n_zoomed, &by_half);
+    assert_int_equal(acute, 1);
+    assert_int_equal(n_zoomed, 1);
+    assert_int_equal(by_half, 0);
     fl_model_free(zoomed);
     fl_model_free(flow);
 }
@@ -1035,6 +1040,12 @@ static void test_a_chamfered_turn_is_zoomed_about_its_corner(void **state)
         assert_true(off_line(ax, ay, h) < 1e-9);
         assert_true(off_line(bx, by, -h) < 1e-9);
     }
+    /* its two vertices are one acute turn, zoomed once */
+    size_t acute, zoomed, by_half;
+    fl_model_turns_stats(m, &acute, &zoomed, &by_half);
+    assert_int_equal(acute, 1);
+    assert_int_equal(zoomed, 1);
+    assert_int_equal(by_half, 0);
     const double rx[4] = {x[0], 5.0 * x[1], 5.0 * x[2], x[3]};
     const double ry[4] = {y[0], 5.0 * y[1], 5.0 * y[2], y[3]};
     long samples, inside;
@@ -1137,6 +1148,13 @@ static void test_a_turn_whose_arm_bends_beyond_the_half_zoom_is_zoomed_by_half(v
     fl_warp_xy(m, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
     assert_true(fabs(hypot(px, py) - 15.0) < 1e-9);
     assert_true(off_line(px, py, h) < 1e-9);
+    size_t acute, zoomed, by_half;
+    fl_model_turns_stats(m, &acute, &zoomed, &by_half);
+    assert_int_equal(acute, 1);
+    assert_int_equal(zoomed, 1);
+    assert_int_equal(by_half, 1);
+    fl_model_turns_stats(flow, &acute, &zoomed, &by_half);
+    assert_int_equal(acute + zoomed + by_half, 0);
     FL_ASSERT_WARP(flow, 5.0 * cos(h), 5.0 * sin(h), 5.0 * cos(h), 5.0 * sin(h), 1e-9);
     assert_true(route_points_off_route(m, x, y, 4, 400) < 1e-9);
     long samples, inside_zoomed, inside_flow;
@@ -1162,6 +1180,14 @@ static void test_a_turn_whose_arm_ends_within_the_zoom_is_left_to_the_flow(void 
     const double x[3] = {300.0 * cos(h), 0.0, 15.0 * cos(h)};
     const double y[3] = {300.0 * sin(h), 0.0, -15.0 * sin(h)};
     assert_left_to_the_flow(x, y, 3);
+    /* found, and not zoomed */
+    fl_model *m = flow_model(x, y, 3, 1000.0, 1);
+    size_t acute, zoomed, by_half;
+    fl_model_turns_stats(m, &acute, &zoomed, &by_half);
+    assert_int_equal(acute, 1);
+    assert_int_equal(zoomed, 0);
+    assert_int_equal(by_half, 0);
+    fl_model_free(m);
 }
 
 /* An arm that wiggles across its line within the zoom's reach (0.5 m to

@@ -266,14 +266,30 @@ def test_warp_map_writes_the_quality_report_and_layers(qgis_app, town_layer, tmp
     assert not any("Close legs" in line for line in log.lines)
 
 
-def test_warp_map_says_which_close_legs_moved(qgis_app, town_layer, tmp_path):
+def flow_run_log(town_layer, tmp_path, route):
+    """The log lines of a run with the default (flow) blend, the demo town's
+    streets and POIs warped for its layer `route`, with a quality report."""
     log = info_log()
     run("focusline:warpmap", {
         "INPUTS": [town_layer(n) for n in ("streets", "pois")],
-        "ROUTE": town_layer("route_parallel"), "REPORT": str(tmp_path / "q.json"),
+        "ROUTE": town_layer(route), "REPORT": str(tmp_path / "q.json"),
         "OUTPUT": str(tmp_path / "q.gpkg")}, feedback=log)
+    return log.lines
+
+
+def test_warp_map_says_which_close_legs_moved(qgis_app, town_layer, tmp_path):
+    lines = flow_run_log(town_layer, tmp_path, "route_parallel")
     # the flow model (the default) moves the demo's parallel legs apart
-    assert "Close legs: 1 of 1 runs moved apart (1 of 1 pieces)" in log.lines
+    assert "Close legs: 1 of 1 runs moved apart (1 of 1 pieces)" in lines
+    # route_parallel has no acute turn: nothing said of them
+    assert not any("Acute turns" in line for line in lines)
+
+
+def test_warp_map_says_which_acute_turns_were_zoomed(qgis_app, town_layer, tmp_path):
+    lines = flow_run_log(town_layer, tmp_path, "route")
+    # the demo route's 45-degree turn, zoomed in full (its arms are straight)
+    assert "Acute turns: 1 of 1 zoomed (0 of them by half)" in lines
+    assert not any("Close legs" in line for line in lines)
 
 
 # ---------------------------------------------------------------------------

@@ -46,6 +46,8 @@ def ring_shift(tmp_path, fid=68):
 def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
     r = report(tmp_path, "-route_layer", "route", TOWN)
     assert r["blend"] == "flow" and r["route_segments"] == 16
+    # its one acute turn, of 45 degrees, zoomed in full
+    assert r["acute_turns"] == {"found": 1, "zoomed": 1, "zoomed_by_half": 0}
     c = r["corridor_intrusions"]
     # the paper's model: 69 intrusions, 775 of 844 moved out, 95 folds (the
     # roundabout's samples are route information in both); the flow without
@@ -171,6 +173,8 @@ def test_munich_with_the_flow_model(tmp_path):
     r = report(tmp_path, "-route", MUNICH, "-route_layer", "multilinestrings",
                "-route_where", TRAUMPFAD, MUNICH, timeout=300)
     assert r["route_segments"] == 86
+    # its 77-degree turn, zoomed in full (the 89-degree one is not acute)
+    assert r["acute_turns"] == {"found": 1, "zoomed": 1, "zoomed_by_half": 0}
     c = r["corridor_intrusions"]
     # paper: 5820 intrusions, 59.8 % moved out, 42 folds, 10 new crossings,
     # 2 polygons made invalid; without the zoom of its 77-degree turn
@@ -209,6 +213,7 @@ def test_helsinki_with_the_flow_model(tmp_path):
     r = report(tmp_path, "-route", HELSINKI, "-route_layer", "lines", "-route_where",
                UNIONINKATU, HELSINKI, timeout=300)
     assert r["route_segments"] == 124
+    assert r["acute_turns"] == {"found": 0, "zoomed": 0, "zoomed_by_half": 0}
     c = r["corridor_intrusions"]
     # paper: 8432 intrusions, 43.7 % moved out, 83 folds, 848 new crossings,
     # 7 polygons made invalid
@@ -466,6 +471,44 @@ def test_the_summary_says_which_legs_moved(tmp_path):
     rc, _, err = run("-route_layer", "route", tmp_path / "out2.gpkg", TOWN)
     assert rc == 0, err
     assert "close legs" not in err
+
+
+def test_the_summary_says_which_acute_turns_were_zoomed(tmp_path):
+    """A zigzag route of three 60-degree turns far apart: the first with
+    straight arms of 400 m (zoomed in full), the second with an arm that
+    bends away 90 m from it (within the full zoom's reach of 132 m, beyond
+    the half zoom's 72 m: zoomed by half), the third 15 m before the route's
+    end (left to the flow)."""
+    x0, y0 = 500000.0, 5800000.0
+    pts = [(0.0, 0.0), (400.0, 0.0)]
+    c60, s60 = math.cos(math.radians(120)), math.sin(math.radians(120))
+    pts.append((pts[-1][0] + 400.0 * c60, pts[-1][1] + 400.0 * s60))
+    pts.append((pts[-1][0] + 90.0, pts[-1][1]))
+    a = math.radians(70.0)
+    pts.append((pts[-1][0] + 200.0 * math.cos(a), pts[-1][1] + 200.0 * math.sin(a)))
+    b = math.radians(190.0)
+    pts.append((pts[-1][0] + 15.0 * math.cos(b), pts[-1][1] + 15.0 * math.sin(b)))
+    wkt = "LINESTRING (%s)" % ", ".join("%r %r" % (x0 + x, y0 + y) for x, y in pts)
+    src = write_layers(tmp_path / "zigzag.gpkg", [
+        {"name": "route", "geom": ogr.wkbLineString, "srs": 25833,
+         "features": [{"wkt": wkt}]}])
+    frame = [x0 - 500, y0 - 500, x0 + 1000, y0 + 1100]
+    rc, _, err = run("-route_layer", "route", "-frame", *frame, "-report",
+                     tmp_path / "r.json", tmp_path / "out.gpkg", src)
+    assert rc == 0, err
+    assert ("acute turns: 2 of 3 zoomed (1 of them by half); the others are left to the "
+            "flow (their zoom would bend the route, pass an arm's end, reach the frame's "
+            "border or meet another zoom)\n") in err
+    with open(tmp_path / "r.json", encoding="utf-8") as fh:
+        r = json.load(fh)
+    assert r["acute_turns"] == {"found": 3, "zoomed": 2, "zoomed_by_half": 1}
+    # -turns none: found none (nothing looked for)
+    rc, _, err = run("-route_layer", "route", "-frame", *frame, "-turns", "none",
+                     "-report", tmp_path / "r2.json", tmp_path / "out2.gpkg", src)
+    assert rc == 0, err
+    assert "acute turns" not in err
+    with open(tmp_path / "r2.json", encoding="utf-8") as fh:
+        assert json.load(fh)["acute_turns"] == {"found": 0, "zoomed": 0, "zoomed_by_half": 0}
 
 
 def test_keep_legs_with_the_paper_blend_is_the_paper_model(tmp_path):

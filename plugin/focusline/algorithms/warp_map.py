@@ -126,6 +126,14 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
                    legs["pieces"],
                    "; moving the others folds the map, legs \"separate\" moves them all"
                    if legs["pieces_moved_apart"] < legs["pieces"] else ""))
+        turns = r.get("acute_turns", {})
+        if turns.get("found"):
+            feedback.pushInfo(
+                "Acute turns: %d of %d zoomed (%d of them by half)%s"
+                % (turns["zoomed"], turns["found"], turns["zoomed_by_half"],
+                   "; the others are left to the flow (their zoom would bend the route, "
+                   "pass an arm's end, reach the frame's border or meet another zoom)"
+                   if turns["zoomed"] < turns["found"] else ""))
         c = r["corridor_intrusions"]
         feedback.pushInfo(
             "Quality: %d corridor intrusions (%.1f %% of the samples between W0/2 and W1/2 "
