@@ -250,9 +250,12 @@ FL_API fl_status fl_model_set_separate_legs(fl_model *model, int mode,
  * corner near the apex keeps its shape, magnified. A corner drawn with
  * a chamfer or a few short segments is zoomed once, about the point where
  * its arms' lines meet, and of turns within each other's reach only one
- * is zoomed. A turn whose zoom would move route points lying off the
- * arms' lines (an arm that bends within its reach, the route coming
- * back) or turn an arm's wiggles into a zigzag is left to the flow. On by
+ * is zoomed. Where that zoom would move route points lying off the arms'
+ * lines (an arm that bends within its reach, the route coming back), turn
+ * an arm's wiggles into a zigzag or reach the frame's border, the turn is
+ * zoomed by half as much, (1 + W1 / W0) / 2, whose reach is shorter, if
+ * that passes the same tests; else, and where an arm ends within the
+ * zoomed corner, it is left to the flow (fl_model_turns_stats). On by
  * default (a new model); 0 leaves every turn to the flow. Drops what
  * fl_model_prepare built.
  * Fails with FL_ERR_INVALID_ARGUMENT on a NULL model.
