@@ -82,8 +82,8 @@ straight arms stay on their lines (their points near the apex slide along
 them) and the corner is magnified with its shape. Where the route bends away
 within that zoom's reach, the turn is zoomed by half as much (a shorter
 reach); where even that would bend the route, or an arm ends within the
-zoomed corner, the turn is left to the flow. The log says how many were
-zoomed.</p>
+zoomed corner, the turn is left to the flow. With a quality report, the
+log says how many were zoomed.</p>
 <p>The same library and options as the ogrfocusline utility; see its manual
 page for the model.</p>
 """
