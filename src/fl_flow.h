@@ -129,6 +129,7 @@ typedef struct fl_flow_turn {
     double rf;           /* nothing moves from rf on */
     double fade_angle;   /* angle over which it fades beyond each arm */
     double own_opening;  /* between the segments that meet at the vertex */
+    int by_half;         /* the half zoom (the full one would bend the route) */
 } fl_flow_turn;
 
 /* A roundabout enlarged about its centre (flow_rings.c). */
@@ -180,7 +181,6 @@ typedef struct fl_flow {
                             * lines and before the route's map */
     size_t n_turns;
     size_t n_acute_turns;  /* acute turns found, zoomed or not */
-    size_t n_turns_half;   /* of the zoomed, those by the half zoom */
     fl_flow_box_index turn_index; /* the turns by their reach */
     fl_flow_pocket *pockets; /* the acute turns' closed pockets: nothing
                               * in them moves */
@@ -354,8 +354,6 @@ int fl_flow_ring_inside(const fl_flow_ring *g, double x, double y);
 fl_status fl_flow_turns(const fl_frame *frame, const fl_focus *route, size_t n,
                         double w0, double w1, fl_flow_turn **out,
                         size_t *n_out, size_t *n_acute, fl_error *err);
-/* Whether turn t is zoomed by less than w1 / w0 (the half zoom). */
-int fl_flow_turn_is_half(const fl_flow_turn *t, double w0, double w1);
 /* Applies the zoom of one turn to (x, y). */
 void fl_flow_turn_map(const fl_flow_turn *t, double *x, double *y);
 /* The zoom's radial scale r' / r at the zoomed point (x, y): how much it

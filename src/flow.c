@@ -840,9 +840,6 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
                            &f->turns, &f->n_turns, &f->n_acute_turns, err);
         if (st == FL_OK)
             drop_turns_at_rings(f, route[0].w1);
-        for (size_t k = 0; st == FL_OK && k < f->n_turns; k++)
-            f->n_turns_half += (size_t)fl_flow_turn_is_half(&f->turns[k], route[0].w0,
-                                                           route[0].w1);
         if (st == FL_OK)
             st = fl_flow_box_index_build(&f->turn_index, f->n_turns, fl_flow_turn_box,
                                          f->turns, "turns", err);

@@ -343,6 +343,7 @@ static int turn_at(const fl_route_graph *g, size_t a, size_t b, double theta,
     }
     if (q == 2)
         return 1;
+    t.by_half = q == 1;
     if (c->n_out == c->cap) {
         const size_t want = c->cap ? 2 * c->cap : 8;
         fl_flow_turn *grown = realloc(c->out, want * sizeof *grown);
@@ -446,9 +447,4 @@ void fl_flow_turn_box(const void *turns, size_t k, double box[4], double *half)
     box[2] = t->vx + t->rf;
     box[3] = t->vy + t->rf;
     *half = t->rf;
-}
-
-int fl_flow_turn_is_half(const fl_flow_turn *t, double w0, double w1)
-{
-    return t->r1 / t->r0 < w1 / w0 * (1.0 - 1e-9);
 }

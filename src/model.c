@@ -151,8 +151,11 @@ void fl_model_turns_stats(const fl_model *model, size_t *acute, size_t *zoomed,
         *acute = f ? f->n_acute_turns : 0;
     if (zoomed)
         *zoomed = f ? f->n_turns : 0;
-    if (by_half)
-        *by_half = f ? f->n_turns_half : 0;
+    if (by_half) {
+        *by_half = 0;
+        for (size_t k = 0; f && k < f->n_turns; k++)
+            *by_half += (size_t)f->turns[k].by_half;
+    }
 }
 
 void fl_model_legs_pieces(const fl_model *model, size_t *pieces, size_t *moved)
