@@ -19,6 +19,7 @@ add_library(focusline SHARED
   flow_rings.c
   flow_turns.c
   flow_index.c
+  flow_memo.c
   parallel.c
   densify.c
   options.c

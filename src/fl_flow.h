@@ -200,7 +200,27 @@ typedef struct fl_flow {
     size_t leg_pieces_moved; /* of them, moved apart */
     long folds_left;       /* grid cells still folded after the repair */
     int repair_rounds;     /* repair iterations used */
+    struct fl_flow_memo *memo; /* the exact integrations done while
+                                * warping (flow_memo.c), made once the
+                                * flow is built; NULL: none */
 } fl_flow;
+
+/* flow_memo.c: a bounded memo of displacements by the point's coordinates
+ * (bit for bit), safe to use from any number of threads at once. */
+typedef struct fl_flow_memo fl_flow_memo;
+/* A new, empty memo of about n_slots slots of 32 bytes (a power of two,
+ * 4,096 to 4 Mi of them), a size it keeps; NULL when out of memory. The
+ * caller owns it (fl_flow_memo_free). */
+fl_flow_memo *fl_flow_memo_new(size_t n_slots);
+void fl_flow_memo_free(fl_flow_memo *memo);
+/* 1 and the displacement put for exactly (x, y), if the memo still holds
+ * it; 0 otherwise. */
+int fl_flow_memo_get(fl_flow_memo *memo, double x, double y, double *dx,
+                     double *dy);
+/* Keeps (dx, dy) as the displacement of (x, y), in place of whatever held
+ * its slot. */
+void fl_flow_memo_put(fl_flow_memo *memo, double x, double y, double dx,
+                      double dy);
 
 /* flow_grid.c: tiles and interpolation. */
 /* The node (i, j), or NULL when outside the grid or its tile is inactive. */

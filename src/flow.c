@@ -198,7 +198,13 @@ void fl_flow_base(const fl_flow *f, double x, double y, double *dx,
         *dy = border * iy;
         return;
     }
-    fl_flow_displace(f, x, y, 1, &ex, &ey);
+    /* the exact integration, which the warp often asks again for the same
+     * point (flow_memo.c) */
+    if (!(f->memo && fl_flow_memo_get(f->memo, x, y, &ex, &ey))) {
+        fl_flow_displace(f, x, y, 1, &ex, &ey);
+        if (f->memo)
+            fl_flow_memo_put(f->memo, x, y, ex, ey);
+    }
     const double w = smoothstep((c - near) / (far - near));
     *dx = border * ((1.0 - w) * ex + w * ix);
     *dy = border * ((1.0 - w) * ey + w * iy);
@@ -408,6 +414,7 @@ void fl_flow_free(fl_flow *f)
     fl_flow_box_index_free(&f->turn_index);
     fl_flow_box_index_free(&f->pocket_index);
     fl_sdist_free(&f->field);
+    fl_flow_memo_free(f->memo);
     free(f);
 }
 

@@ -218,8 +218,9 @@ static long repair_near_legs(fl_flow *f, double *at, size_t max_at, long folds,
     return folds;
 }
 
-fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
-                        fl_error *err)
+/* The flow as the model asks (the legs chosen, repaired near them). */
+static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
+                            fl_error *err)
 {
     *out = NULL;
     if (model->separate_legs != FL_LEGS_AUTO) {
@@ -281,5 +282,22 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
         fl_flow_free(f);
     }
     free(use);
+    return st;
+}
+
+fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
+                        fl_error *err)
+{
+    const fl_status st = build_flow(model, n_threads, out, err);
+    /* nothing changes the flow from here on: what its exact integrations
+     * give may be kept (without the memo, only slower) */
+    if (st == FL_OK && (*out)->tiles) {
+        /* a slot for every second node of the grid: about a tenth of the
+         * grid's memory */
+        size_t tiles = 0;
+        for (long k = 0; k < (*out)->ti * (*out)->tj; k++)
+            tiles += (*out)->tiles[k] != NULL;
+        (*out)->memo = fl_flow_memo_new(tiles * FL_TILE * FL_TILE / 2);
+    }
     return st;
 }

@@ -18,8 +18,10 @@
  * - Thread safety: building a model (fl_model_new, fl_model_add_*) is not
  *   thread-safe for one model. Once built, a model is read-only: any number
  *   of threads may call fl_warp_xy, fl_warp_densify and the fl_model_ getters
- *   on the same model at the same time. The library has no global mutable
- *   state.
+ *   on the same model at the same time. (A prepared flow model keeps the
+ *   exact integrations its warps did near the route, to give them again for
+ *   the same coordinates; that memo is locked, bounded in size and changes
+ *   no result.) The library has no global mutable state.
  */
 #ifndef FOCUSLINE_H
 #define FOCUSLINE_H

@@ -1357,6 +1357,35 @@ static void test_threads_build_the_same_model(void **state)
     fl_model_free(b);
 }
 
+/* Near the route a point's integration is kept (src/flow_memo.c): a point
+ * warped again, as OSM relations warp their member ways again, comes out
+ * as on a model that never saw it, bit for bit. */
+static void test_a_point_warped_again_comes_out_the_same(void **state)
+{
+    (void)state;
+    const double x[4] = {0.0, 200.0, 150.0, 400.0}, y[4] = {0.0, 10.0, 120.0, 90.0};
+    fl_model *a = flow_model(x, y, 4, 800.0, 1);
+    fl_model *b = flow_model(x, y, 4, 800.0, 1);
+    size_t moved = 0;
+    for (int pass = 0; pass < 2; pass++)
+        for (double px = 20.0; px <= 180.0; px += 2.3)
+            for (double py = -8.0; py <= 8.0; py += 0.7) {
+                const double ry = py + px * 0.05; /* across the first segment */
+                double ax = px, ay = ry;
+                fl_warp_xy(a, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
+                if (pass == 1) {
+                    double bx = px, by = ry;
+                    fl_warp_xy(b, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
+                    FL_ASSERT_NEAR(ax, bx, 0.0);
+                    FL_ASSERT_NEAR(ay, by, 0.0);
+                    moved += hypot(ax - px, ay - ry) > 0.5;
+                }
+            }
+    assert_true(moved > 1000); /* the points near the route do move */
+    fl_model_free(a);
+    fl_model_free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1394,6 +1423,7 @@ int main(void)
         cmocka_unit_test(test_free_foci_after_the_route),
         cmocka_unit_test(test_focus_points_before_the_route),
         cmocka_unit_test(test_threads_build_the_same_model),
+        cmocka_unit_test(test_a_point_warped_again_comes_out_the_same),
     };
     /* the group's state, the straight route, is every test's initial state */
     return cmocka_run_group_tests(tests, straight_setup, straight_teardown);
