@@ -15,10 +15,11 @@ typedef struct fl_quality fl_quality;
 /* A quality accumulator for a model (the caller keeps it) with route
  * half-widths w0, w1 and the densify tolerance of the output (0: none):
  * new crossings and invalid polygons of parts closer than it before are
- * counted apart as well. NULL after a CPLError. Release with
+ * counted apart as well. The fold grids are warped on n_threads threads
+ * (0: one per core). NULL after a CPLError. Release with
  * fl_quality_free. */
 fl_quality *fl_quality_new(const fl_model *model, double w0, double w1,
-                           double tolerance);
+                           double tolerance, int n_threads);
 
 /* Releases q. Accepts NULL. */
 void fl_quality_free(fl_quality *q);

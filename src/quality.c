@@ -7,6 +7,7 @@
 
 #include "fl_geometry.h"
 #include "fl_ogr_internal.h"
+#include "fl_parallel.h"
 #include "fl_roundabout.h"
 
 #include <cpl_conv.h>
@@ -70,6 +71,7 @@ struct fl_quality {
     GEOSContextHandle_t ctx;
     char geos_error[512];
     const fl_model *model;
+    int n_threads; /* for the fold grids' warps (0: one per core) */
     double w0, w1, step;
     double frame[4];
     fl_geom_warper warper;     /* warps the route for R' */
@@ -175,12 +177,13 @@ static OGRGeometryH to_ogr(fl_quality *q, const GEOSGeometry *g)
 }
 
 fl_quality *fl_quality_new(const fl_model *model, double w0, double w1,
-                           double tolerance)
+                           double tolerance, int n_threads)
 {
     fl_quality *q = CPLCalloc(1, sizeof *q);
     q->ctx = GEOS_init_r();
     GEOSContext_setErrorMessageHandler_r(q->ctx, geos_error, q);
     q->model = model;
+    q->n_threads = n_threads;
     q->w0 = w0;
     q->w1 = w1;
     q->tolerance = tolerance > 0.0 ? tolerance : 0.0;
@@ -359,6 +362,52 @@ static int band_of(const fl_quality *q, double d)
     return b;
 }
 
+/* A distance to the route measured at an anchor point bounds it at
+ * every point near it: the distance to a set changes by at most how far
+ * the point moves. A sample whose measures the bounds already decide is
+ * not measured again (most of them, a sample every W0/4 along a
+ * feature); the report is the same as with every sample measured. */
+typedef struct anchor {
+    double x, y, d;
+    int known;
+} anchor;
+
+/* The range of the distance at (x, y) by the anchor, widened by a micron
+ * and a relative 1e-9 for the rounding of the distances measured. */
+static void distance_range(const anchor *a, double x, double y, double *lo, double *hi)
+{
+    if (!a->known) {
+        *lo = 0.0;
+        *hi = INFINITY;
+        return;
+    }
+    const double s = hypot(x - a->x, y - a->y);
+    const double margin = 1e-6 + 1e-9 * (a->d + s);
+    *lo = a->d - s - margin;
+    *hi = a->d + s + margin;
+}
+
+/* The distance at (x, y), measured; (x, y) becomes the anchor. */
+static double measure_at(fl_quality *q, const GEOSPreparedGeometry *route, anchor *a,
+                         double x, double y)
+{
+    const double d = distance_to(q, route, x, y);
+    *a = (anchor){x, y, d, isfinite(d)};
+    return d;
+}
+
+/* Whether a range [lo, hi] decides d > t, or d < t: 1 or 0 when it does,
+ * -1 when not. */
+static int above(double lo, double hi, double t)
+{
+    return lo > t ? 1 : (hi <= t ? 0 : -1);
+}
+
+static int below(double lo, double hi, double t)
+{
+    return hi < t ? 1 : (lo >= t ? 0 : -1);
+}
+
 static void measure_corridor(fl_quality *q, OGRGeometryH before, int layer, long long fid)
 {
     q->n_scratch = 0;
@@ -369,32 +418,53 @@ static void measure_corridor(fl_quality *q, OGRGeometryH before, int layer, long
     memcpy(q->wy, q->sy, q->n_scratch * sizeof(double));
     fl_warp_xy(q->model, q->wx, sizeof(double), q->wy, sizeof(double), q->n_scratch, NULL,
                NULL);
+    anchor ab = {0}, aa = {0}; /* before and after the warp */
     for (size_t i = 0; i < q->n_scratch; i++) {
         if (!inside_frame(q, q->sx[i], q->sy[i]))
             continue;
-        const double db = distance_to(q, q->near_before, q->sx[i], q->sy[i]);
-        const double da = distance_to(q, q->near_after, q->wx[i], q->wy[i]);
+        /* before: its band, beyond w0, within w1 */
+        double lo, hi, db = NAN, da = NAN;
+        distance_range(&ab, q->sx[i], q->sy[i], &lo, &hi);
+        int beyond = above(lo, hi, q->w0), within = below(lo, hi, q->w1);
+        if (band_of(q, lo) != band_of(q, hi) || beyond < 0 || (beyond && within < 0)) {
+            db = measure_at(q, q->near_before, &ab, q->sx[i], q->sy[i]);
+            lo = db;
+            beyond = db > q->w0;
+            within = db < q->w1;
+        }
         q->n_samples++;
-        band *b = &q->bands[band_of(q, db)];
+        band *b = &q->bands[band_of(q, lo)];
         const double moved = hypot(q->wx[i] - q->sx[i], q->wy[i] - q->sy[i]);
         b->n++;
         b->sum += moved;
         b->max = fmax(b->max, moved);
-        if (!(db > q->w0))
+        if (!beyond)
             continue;
-        if (db < q->w1) {
-            q->n_band++;
-            q->n_moved_out += da >= q->w1 - EPS;
+        /* after: within w1 (less EPS) */
+        double alo, ahi;
+        distance_range(&aa, q->wx[i], q->wy[i], &alo, &ahi);
+        int inside = below(alo, ahi, q->w1 - EPS);
+        if (inside < 0) {
+            da = measure_at(q, q->near_after, &aa, q->wx[i], q->wy[i]);
+            inside = da < q->w1 - EPS;
         }
-        if (da < q->w1 - EPS) {
-            q->n_intrusions++;
-            q->n_intrusions_not_moved += moved < NOT_MOVED_SHARE * (q->w1 - q->w0);
-            if (q->n_intrusions_kept < MAX_RECORDED) {
-                q->intrusions = grow(q->intrusions, &q->intrusions_cap,
-                                     q->n_intrusions_kept + 1, sizeof *q->intrusions);
-                const located l = {q->wx[i], q->wy[i], db, da, moved, layer, fid};
-                q->intrusions[q->n_intrusions_kept++] = l;
-            }
+        if (within) {
+            q->n_band++;
+            q->n_moved_out += !inside;
+        }
+        if (!inside)
+            continue;
+        q->n_intrusions++;
+        q->n_intrusions_not_moved += moved < NOT_MOVED_SHARE * (q->w1 - q->w0);
+        if (q->n_intrusions_kept < MAX_RECORDED) {
+            if (isnan(db))
+                db = measure_at(q, q->near_before, &ab, q->sx[i], q->sy[i]);
+            if (isnan(da))
+                da = measure_at(q, q->near_after, &aa, q->wx[i], q->wy[i]);
+            q->intrusions = grow(q->intrusions, &q->intrusions_cap, q->n_intrusions_kept + 1,
+                                 sizeof *q->intrusions);
+            const located l = {q->wx[i], q->wy[i], db, da, moved, layer, fid};
+            q->intrusions[q->n_intrusions_kept++] = l;
         }
     }
 }
@@ -572,52 +642,66 @@ static int sub_cells_fold(fl_quality *q, double x0, double y0, double gx, double
     return 0;
 }
 
-/* Warps the grid of nx x ny cells of size gx x gy from (x0, y0) and counts
- * the cells that fold: a cell folds when either of its two triangles turns
+/* Counts the folded cells of the grid of nx x ny cells of size gx x gy
+ * from (x0, y0) whose warped nodes are rows lo (row j - 1) and row (row j,
+ * x and y pairs): a cell folds when either of its two triangles turns
  * over (or collapses). */
+static void count_row(fl_quality *q, double x0, double y0, double gx, double gy,
+                      size_t nx, size_t j, const double *lo, const double *row,
+                      fold_count *c)
+{
+    for (size_t i = 0; i < nx; i++) {
+        const double *p00 = &lo[2 * i], *p10 = &lo[2 * i + 2];
+        const double *p01 = &row[2 * i], *p11 = &row[2 * i + 2];
+        c->t.cells++;
+        const double a1 = orientation(p00, p10, p11), a2 = orientation(p00, p11, p01);
+        const double ratio = fmin(a1, a2) / (gx * gy);
+        if (ratio < c->t.least) {
+            c->t.least = ratio;
+            c->t.least_x = x0 + gx * ((double)i + 0.5);
+            c->t.least_y = y0 + gy * ((double)j - 0.5);
+        }
+        if (a1 > 0.0 && a2 > 0.0)
+            continue;
+        c->t.folds++;
+        if (sub_cells_fold(q, x0 + gx * (double)i, y0 + gy * (double)(j - 1), gx, gy))
+            c->t.confirmed++;
+        if (c->near_route &&
+            distance_to(q, q->near_before, x0 + gx * ((double)i + 0.5),
+                        y0 + gy * ((double)j - 0.5)) <= q->w0)
+            c->t.under++;
+        if (*c->n_at < c->max_at) {
+            *c->at = grow(*c->at, c->cap, *c->n_at + 1, sizeof **c->at);
+            const located l = {.x = x0 + gx * ((double)i + 0.5),
+                               .y = y0 + gy * ((double)j - 0.5)};
+            (*c->at)[(*c->n_at)++] = l;
+        }
+    }
+}
+
+/* The nodes of row j of a grid from (x0, y0), warped, into row. */
+static void warp_row(const fl_quality *q, double x0, double y0, double gx, double gy,
+                     size_t nx, size_t j, double *row)
+{
+    for (size_t i = 0; i <= nx; i++) {
+        row[2 * i] = x0 + gx * (double)i;
+        row[2 * i + 1] = y0 + gy * (double)j;
+    }
+    fl_warp_xy(q->model, &row[0], 2 * sizeof(double), &row[1], 2 * sizeof(double), nx + 1,
+               NULL, NULL);
+}
+
+/* Warps the grid of nx x ny cells of size gx x gy from (x0, y0) row by row
+ * and counts its folded cells (count_row). */
 static void count_folds(fl_quality *q, double x0, double y0, double gx, double gy,
                         size_t nx, size_t ny, fold_count *c)
 {
     double *rows[2] = {CPLMalloc(2 * (nx + 1) * sizeof(double)),
                        CPLMalloc(2 * (nx + 1) * sizeof(double))};
     for (size_t j = 0; j <= ny; j++) {
-        double *row = rows[j & 1];
-        for (size_t i = 0; i <= nx; i++) {
-            row[2 * i] = x0 + gx * (double)i;
-            row[2 * i + 1] = y0 + gy * (double)j;
-        }
-        fl_warp_xy(q->model, &row[0], 2 * sizeof(double), &row[1], 2 * sizeof(double), nx + 1,
-                   NULL, NULL);
-        if (j == 0)
-            continue;
-        const double *lo = rows[(j - 1) & 1];
-        for (size_t i = 0; i < nx; i++) {
-            const double *p00 = &lo[2 * i], *p10 = &lo[2 * i + 2];
-            const double *p01 = &row[2 * i], *p11 = &row[2 * i + 2];
-            c->t.cells++;
-            const double a1 = orientation(p00, p10, p11), a2 = orientation(p00, p11, p01);
-            const double ratio = fmin(a1, a2) / (gx * gy);
-            if (ratio < c->t.least) {
-                c->t.least = ratio;
-                c->t.least_x = x0 + gx * ((double)i + 0.5);
-                c->t.least_y = y0 + gy * ((double)j - 0.5);
-            }
-            if (a1 > 0.0 && a2 > 0.0)
-                continue;
-            c->t.folds++;
-            if (sub_cells_fold(q, x0 + gx * (double)i, y0 + gy * (double)(j - 1), gx, gy))
-                c->t.confirmed++;
-            if (c->near_route &&
-                distance_to(q, q->near_before, x0 + gx * ((double)i + 0.5),
-                            y0 + gy * ((double)j - 0.5)) <= q->w0)
-                c->t.under++;
-            if (*c->n_at < c->max_at) {
-                *c->at = grow(*c->at, c->cap, *c->n_at + 1, sizeof **c->at);
-                const located l = {.x = x0 + gx * ((double)i + 0.5),
-                                   .y = y0 + gy * ((double)j - 0.5)};
-                (*c->at)[(*c->n_at)++] = l;
-            }
-        }
+        warp_row(q, x0, y0, gx, gy, nx, j, rows[j & 1]);
+        if (j > 0)
+            count_row(q, x0, y0, gx, gy, nx, j, rows[(j - 1) & 1], rows[j & 1], c);
     }
     CPLFree(rows[0]);
     CPLFree(rows[1]);
@@ -639,26 +723,82 @@ static void measure_folds(fl_quality *q)
     q->coarse = c.t;
 }
 
+/* The fine grid's tiles of 64 x 64 cells: a tile's corner and cells. */
+#define FINE_TILE 64
+typedef struct fine_tile {
+    double x, y;
+    size_t nx, ny;
+} fine_tile;
+
+/* Tiles warped at a time: their nodes side by side (4.3 MB). */
+#define FINE_TILES_AT_ONCE 64
+
+typedef struct fine_job {
+    const fl_quality *q;
+    const fine_tile *tiles;
+    double *nodes; /* FINE_TILES_AT_ONCE x (FINE_TILE + 1)^2 x and y pairs */
+    double step;
+} fine_job;
+
+static void warp_fine_tile(void *ctx, size_t k)
+{
+    const fine_job *job = ctx;
+    const fine_tile *t = &job->tiles[k];
+    double *nodes = job->nodes + k * 2 * (FINE_TILE + 1) * (FINE_TILE + 1);
+    for (size_t j = 0; j <= t->ny; j++)
+        warp_row(job->q, t->x, t->y, job->step, job->step, t->nx, j,
+                 nodes + j * 2 * (t->nx + 1));
+}
+
+/* Warps the n tiles of the batch on every core, then counts their cells
+ * in order. */
+static void count_fine_tiles(fl_quality *q, fine_job *job, size_t n, fold_count *c)
+{
+    fl_parallel_for(n, q->n_threads, warp_fine_tile, job);
+    for (size_t k = 0; k < n; k++) {
+        const fine_tile *t = &job->tiles[k];
+        const double *nodes = job->nodes + k * 2 * (FINE_TILE + 1) * (FINE_TILE + 1);
+        for (size_t j = 1; j <= t->ny; j++)
+            count_row(q, t->x, t->y, job->step, job->step, t->nx, j,
+                      nodes + (j - 1) * 2 * (t->nx + 1), nodes + j * 2 * (t->nx + 1), c);
+    }
+}
+
 /* A grid every W0/8 in tiles of 64 cells, over the tiles of the frame
  * that come within 6 W1/2 of the route (beyond it nothing moves much):
- * folds a few metres wide, narrower than the frame's grid. */
+ * folds a few metres wide, narrower than the frame's grid. The tiles'
+ * nodes are warped on every core, a batch of tiles at a time, and their
+ * cells counted in the tiles' order, as one thread would. */
 static void measure_fine_folds(fl_quality *q)
 {
-    const double step = 0.25 * q->w0, tile = 64.0 * step;
+    const double step = 0.25 * q->w0, tile = FINE_TILE * step;
     q->fine_step = step;
     q->fine_reach = 6.0 * q->w1;
     fold_count c = {.near_route = 1, .at = &q->fine_folds, .n_at = &q->n_fine_kept,
                     .cap = &q->fine_cap, .max_at = MAX_LISTED, .t.least = INFINITY};
     const double near = q->fine_reach + tile * 0.7072;
+    fine_tile batch[FINE_TILES_AT_ONCE];
+    size_t n = 0;
+    fine_job job = {q, batch,
+                    CPLMalloc(FINE_TILES_AT_ONCE * 2 * (FINE_TILE + 1) * (FINE_TILE + 1) *
+                              sizeof(double)),
+                    step};
     for (double y = q->frame[1]; y < q->frame[3]; y += tile) {
         for (double x = q->frame[0]; x < q->frame[2]; x += tile) {
             if (!(distance_to(q, q->near_before, x + 0.5 * tile, y + 0.5 * tile) < near))
                 continue;
-            const size_t nx = (size_t)fmin(64.0, ceil((q->frame[2] - x) / step));
-            const size_t ny = (size_t)fmin(64.0, ceil((q->frame[3] - y) / step));
-            count_folds(q, x, y, step, step, nx, ny, &c);
+            const size_t nx = (size_t)fmin(FINE_TILE, ceil((q->frame[2] - x) / step));
+            const size_t ny = (size_t)fmin(FINE_TILE, ceil((q->frame[3] - y) / step));
+            batch[n++] = (fine_tile){x, y, nx, ny};
+            if (n == FINE_TILES_AT_ONCE) {
+                count_fine_tiles(q, &job, n, &c);
+                n = 0;
+            }
         }
     }
+    if (n)
+        count_fine_tiles(q, &job, n, &c);
+    CPLFree(job.nodes);
     q->fine = c.t;
 }
 
@@ -695,10 +835,16 @@ static void measure_crossings(fl_quality *q)
         if (c.n_hits == 0)
             continue;
         const GEOSPreparedGeometry *prep = GEOSPrepare_r(q->ctx, q->lines[i].after);
+        /* the line before, prepared once it is needed (most lines that
+         * meet after the warp met before it) */
+        const GEOSPreparedGeometry *prep_before = NULL;
         for (size_t k = 0; k < c.n_hits; k++) {
             const line_rec *o = &q->lines[c.hits[k]];
-            if (GEOSPreparedIntersects_r(q->ctx, prep, o->after) == 1 &&
-                GEOSIntersects_r(q->ctx, q->lines[i].before, o->before) == 0) {
+            if (GEOSPreparedIntersects_r(q->ctx, prep, o->after) != 1)
+                continue;
+            if (!prep_before)
+                prep_before = GEOSPrepare_r(q->ctx, q->lines[i].before);
+            if (GEOSPreparedIntersects_r(q->ctx, prep_before, o->before) == 0) {
                 double gap = -1.0;
                 if (GEOSDistance_r(q->ctx, q->lines[i].before, o->before, &gap) != 1)
                     gap = -1.0;
@@ -713,6 +859,8 @@ static void measure_crossings(fl_quality *q)
             }
         }
         GEOSPreparedGeom_destroy_r(q->ctx, prep);
+        if (prep_before)
+            GEOSPreparedGeom_destroy_r(q->ctx, prep_before);
     }
     CPLFree(c.hits);
     GEOSSTRtree_destroy_r(q->ctx, tree);

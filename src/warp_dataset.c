@@ -869,7 +869,8 @@ static void fill_stats(run *r)
 /* The route lines of the model, for the distances of the quality report. */
 static int start_quality(run *r)
 {
-    r->quality = fl_quality_new(r->model, r->w_old / 2.0, r->w_new / 2.0, r->tolerance);
+    r->quality = fl_quality_new(r->model, r->w_old / 2.0, r->w_new / 2.0, r->tolerance,
+                                r->n_threads);
     for (size_t i = 0; i < r->foci.n_lines; i++) {
         const fl_foci_line *l = &r->foci.lines[i];
         if (l->kind != FL_FOCUS_ROUTE)

@@ -63,6 +63,16 @@ def test_a_street_continuing_the_route_is_an_intrusion_on_the_axis(tmp_path):
     assert "and 0 moved too little" in err
 
 
+def test_a_line_of_two_equal_points_on_a_street_is_no_new_crossing(tmp_path):
+    # a way of two equal points (OSM has them: a ferry way in the Helsinki
+    # extract) at a vertex of another street touches it before the warp as
+    # after; GEOS's unprepared test of the lines before said they did not
+    # meet, and the pair counted as a new crossing
+    r, _, _ = report(tmp_path, straight(tmp_path, ["LINESTRING (60 130, 100 140, 140 130)",
+                                                   "LINESTRING (100 140, 100 140)"]))
+    assert r["new_crossings"]["count"] == 0
+
+
 def test_route_features_are_not_samples(tmp_path):
     r, _, _ = report(tmp_path, straight(tmp_path, []))
     assert r["corridor_intrusions"]["samples"] == 0
@@ -230,8 +240,11 @@ def test_helsinki_with_the_paper_model_and_geometries_geos_rejects(tmp_path):
     assert 0.42 <= c["moved_out_share"] <= 0.69
     assert c["count"] == 8432
     assert r["folds"]["count"] == 83
-    assert r["new_crossings"]["count"] == 848
-    assert r["new_crossings"]["closer_than_tolerance"] == 10
+    # 848 (10) while the lines before were tested unprepared: GEOS then
+    # found that a ferry way of two equal points (170463494) did not meet
+    # the coastline through its point, and the pair counted as new
+    assert r["new_crossings"]["count"] == 847
+    assert r["new_crossings"]["closer_than_tolerance"] == 9
     assert r["polygons_made_invalid"]["count"] == 7
     assert r["polygons_made_invalid"]["closer_than_tolerance"] == 0
     # degenerate rings of the extract are left out of the GEOS measures, and

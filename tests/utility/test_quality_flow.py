@@ -230,10 +230,13 @@ def test_helsinki_with_the_flow_model(tmp_path):
     # real (9 cells of 0.1 m turn over), but smaller than a sub-cell of
     # 0.25 m
     assert r["folds"]["fine"]["confirmed"] == 0
-    # all 5 pairs and the polygon (a 2 mm sliver of way 22466181) were
-    # closer than the densify tolerance before
-    assert r["new_crossings"]["count"] == 5
-    assert r["new_crossings"]["closer_than_tolerance"] == 5
+    # all 4 pairs and the polygon (a 2 mm sliver of way 22466181) were
+    # closer than the densify tolerance before (5 pairs while the lines
+    # before were tested unprepared: GEOS then found that a ferry way of
+    # two equal points, 170463494, did not meet the coastline through its
+    # point)
+    assert r["new_crossings"]["count"] == 4
+    assert r["new_crossings"]["closer_than_tolerance"] == 4
     assert r["polygons_made_invalid"]["count"] == 1
     assert r["polygons_made_invalid"]["closer_than_tolerance"] == 1
     assert r["features_geos_cannot_read"] == 11
