@@ -4,7 +4,8 @@ data to the same output format, side by side, with wall time, peak memory
 (GNU time) and throughput. Not a test.
 
     bench/bench_e2e.py [--build build] [--sizes 200000,2000000] [--blends flow,paper]
-                       [--threads all,1] [--splits 1] [--routes 100,400,1600] [--keep DIR]
+                       [--threads all,1] [--splits 1] [--routes 100,400,1600] [--report]
+                       [--keep DIR]
 
 Inputs: the Munich OpenStreetMap extract from ../shared/data (when present),
 read from the .pbf with a real route; and generated cities (a street grid
@@ -18,7 +19,8 @@ the cut points moved 1 cm to alternate sides, so that no two pieces are
 collinear. --routes 100,400,1600 times the set-up alone against the route's
 length: a dataset holding only a route of that many 50 m steps (a staircase
 that turns back every 40 steps, so its pieces are not collinear), for each
-blend, with the time and peak memory per kilometre of route.
+blend, with the time and peak memory per kilometre of route. --report also
+times Munich with the quality report.
 """
 import argparse
 import os
@@ -128,6 +130,9 @@ def main(argv):
                          "set-up's cost against the route's length")
     ap.add_argument("--threads", default="all,1",
                     help="GDAL_NUM_THREADS values to time (all: every core)")
+    ap.add_argument("--report", action="store_true",
+                    help="also time Munich with the quality report (-report), "
+                         "each blend on every core")
     args = ap.parse_args(argv[1:])
     blends = [b for b in args.blends.split(",") if b]
     threads = [t for t in args.threads.split(",") if t]
@@ -155,6 +160,17 @@ def main(argv):
             vin = int(err.split(" vertices in")[0].split()[-1])
             foci = int(err.split(" route segments")[0].split()[-1])
             rows.append(("Munich .pbf, all layers, " + label(blend, t), vin, foci, t_fl,
+                         t_o2o, m_fl, m_o2o))
+        for blend in blends if args.report else []:
+            out = os.path.join(work, "munich_fl.gpkg")
+            t_fl, m_fl, err = timed([binary, "-overwrite", "-blend", blend,
+                                     "-report", os.path.join(work, "munich_report.json"),
+                                     "-route", munich, "-route_layer", "multilinestrings",
+                                     "-route_where", "name = 'Traumpfad München-Venedig'",
+                                     out, munich])
+            vin = int(err.split(" vertices in")[0].split()[-1])
+            foci = int(err.split(" route segments")[0].split()[-1])
+            rows.append(("Munich .pbf, all layers, %s, -report" % blend, vin, foci, t_fl,
                          t_o2o, m_fl, m_o2o))
     cities = [(int(s), int(k.rstrip("b")), k.endswith("b"))
               for s in args.sizes.split(",") if s for k in args.splits.split(",") if k]
