@@ -42,6 +42,13 @@ set_target_properties(focusline PROPERTIES
   C_VISIBILITY_PRESET hidden
   PUBLIC_HEADER "focusline.h;focusline_ogr.h;focusline_view.h")
 target_compile_options(focusline PRIVATE ${FOCUSLINE_WARNINGS})
+# The exact d_s near the route sums its terms a chunk at a time in a loop
+# the compiler vectorises (smooth_distance.c): sqrt without errno and
+# arithmetic that may be computed on both sides of a select. Neither
+# changes a value (no FMA, no reassociation: the sums are the same bit for
+# bit).
+set_source_files_properties(smooth_distance.c PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_include_directories(focusline PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -18,71 +18,9 @@
  */
 #include "fl_flow.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
-
-/* The tail of the integral beyond an end seen at distance rho, offset lam
- * along the segment and squared perpendicular distance r2:
- * (3 q^2 - r2 q^3) / 3 with q = 1 / (rho (rho + |lam|)), a stable form of
- * int_{|lam|}^inf ((t^2 + r2)^-5/2) dt. */
-static double tail(double rho, double lam, double r2)
-{
-    const double den = rho * (rho + fabs(lam));
-    if (!(den > 0.0))
-        return INFINITY;
-    const double q = 1.0 / den;
-    return (3.0 * q * q - r2 * q * q * q) / 3.0;
-}
-
-/* P in a segment's frame: offsets from its ends A and B, the offset lam
- * along it from A (lb from B), the signed offset perp across it, perp^2
- * and the distances to its ends. The segment is stored as ax, ay, bx, by,
- * ux, uy (unit direction), length and its box xmin, ymin, xmax, ymax. */
-typedef struct seg_frame {
-    double dx, dy, ex, ey, lam, lb, perp, r2, rho_a, rho_b;
-} seg_frame;
-
-static seg_frame frame_of(const double *s, double px, double py)
-{
-    seg_frame g;
-    g.dx = px - s[0];
-    g.dy = py - s[1];
-    g.lam = g.dx * s[4] + g.dy * s[5];
-    g.perp = g.dy * s[4] - g.dx * s[5];
-    g.r2 = g.perp * g.perp;
-    g.ex = px - s[2];
-    g.ey = py - s[3];
-    g.rho_a = sqrt(g.dx * g.dx + g.dy * g.dy);
-    g.rho_b = sqrt(g.ex * g.ex + g.ey * g.ey);
-    g.lb = g.lam - s[6];
-    return g;
-}
-
-/* One segment's integral at P; *dist receives |P - segment|. */
-static double segment_term(const double *s, double px, double py,
-                           double *dist)
-{
-    const seg_frame g = frame_of(s, px, py);
-    const double lam = g.lam, lb = g.lb, perp = g.perp, r2 = g.r2;
-    const double rho_a = g.rho_a, rho_b = g.rho_b;
-    if (rho_a == 0.0 || rho_b == 0.0) {
-        *dist = 0.0;
-        return INFINITY; /* P at an end */
-    }
-    double v;
-    if (lam > 0.0 && lb < 0.0) {
-        *dist = fabs(perp);
-        v = r2 == 0.0 ? INFINITY
-                      : 4.0 / (3.0 * r2 * r2) - tail(rho_a, lam, r2) -
-                            tail(rho_b, lb, r2);
-    } else {
-        *dist = lam <= 0.0 ? rho_a : rho_b;
-        v = fabs(tail(rho_a, lam, r2) - tail(rho_b, lb, r2));
-    }
-    /* inf - inf or inf - finite with the wrong sign: P so close to the
-     * segment that the terms overflow; its distance is 0 */
-    return isnan(v) || v < 0.0 ? INFINITY : v;
-}
 
 /* 1 below r1, 0 beyond r2, smooth in between. */
 static double window(double d, double r1, double r2)
@@ -119,24 +57,143 @@ static int beyond_reach(const double *s, double x, double y, double r2)
     return d2 > far * far;
 }
 
-/* One segment's term at P, windowed by its distance. */
-static double segment_phi(const double *s, double px, double py, double r1,
-                          double r2)
+/* The window's slope at d (0 outside (r1, r2)). */
+static double window_slope(double d, double r1, double r2)
 {
-    if (beyond_reach(s, px, py, r2))
+    if (d <= r1 || d >= r2)
         return 0.0;
-    double d;
-    const double v = segment_term(s, px, py, &d);
-    const double w = window(d, r1, r2);
-    return w > 0.0 ? w * v : 0.0;
+    const double t = (r2 - d) / (r2 - r1);
+    return -6.0 * t * (1.0 - t) / (r2 - r1);
 }
 
-/* The segments' part of Phi at P, over all of them (the vertex fits). */
+/* The segments' terms with their gradients, a chunk of them at a time:
+ * the segments within reach are copied side by side, their terms computed
+ * in one loop without branches (which the compiler vectorises: every
+ * operation is the same as one segment at a time would do, so the sums
+ * are the same bit for bit), then summed in order. */
+#define FL_TERM_CHUNK 32
+
+typedef struct term_chunk {
+    int n;
+    double ax[FL_TERM_CHUNK], ay[FL_TERM_CHUNK], bx[FL_TERM_CHUNK], by[FL_TERM_CHUNK];
+    double ux[FL_TERM_CHUNK], uy[FL_TERM_CHUNK], len[FL_TERM_CHUNK];
+    /* per segment: its integral at P, |P - segment|, the integral's
+     * gradient, the gradient of |P - segment|, and whether all of them are
+     * defined (0: P on the segment, where d_s is 0 and has no gradient) */
+    double term[FL_TERM_CHUNK], dist[FL_TERM_CHUNK], gx[FL_TERM_CHUNK];
+    double gy[FL_TERM_CHUNK], nx[FL_TERM_CHUNK], ny[FL_TERM_CHUNK];
+    double ok[FL_TERM_CHUNK]; /* 1 or 0 */
+} term_chunk;
+
+/* Adds a segment, stored as ax, ay, bx, by, ux, uy (unit direction),
+ * length and its box xmin, ymin, xmax, ymax (FL_SEG doubles). */
+static void chunk_add(term_chunk *t, const double *s)
+{
+    const int k = t->n++;
+    t->ax[k] = s[0];
+    t->ay[k] = s[1];
+    t->bx[k] = s[2];
+    t->by[k] = s[3];
+    t->ux[k] = s[4];
+    t->uy[k] = s[5];
+    t->len[k] = s[6];
+}
+
+/* Each segment's integral at P, from P's offsets from its ends A and B,
+ * its offset lam along it from A (lb from B), its signed offset perp
+ * across it and the distances rho_a, rho_b to its ends; and the
+ * integral's gradient: along it rho_a^-5 - rho_b^-5, across it
+ * -5 perp int (t^2 + r2)^-7/2 dt (r2 = perp^2). Both tails at an end
+ * seen at distance rho > 0 come from one q = 1 / (rho (rho + |lam|)):
+ * (3 q^2 - r2 q^3) / 3, a stable form of int_{|lam|}^inf (t^2 + r2)^-5/2
+ * dt, and the gradient's int_{|lam|}^inf (t^2 + r2)^-7/2 dt in the same
+ * form, q^3 (4/3 - r2 q + r2^2 q^2 / 5). */
+__attribute__((target_clones("avx512f", "avx2", "default"))) static void
+chunk_terms(term_chunk *t, double px, double py)
+{
+    const int n = t->n;
+    for (int k = 0; k < n; k++) {
+        const double ux = t->ux[k], uy = t->uy[k];
+        const double dx = px - t->ax[k], dy = py - t->ay[k];
+        const double ex = px - t->bx[k], ey = py - t->by[k];
+        const double lam = dx * ux + dy * uy;
+        const double perp = dy * ux - dx * uy;
+        const double r2 = perp * perp;
+        const double rho_a = sqrt(dx * dx + dy * dy);
+        const double rho_b = sqrt(ex * ex + ey * ey);
+        const double lb = lam - t->len[k];
+        const double qa = 1.0 / (rho_a * (rho_a + fabs(lam)));
+        const double qb = 1.0 / (rho_b * (rho_b + fabs(lb)));
+        const double ta5 = (3.0 * qa * qa - r2 * qa * qa * qa) / 3.0;
+        const double tb5 = (3.0 * qb * qb - r2 * qb * qb * qb) / 3.0;
+        const double ta7 = qa * qa * qa * (4.0 / 3.0 - r2 * qa + 0.2 * r2 * r2 * qa * qa);
+        const double tb7 = qb * qb * qb * (4.0 / 3.0 - r2 * qb + 0.2 * r2 * r2 * qb * qb);
+        const int inside = (lam > 0.0) & (lb < 0.0), at_a = lam <= 0.0;
+        /* beside the segment: the whole line less both tails, the distance
+         * across it and the unit normal towards P; beyond an end: the
+         * difference of the tails, the distance to that end and the unit
+         * direction from it */
+        const double v_in = 4.0 / (3.0 * r2 * r2) - ta5 - tb5;
+        const double i7_in = 16.0 / (15.0 * r2 * r2 * r2) - ta7 - tb7;
+        const double sg = perp > 0.0 ? 1.0 : -1.0;
+        const double v_out = fabs(ta5 - tb5), i7_out = fabs(ta7 - tb7);
+        const double v = inside ? v_in : v_out;
+        const double i7 = inside ? i7_in : i7_out;
+        const double rho = at_a ? rho_a : rho_b;
+        const double ox = at_a ? dx : ex, oy = at_a ? dy : ey;
+        const double dist_in = fabs(perp), nx_in = -uy * sg, ny_in = ux * sg;
+        const double nx_out = ox / rho, ny_out = oy / rho;
+        t->dist[k] = inside ? dist_in : rho;
+        t->nx[k] = inside ? nx_in : nx_out;
+        t->ny[k] = inside ? ny_in : ny_out;
+        /* undefined at an end, on the segment, or where the terms
+         * overflow (v NaN, negative or infinite) */
+        t->ok[k] = (rho_a != 0.0) & (rho_b != 0.0) & ((!inside) | (r2 != 0.0)) & (v >= 0.0) &
+                           (v <= DBL_MAX)
+                       ? 1.0
+                       : 0.0;
+        const double ra2 = rho_a * rho_a, rb2 = rho_b * rho_b;
+        const double g_lam = 1.0 / (ra2 * ra2 * rho_a) - 1.0 / (rb2 * rb2 * rho_b);
+        const double g_perp = -5.0 * perp * i7;
+        t->term[k] = v;
+        t->gx[k] = g_lam * ux - g_perp * uy;
+        t->gy[k] = g_lam * uy + g_perp * ux;
+    }
+}
+
+/* Adds the chunk's terms to phi, windowed, in order; 0 when P lies on one
+ * of its segments. */
+static int chunk_phi(term_chunk *t, double x, double y, double r1, double r2, double *phi)
+{
+    chunk_terms(t, x, y);
+    for (int k = 0; k < t->n; k++) {
+        if (t->ok[k] == 0.0)
+            return 0;
+        const double w = window(t->dist[k], r1, r2);
+        if (w > 0.0)
+            *phi += w * t->term[k];
+    }
+    t->n = 0;
+    return 1;
+}
+
+/* The segments' part of Phi at P, over all of them (the vertex fits);
+ * +inf on the route. */
 static double segments_phi(const fl_sdist *f, double px, double py)
 {
     double phi = 0.0;
-    for (size_t i = 0; i < f->n_seg; i++)
-        phi += segment_phi(f->seg + FL_SEG * i, px, py, f->r1, f->r2);
+    term_chunk t;
+    t.n = 0;
+    for (size_t i = 0; i < f->n_seg; i++) {
+        const double *sg = f->seg + FL_SEG * i;
+        if (beyond_reach(sg, px, py, f->r2))
+            continue;
+        chunk_add(&t, sg);
+        if (t.n == FL_TERM_CHUNK && !chunk_phi(&t, px, py, f->r1, f->r2, &phi))
+            return INFINITY;
+    }
+    if (t.n && !chunk_phi(&t, px, py, f->r1, f->r2, &phi))
+        return INFINITY;
     return phi;
 }
 
@@ -144,9 +201,18 @@ double fl_sdist_eval_near(const fl_sdist *f, const fl_sdist_near *near,
                           double x, double y)
 {
     double phi = 0.0;
-    for (size_t k = 0; k < near->n_seg; k++)
-        phi += segment_phi(f->seg + FL_SEG * near->seg[k], x, y, near->r1,
-                           near->r2);
+    term_chunk t;
+    t.n = 0;
+    for (size_t k = 0; k < near->n_seg; k++) {
+        const double *sg = f->seg + FL_SEG * near->seg[k];
+        if (beyond_reach(sg, x, y, near->r2))
+            continue;
+        chunk_add(&t, sg);
+        if (t.n == FL_TERM_CHUNK && !chunk_phi(&t, x, y, near->r1, near->r2, &phi))
+            return 0.0; /* on the route */
+    }
+    if (t.n && !chunk_phi(&t, x, y, near->r1, near->r2, &phi))
+        return 0.0;
     for (size_t k = 0; k < near->n_vert; k++) {
         const double *v = f->vert + 3 * near->vert[k];
         const double r2 = (x - v[0]) * (x - v[0]) + (y - v[1]) * (y - v[1]);
@@ -165,7 +231,7 @@ double fl_sdist_eval_near(const fl_sdist *f, const fl_sdist_near *near,
     return 1.0 / sqrt(sqrt(0.75 * phi)); /* (3/4 phi)^-1/4 */
 }
 
-/* |P - segment| for a segment stored as in segment_term. */
+/* |P - segment| for a segment stored as in chunk_add. */
 static double segment_distance(const double *s, double x, double y)
 {
     double t = (x - s[0]) * s[4] + (y - s[1]) * s[5];
@@ -185,69 +251,25 @@ double fl_sdist_route_distance(const fl_sdist *f, double x, double y)
     return best;
 }
 
-/* Both tails at an end seen at distance rho > 0, from one q: tail's, and
- * the gradient's int_{|lam|}^inf (t^2 + r2)^-7/2 dt in the same stable
- * form, q^3 (4/3 - r2 q + r2^2 q^2 / 5). */
-static void tails(double rho, double lam, double r2, double *t5, double *t7)
+/* Adds the chunk's terms to phi and its gradient (px, py), windowed, in
+ * order; 0 when P lies on one of its segments. */
+static int chunk_sum(term_chunk *t, double x, double y, double r1, double r2,
+                     double *phi, double *px, double *py)
 {
-    const double q = 1.0 / (rho * (rho + fabs(lam)));
-    *t5 = (3.0 * q * q - r2 * q * q * q) / 3.0;
-    *t7 = q * q * q * (4.0 / 3.0 - r2 * q + 0.2 * r2 * r2 * q * q);
-}
-
-/* One segment's integral at P as in segment_term, its gradient (gx, gy)
- * and the gradient of |P - segment| (ux, uy). 0 when P is on the
- * segment (no gradient there). */
-static int segment_term_grad(const double *s, double px, double py,
-                             double *term, double *dist, double *gx,
-                             double *gy, double *nx, double *ny)
-{
-    const seg_frame g = frame_of(s, px, py);
-    const double ux = s[4], uy = s[5];
-    const double lam = g.lam, lb = g.lb, perp = g.perp, r2 = g.r2;
-    const double rho_a = g.rho_a, rho_b = g.rho_b;
-    if (rho_a == 0.0 || rho_b == 0.0)
-        return 0;
-    double v, i7, ta5, ta7, tb5, tb7;
-    tails(rho_a, lam, r2, &ta5, &ta7);
-    tails(rho_b, lb, r2, &tb5, &tb7);
-    if (lam > 0.0 && lb < 0.0) {
-        if (r2 == 0.0)
+    chunk_terms(t, x, y);
+    for (int k = 0; k < t->n; k++) {
+        if (t->ok[k] == 0.0)
             return 0;
-        *dist = fabs(perp);
-        v = 4.0 / (3.0 * r2 * r2) - ta5 - tb5;
-        i7 = 16.0 / (15.0 * r2 * r2 * r2) - ta7 - tb7;
-        /* d |P - segment| = the unit normal towards P */
-        const double sg = perp > 0.0 ? 1.0 : -1.0;
-        *nx = -uy * sg;
-        *ny = ux * sg;
-    } else {
-        const int at_a = lam <= 0.0;
-        *dist = at_a ? rho_a : rho_b;
-        v = fabs(ta5 - tb5);
-        i7 = fabs(ta7 - tb7);
-        *nx = at_a ? g.dx / rho_a : g.ex / rho_b;
-        *ny = at_a ? g.dy / rho_a : g.ey / rho_b;
+        const double w = window(t->dist[k], r1, r2);
+        if (w > 0.0) {
+            const double dw = window_slope(t->dist[k], r1, r2), term = t->term[k];
+            *phi += w * term;
+            *px += w * t->gx[k] + dw * term * t->nx[k];
+            *py += w * t->gy[k] + dw * term * t->ny[k];
+        }
     }
-    if (isnan(v) || v < 0.0 || !isfinite(v))
-        return 0;
-    /* along: rho_a^-5 - rho_b^-5; across: -5 perp int (t^2 + r2)^-7/2 */
-    const double ra2 = rho_a * rho_a, rb2 = rho_b * rho_b;
-    const double g_lam = 1.0 / (ra2 * ra2 * rho_a) - 1.0 / (rb2 * rb2 * rho_b);
-    const double g_perp = -5.0 * perp * i7;
-    *term = v;
-    *gx = g_lam * ux - g_perp * uy;
-    *gy = g_lam * uy + g_perp * ux;
+    t->n = 0;
     return 1;
-}
-
-/* The window's slope at d (0 outside (r1, r2)). */
-static double window_slope(double d, double r1, double r2)
-{
-    if (d <= r1 || d >= r2)
-        return 0.0;
-    const double t = (r2 - d) / (r2 - r1);
-    return -6.0 * t * (1.0 - t) / (r2 - r1);
 }
 
 int fl_sdist_eval_near_grad(const fl_sdist *f, const fl_sdist_near *near,
@@ -257,22 +279,21 @@ int fl_sdist_eval_near_grad(const fl_sdist *f, const fl_sdist_near *near,
     double phi = 0.0, px = 0.0, py = 0.0;
     const double r2w = near->r2;
     *gx = *gy = 0.0;
+    term_chunk t;
+    t.n = 0;
     for (size_t k = 0; k < near->n_seg; k++) {
         const double *sg = f->seg + FL_SEG * near->seg[k];
         if (beyond_reach(sg, x, y, r2w))
             continue;
-        double term, d, tx, ty, nx, ny;
-        if (!segment_term_grad(sg, x, y, &term, &d, &tx, &ty, &nx, &ny)) {
+        chunk_add(&t, sg);
+        if (t.n == FL_TERM_CHUNK && !chunk_sum(&t, x, y, near->r1, near->r2, &phi, &px, &py)) {
             *c = 0.0; /* on the route */
             return 1;
         }
-        const double w = window(d, near->r1, near->r2);
-        if (w > 0.0) {
-            const double dw = window_slope(d, near->r1, near->r2);
-            phi += w * term;
-            px += w * tx + dw * term * nx;
-            py += w * ty + dw * term * ny;
-        }
+    }
+    if (t.n && !chunk_sum(&t, x, y, near->r1, near->r2, &phi, &px, &py)) {
+        *c = 0.0;
+        return 1;
     }
     for (size_t k = 0; k < near->n_vert; k++) {
         const double *v = f->vert + 3 * near->vert[k];

@@ -292,6 +292,44 @@ static void test_collinear_pieces_are_one_segment(void **state)
     fl_model_free(uncut);
 }
 
+/* A straight route of 40 m cut into 80 distinct pieces of 0.5 m (the cut
+ * points 1e-7 m to alternate sides: not collinear, too straight for
+ * vertex terms). Every piece lies within the windows' full weight of the
+ * points near the middle as they move (less than 40 m from them), so d_s
+ * is the straight segment's there: the pieces' integrals add up to its
+ * integral. d_s sums the 80 terms at every point a chunk of 32 at a time
+ * (src/smooth_distance.c): the map is the straight route's near the route
+ * (integrated on the exact d_s) and farther out (the grid's nodes). */
+static void test_a_route_of_many_short_pieces_maps_as_the_straight_one(void **state)
+{
+    (void)state;
+    enum { K = 80 };
+    const double x[2] = {-20.0, 20.0}, y[2] = {0.0, 0.0};
+    double cx[K + 1], cy[K + 1];
+    for (int k = 0; k <= K; k++) {
+        cx[k] = -20.0 + 0.5 * k;
+        cy[k] = k == 0 || k == K ? 0.0 : (k % 2 ? 1e-7 : -1e-7);
+    }
+    fl_model *straight = flow_model(x, y, 2, 1000.0, 1);
+    fl_model *cut = flow_model(cx, cy, K + 1, 1000.0, 1);
+    assert_int_equal(fl_model_focus_count(cut), K);
+    double moved;
+    /* near: 5e-10 m */
+    double worst = largest_difference(straight, cut, -5.3, 2.1, 5.0, 5.9, 0.3, &moved);
+    assert_true(moved > 8.0);
+    assert_true(worst < 1e-8);
+    worst = largest_difference(straight, cut, -5.3, -5.9, 5.0, -2.1, 0.3, &moved);
+    assert_true(moved > 8.0);
+    assert_true(worst < 1e-8);
+    /* farther out: 2e-5 m (the nodes' fade lengths are traced on d_s
+     * with steps that amplify the last bits) */
+    worst = largest_difference(straight, cut, -5.3, 7.0, 5.0, 40.0, 0.9, &moved);
+    assert_true(moved > 10.0);
+    assert_true(worst < 1e-4);
+    fl_model_free(cut);
+    fl_model_free(straight);
+}
+
 /* flow_model's route (frame of half-size 1000 m) and a second piece of
  * route, prepared. */
 static fl_model *with_second_piece(const double *x, const double *y, size_t n,
@@ -1396,6 +1434,7 @@ int main(void)
         cmocka_unit_test(test_hairpin_does_not_fold),
         cmocka_unit_test(test_zigzag_pocket_is_closed),
         cmocka_unit_test(test_collinear_pieces_are_one_segment),
+        cmocka_unit_test(test_a_route_of_many_short_pieces_maps_as_the_straight_one),
         cmocka_unit_test(test_far_route_pieces_change_nothing),
         cmocka_unit_test(test_parallel_legs_keep_their_order),
         cmocka_unit_test(test_close_carriageways_leave_the_street_between),
