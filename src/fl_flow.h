@@ -212,6 +212,7 @@ typedef struct fl_flow_memo fl_flow_memo;
  * 4,096 to 4 Mi of them), a size it keeps; NULL when out of memory. The
  * caller owns it (fl_flow_memo_free). */
 fl_flow_memo *fl_flow_memo_new(size_t n_slots);
+/* Releases a memo; accepts NULL. */
 void fl_flow_memo_free(fl_flow_memo *memo);
 /* 1 and the displacement put for exactly (x, y), if the memo still holds
  * it; 0 otherwise. */
@@ -448,7 +449,8 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
                              int n_threads, fl_flow **out, fl_error *err);
 /* flow_legs_auto.c: builds it as the model asks; with FL_LEGS_AUTO, moves
  * apart the close legs whose moving folds no cell of the quality report's
- * grid near them, after repairing there. *out is the caller's
+ * grid near them, after repairing there. The flow built keeps its exact
+ * integrations in a memo (flow_memo.c) from then on. *out is the caller's
  * (fl_flow_free). */
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
                         fl_error *err);
