@@ -73,6 +73,15 @@ static double window_slope(double d, double r1, double r2)
  * are the same bit for bit), then summed in order. */
 #define FL_TERM_CHUNK 32
 
+/* On x86-64 with GCC the loop is compiled for AVX-512, AVX2 and the
+ * baseline, one chosen when the library loads (the same values on each);
+ * elsewhere once, for the target. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define FL_TERM_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define FL_TERM_CLONES
+#endif
+
 typedef struct term_chunk {
     int n;
     double ax[FL_TERM_CHUNK], ay[FL_TERM_CHUNK], bx[FL_TERM_CHUNK], by[FL_TERM_CHUNK];
@@ -108,8 +117,7 @@ static void chunk_add(term_chunk *t, const double *s)
  * (3 q^2 - r2 q^3) / 3, a stable form of int_{|lam|}^inf (t^2 + r2)^-5/2
  * dt, and the gradient's int_{|lam|}^inf (t^2 + r2)^-7/2 dt in the same
  * form, q^3 (4/3 - r2 q + r2^2 q^2 / 5). */
-__attribute__((target_clones("avx512f", "avx2", "default"))) static void
-chunk_terms(term_chunk *t, double px, double py)
+FL_TERM_CLONES static void chunk_terms(term_chunk *t, double px, double py)
 {
     const int n = t->n;
     for (int k = 0; k < n; k++) {
