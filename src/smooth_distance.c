@@ -22,48 +22,14 @@
 #include <math.h>
 #include <stdlib.h>
 
-/* 1 below r1, 0 beyond r2, smooth in between. */
-static double window(double d, double r1, double r2)
-{
-    if (d <= r1)
-        return 1.0;
-    if (d >= r2)
-        return 0.0;
-    const double t = (r2 - d) / (r2 - r1);
-    return t * t * (3.0 - 2.0 * t);
-}
-
-/* Whether P lies beyond r2 of a segment (so that the window drops its
- * term): first its box, then the segment itself, from squared distances
- * (no root), with a margin of 1e-9 r2 so that a term the window keeps is
- * never dropped by rounding. */
+/* Whether P lies beyond r2 of a segment's box, so that the window drops
+ * its term (0 beyond r2 of the segment). A segment nearer its box but
+ * beyond r2 of itself is summed with weight 0, as if it were dropped: the
+ * exact test, with its branches, cost more than the term computed with
+ * the others of its chunk. */
 static int beyond_reach(const double *s, double x, double y, double r2)
 {
-    if (x < s[7] - r2 || x > s[9] + r2 || y < s[8] - r2 || y > s[10] + r2)
-        return 1;
-    const double dx = x - s[0], dy = y - s[1];
-    const double lam = dx * s[4] + dy * s[5];
-    double d2;
-    if (lam <= 0.0) {
-        d2 = dx * dx + dy * dy;
-    } else if (lam >= s[6]) {
-        const double ex = x - s[2], ey = y - s[3];
-        d2 = ex * ex + ey * ey;
-    } else {
-        const double perp = dy * s[4] - dx * s[5];
-        d2 = perp * perp;
-    }
-    const double far = r2 * (1.0 + 1e-9);
-    return d2 > far * far;
-}
-
-/* The window's slope at d (0 outside (r1, r2)). */
-static double window_slope(double d, double r1, double r2)
-{
-    if (d <= r1 || d >= r2)
-        return 0.0;
-    const double t = (r2 - d) / (r2 - r1);
-    return -6.0 * t * (1.0 - t) / (r2 - r1);
+    return x < s[7] - r2 || x > s[9] + r2 || y < s[8] - r2 || y > s[10] + r2;
 }
 
 /* The segments' terms with their gradients, a chunk of them at a time:
@@ -86,13 +52,23 @@ typedef struct term_chunk {
     int n;
     double ax[FL_TERM_CHUNK], ay[FL_TERM_CHUNK], bx[FL_TERM_CHUNK], by[FL_TERM_CHUNK];
     double ux[FL_TERM_CHUNK], uy[FL_TERM_CHUNK], len[FL_TERM_CHUNK];
-    /* per segment: its integral at P, |P - segment|, the integral's
-     * gradient, the gradient of |P - segment|, and whether all of them are
-     * defined (0: P on the segment, where d_s is 0 and has no gradient) */
-    double term[FL_TERM_CHUNK], dist[FL_TERM_CHUNK], gx[FL_TERM_CHUNK];
-    double gy[FL_TERM_CHUNK], nx[FL_TERM_CHUNK], ny[FL_TERM_CHUNK];
+    /* per segment: the window's weight w of its distance from P, its
+     * windowed integral at P and that one's gradient (the window's
+     * included), and whether they are defined (0: P on the segment, where
+     * d_s is 0 and has no gradient) */
+    double w[FL_TERM_CHUNK], phi[FL_TERM_CHUNK], gx[FL_TERM_CHUNK], gy[FL_TERM_CHUNK];
     double ok[FL_TERM_CHUNK]; /* 1 or 0 */
 } term_chunk;
+
+/* The window of a term at distance d, 1 below r1, 0 beyond r2, smooth in
+ * between, and its slope (0 outside (r1, r2)); without branches. */
+static inline void window_both(double d, double r1, double r2, double *w, double *dw)
+{
+    const double t = (r2 - d) / (r2 - r1);
+    const double inner = d <= r1, outer = d >= r2;
+    *w = inner ? 1.0 : (outer ? 0.0 : t * t * (3.0 - 2.0 * t));
+    *dw = inner || outer ? 0.0 : -6.0 * t * (1.0 - t) / (r2 - r1);
+}
 
 /* Adds a segment, stored as ax, ay, bx, by, ux, uy (unit direction),
  * length and its box xmin, ymin, xmax, ymax (FL_SEG doubles). */
@@ -117,7 +93,8 @@ static void chunk_add(term_chunk *t, const double *s)
  * (3 q^2 - r2 q^3) / 3, a stable form of int_{|lam|}^inf (t^2 + r2)^-5/2
  * dt, and the gradient's int_{|lam|}^inf (t^2 + r2)^-7/2 dt in the same
  * form, q^3 (4/3 - r2 q + r2^2 q^2 / 5). */
-FL_TERM_CLONES static void chunk_terms(term_chunk *t, double px, double py)
+FL_TERM_CLONES static void chunk_terms(term_chunk *t, double px, double py, double wr1,
+                                       double wr2)
 {
     const int n = t->n;
     for (int k = 0; k < n; k++) {
@@ -151,9 +128,8 @@ FL_TERM_CLONES static void chunk_terms(term_chunk *t, double px, double py)
         const double ox = at_a ? dx : ex, oy = at_a ? dy : ey;
         const double dist_in = fabs(perp), nx_in = -uy * sg, ny_in = ux * sg;
         const double nx_out = ox / rho, ny_out = oy / rho;
-        t->dist[k] = inside ? dist_in : rho;
-        t->nx[k] = inside ? nx_in : nx_out;
-        t->ny[k] = inside ? ny_in : ny_out;
+        const double dist = inside ? dist_in : rho;
+        const double nx = inside ? nx_in : nx_out, ny = inside ? ny_in : ny_out;
         /* undefined at an end, on the segment, or where the terms
          * overflow (v NaN, negative or infinite) */
         t->ok[k] = (rho_a != 0.0) & (rho_b != 0.0) & ((!inside) | (r2 != 0.0)) & (v >= 0.0) &
@@ -163,23 +139,104 @@ FL_TERM_CLONES static void chunk_terms(term_chunk *t, double px, double py)
         const double ra2 = rho_a * rho_a, rb2 = rho_b * rho_b;
         const double g_lam = 1.0 / (ra2 * ra2 * rho_a) - 1.0 / (rb2 * rb2 * rho_b);
         const double g_perp = -5.0 * perp * i7;
-        t->term[k] = v;
-        t->gx[k] = g_lam * ux - g_perp * uy;
-        t->gy[k] = g_lam * uy + g_perp * ux;
+        const double tx = g_lam * ux - g_perp * uy, ty = g_lam * uy + g_perp * ux;
+        double w, dw;
+        window_both(dist, wr1, wr2, &w, &dw);
+        t->w[k] = w;
+        t->phi[k] = w * v;
+        t->gx[k] = w * tx + dw * v * nx;
+        t->gy[k] = w * ty + dw * v * ny;
     }
+}
+
+/* The vertex terms c_v |P - V|^-4 the same way: P - V of the vertices
+ * within reach copied side by side, their windowed terms and gradients
+ * computed in one loop, then summed in order. */
+typedef struct vert_chunk {
+    int n;
+    double vx[FL_TERM_CHUNK], vy[FL_TERM_CHUNK], cv[FL_TERM_CHUNK], r2[FL_TERM_CHUNK];
+    /* the window's weight, the windowed term and its gradient */
+    double w[FL_TERM_CHUNK], phi[FL_TERM_CHUNK], gx[FL_TERM_CHUNK], gy[FL_TERM_CHUNK];
+} vert_chunk;
+
+FL_TERM_CLONES static void vert_terms(vert_chunk *t, double wr1, double wr2)
+{
+    const int n = t->n;
+    for (int k = 0; k < n; k++) {
+        const double r2 = t->r2[k], r = sqrt(r2);
+        const double term = t->cv[k] / (r2 * r2);
+        /* grad c_v r^-4 = -4 c_v r^-6 (P - V) */
+        const double g = -4.0 * term / r2;
+        double w, dw;
+        window_both(r, wr1, wr2, &w, &dw);
+        t->w[k] = w;
+        t->phi[k] = w * term;
+        t->gx[k] = w * g * t->vx[k] + dw * term * t->vx[k] / r;
+        t->gy[k] = w * g * t->vy[k] + dw * term * t->vy[k] / r;
+    }
+}
+
+/* Adds vertex v (x, y, c_v) to the chunk if P lies within r2w of it; 1
+ * when it did. */
+static int vert_add(vert_chunk *t, const double *v, double x, double y, double r2w)
+{
+    const double vx = x - v[0], vy = y - v[1];
+    const double r2 = vx * vx + vy * vy;
+    if (r2 >= r2w * r2w)
+        return 0;
+    const int k = t->n++;
+    t->vx[k] = vx;
+    t->vy[k] = vy;
+    t->cv[k] = v[2];
+    t->r2[k] = r2;
+    return 1;
+}
+
+/* Adds the vertex chunk's terms to phi (and, when px is not NULL, their
+ * gradient to (px, py)), windowed, in order; 0 when P lies on a vertex. */
+static int vert_sum(vert_chunk *t, double r1, double r2, double *phi, double *px,
+                    double *py)
+{
+    vert_terms(t, r1, r2);
+    for (int k = 0; k < t->n; k++) {
+        if (!(t->r2[k] > 0.0))
+            return 0;
+        if (!(t->w[k] > 0.0))
+            continue;
+        *phi += t->phi[k];
+        if (px) {
+            *px += t->gx[k];
+            *py += t->gy[k];
+        }
+    }
+    t->n = 0;
+    return 1;
+}
+
+/* The listed vertices' part of phi (and its gradient when px is not
+ * NULL); 0 when P lies on one of them. */
+static int vertices_phi(const fl_sdist *f, const fl_sdist_near *near, double x, double y,
+                        double *phi, double *px, double *py)
+{
+    vert_chunk t;
+    t.n = 0;
+    for (size_t k = 0; k < near->n_vert; k++)
+        if (vert_add(&t, f->vert + 3 * near->vert[k], x, y, near->r2) &&
+            t.n == FL_TERM_CHUNK && !vert_sum(&t, near->r1, near->r2, phi, px, py))
+            return 0;
+    return !t.n || vert_sum(&t, near->r1, near->r2, phi, px, py);
 }
 
 /* Adds the chunk's terms to phi, windowed, in order; 0 when P lies on one
  * of its segments. */
 static int chunk_phi(term_chunk *t, double x, double y, double r1, double r2, double *phi)
 {
-    chunk_terms(t, x, y);
+    chunk_terms(t, x, y, r1, r2);
     for (int k = 0; k < t->n; k++) {
         if (t->ok[k] == 0.0)
             return 0;
-        const double w = window(t->dist[k], r1, r2);
-        if (w > 0.0)
-            *phi += w * t->term[k];
+        if (t->w[k] > 0.0)
+            *phi += t->phi[k];
     }
     t->n = 0;
     return 1;
@@ -221,17 +278,8 @@ double fl_sdist_eval_near(const fl_sdist *f, const fl_sdist_near *near,
     }
     if (t.n && !chunk_phi(&t, x, y, near->r1, near->r2, &phi))
         return 0.0;
-    for (size_t k = 0; k < near->n_vert; k++) {
-        const double *v = f->vert + 3 * near->vert[k];
-        const double r2 = (x - v[0]) * (x - v[0]) + (y - v[1]) * (y - v[1]);
-        if (r2 >= near->r2 * near->r2)
-            continue;
-        if (!(r2 > 0.0))
-            return 0.0;
-        const double w = window(sqrt(r2), near->r1, near->r2);
-        if (w > 0.0)
-            phi += w * (v[2] / (r2 * r2));
-    }
+    if (!vertices_phi(f, near, x, y, &phi, NULL, NULL))
+        return 0.0; /* on a vertex */
     if (isinf(phi))
         return 0.0;
     if (!(phi > 0.0))
@@ -264,16 +312,14 @@ double fl_sdist_route_distance(const fl_sdist *f, double x, double y)
 static int chunk_sum(term_chunk *t, double x, double y, double r1, double r2,
                      double *phi, double *px, double *py)
 {
-    chunk_terms(t, x, y);
+    chunk_terms(t, x, y, r1, r2);
     for (int k = 0; k < t->n; k++) {
         if (t->ok[k] == 0.0)
             return 0;
-        const double w = window(t->dist[k], r1, r2);
-        if (w > 0.0) {
-            const double dw = window_slope(t->dist[k], r1, r2), term = t->term[k];
-            *phi += w * term;
-            *px += w * t->gx[k] + dw * term * t->nx[k];
-            *py += w * t->gy[k] + dw * term * t->ny[k];
+        if (t->w[k] > 0.0) {
+            *phi += t->phi[k];
+            *px += t->gx[k];
+            *py += t->gy[k];
         }
     }
     t->n = 0;
@@ -303,27 +349,9 @@ int fl_sdist_eval_near_grad(const fl_sdist *f, const fl_sdist_near *near,
         *c = 0.0;
         return 1;
     }
-    for (size_t k = 0; k < near->n_vert; k++) {
-        const double *v = f->vert + 3 * near->vert[k];
-        const double vx = x - v[0], vy = y - v[1];
-        const double r2 = vx * vx + vy * vy;
-        if (r2 >= r2w * r2w)
-            continue;
-        if (!(r2 > 0.0)) {
-            *c = 0.0;
-            return 1;
-        }
-        const double r = sqrt(r2);
-        const double w = window(r, near->r1, near->r2);
-        if (!(w > 0.0))
-            continue;
-        const double term = v[2] / (r2 * r2);
-        const double dw = window_slope(r, near->r1, near->r2);
-        /* grad c_v r^-4 = -4 c_v r^-6 (P - V) */
-        const double g = -4.0 * term / r2;
-        phi += w * term;
-        px += w * g * vx + dw * term * vx / r;
-        py += w * g * vy + dw * term * vy / r;
+    if (!vertices_phi(f, near, x, y, &phi, &px, &py)) {
+        *c = 0.0; /* on a vertex */
+        return 1;
     }
     if (isinf(phi)) {
         *c = 0.0;

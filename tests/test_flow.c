@@ -330,6 +330,38 @@ static void test_a_route_of_many_short_pieces_maps_as_the_straight_one(void **st
     fl_model_free(straight);
 }
 
+/* A staircase route of 60 steps of 4 m: a vertex term at each of its 59
+ * turns, some 40 of them within reach of a point near it, summed a chunk
+ * of 32 at a time (src/smooth_distance.c). Drawn from its other end, the
+ * route lists its segments and vertices the other way round, so that
+ * other ones fall in each chunk: the map is the same (to the rounding of
+ * the sums). */
+static void test_a_route_drawn_the_other_way_maps_the_same(void **state)
+{
+    (void)state;
+    enum { K = 60 };
+    double x[K + 1], y[K + 1], rx[K + 1], ry[K + 1];
+    x[0] = y[0] = 0.0;
+    for (int k = 1; k <= K; k++) {
+        x[k] = x[k - 1] + (k % 2 ? 4.0 : 0.0);
+        y[k] = y[k - 1] + (k % 2 ? 0.0 : 4.0);
+    }
+    for (int k = 0; k <= K; k++) {
+        rx[k] = x[K - k];
+        ry[k] = y[K - k];
+    }
+    fl_model *forward = flow_model(x, y, K + 1, 1000.0, 1);
+    fl_model *back = flow_model(rx, ry, K + 1, 1000.0, 1);
+    double moved;
+    /* beside the staircase, near it and farther out */
+    const double worst = largest_difference(forward, back, 40.3, 80.7, 160.0, 200.0, 3.7,
+                                            &moved);
+    assert_true(moved > 10.0);
+    assert_true(worst < 1e-9);
+    fl_model_free(back);
+    fl_model_free(forward);
+}
+
 /* flow_model's route (frame of half-size 1000 m) and a second piece of
  * route, prepared. */
 static fl_model *with_second_piece(const double *x, const double *y, size_t n,
@@ -1435,6 +1467,7 @@ int main(void)
         cmocka_unit_test(test_zigzag_pocket_is_closed),
         cmocka_unit_test(test_collinear_pieces_are_one_segment),
         cmocka_unit_test(test_a_route_of_many_short_pieces_maps_as_the_straight_one),
+        cmocka_unit_test(test_a_route_drawn_the_other_way_maps_the_same),
         cmocka_unit_test(test_far_route_pieces_change_nothing),
         cmocka_unit_test(test_parallel_legs_keep_their_order),
         cmocka_unit_test(test_close_carriageways_leave_the_street_between),
