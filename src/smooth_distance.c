@@ -48,6 +48,15 @@ static int beyond_reach(const double *s, double x, double y, double r2)
 #define FL_TERM_CLONES
 #endif
 
+/* The sums below are written once for d_s with and without its gradient,
+ * over listed or all segments; each caller gets its own copy, with the
+ * choice made at compile time (about 10 % on a route of dense segments). */
+#if defined(__GNUC__)
+#define FL_EACH_CALLER __attribute__((always_inline)) inline
+#else
+#define FL_EACH_CALLER inline
+#endif
+
 typedef struct term_chunk {
     int n;
     double ax[FL_TERM_CHUNK], ay[FL_TERM_CHUNK], bx[FL_TERM_CHUNK], by[FL_TERM_CHUNK];
@@ -215,7 +224,7 @@ static int vert_sum(vert_chunk *t, double r1, double r2, double *phi, double *px
 
 /* The listed vertices' part of phi (and its gradient when px is not
  * NULL); 0 when P lies on one of them. */
-static int vertices_phi(const fl_sdist *f, const fl_sdist_near *near, double x, double y,
+static int vertices_sum(const fl_sdist *f, const fl_sdist_near *near, double x, double y,
                         double *phi, double *px, double *py)
 {
     vert_chunk t;
@@ -227,19 +236,44 @@ static int vertices_phi(const fl_sdist *f, const fl_sdist_near *near, double x, 
     return !t.n || vert_sum(&t, near->r1, near->r2, phi, px, py);
 }
 
-/* Adds the chunk's terms to phi, windowed, in order; 0 when P lies on one
- * of its segments. */
-static int chunk_phi(term_chunk *t, double x, double y, double r1, double r2, double *phi)
+/* Adds the chunk's terms to phi (and, when px is not NULL, their gradient
+ * to (px, py)), windowed, in order; 0 when P lies on one of its segments. */
+FL_EACH_CALLER static int chunk_sum(term_chunk *t, double x, double y, double r1, double r2,
+                     double *phi, double *px, double *py)
 {
     chunk_terms(t, x, y, r1, r2);
     for (int k = 0; k < t->n; k++) {
         if (t->ok[k] == 0.0)
             return 0;
-        if (t->w[k] > 0.0)
-            *phi += t->phi[k];
+        if (!(t->w[k] > 0.0))
+            continue;
+        *phi += t->phi[k];
+        if (px) {
+            *px += t->gx[k];
+            *py += t->gy[k];
+        }
     }
     t->n = 0;
     return 1;
+}
+
+/* The part of phi (and its gradient when px is not NULL) of the n
+ * segments listed in seg, or of the first n when seg is NULL, windowed by
+ * r1 and r2; 0 when P lies on one of them. */
+FL_EACH_CALLER static int segments_sum(const fl_sdist *f, const size_t *seg, size_t n, double x, double y,
+                        double r1, double r2, double *phi, double *px, double *py)
+{
+    term_chunk t;
+    t.n = 0;
+    for (size_t k = 0; k < n; k++) {
+        const double *sg = f->seg + FL_SEG * (seg ? seg[k] : k);
+        if (beyond_reach(sg, x, y, r2))
+            continue;
+        chunk_add(&t, sg);
+        if (t.n == FL_TERM_CHUNK && !chunk_sum(&t, x, y, r1, r2, phi, px, py))
+            return 0;
+    }
+    return !t.n || chunk_sum(&t, x, y, r1, r2, phi, px, py);
 }
 
 /* The segments' part of Phi at P, over all of them (the vertex fits);
@@ -247,39 +281,17 @@ static int chunk_phi(term_chunk *t, double x, double y, double r1, double r2, do
 static double segments_phi(const fl_sdist *f, double px, double py)
 {
     double phi = 0.0;
-    term_chunk t;
-    t.n = 0;
-    for (size_t i = 0; i < f->n_seg; i++) {
-        const double *sg = f->seg + FL_SEG * i;
-        if (beyond_reach(sg, px, py, f->r2))
-            continue;
-        chunk_add(&t, sg);
-        if (t.n == FL_TERM_CHUNK && !chunk_phi(&t, px, py, f->r1, f->r2, &phi))
-            return INFINITY;
-    }
-    if (t.n && !chunk_phi(&t, px, py, f->r1, f->r2, &phi))
-        return INFINITY;
-    return phi;
+    return segments_sum(f, NULL, f->n_seg, px, py, f->r1, f->r2, &phi, NULL, NULL) ? phi
+                                                                                 : INFINITY;
 }
 
 double fl_sdist_eval_near(const fl_sdist *f, const fl_sdist_near *near,
                           double x, double y)
 {
     double phi = 0.0;
-    term_chunk t;
-    t.n = 0;
-    for (size_t k = 0; k < near->n_seg; k++) {
-        const double *sg = f->seg + FL_SEG * near->seg[k];
-        if (beyond_reach(sg, x, y, near->r2))
-            continue;
-        chunk_add(&t, sg);
-        if (t.n == FL_TERM_CHUNK && !chunk_phi(&t, x, y, near->r1, near->r2, &phi))
-            return 0.0; /* on the route */
-    }
-    if (t.n && !chunk_phi(&t, x, y, near->r1, near->r2, &phi))
-        return 0.0;
-    if (!vertices_phi(f, near, x, y, &phi, NULL, NULL))
-        return 0.0; /* on a vertex */
+    if (!segments_sum(f, near->seg, near->n_seg, x, y, near->r1, near->r2, &phi, NULL, NULL) ||
+        !vertices_sum(f, near, x, y, &phi, NULL, NULL))
+        return 0.0; /* on the route */
     if (isinf(phi))
         return 0.0;
     if (!(phi > 0.0))
@@ -309,48 +321,15 @@ double fl_sdist_route_distance(const fl_sdist *f, double x, double y)
 
 /* Adds the chunk's terms to phi and its gradient (px, py), windowed, in
  * order; 0 when P lies on one of its segments. */
-static int chunk_sum(term_chunk *t, double x, double y, double r1, double r2,
-                     double *phi, double *px, double *py)
-{
-    chunk_terms(t, x, y, r1, r2);
-    for (int k = 0; k < t->n; k++) {
-        if (t->ok[k] == 0.0)
-            return 0;
-        if (t->w[k] > 0.0) {
-            *phi += t->phi[k];
-            *px += t->gx[k];
-            *py += t->gy[k];
-        }
-    }
-    t->n = 0;
-    return 1;
-}
-
 int fl_sdist_eval_near_grad(const fl_sdist *f, const fl_sdist_near *near,
                             double x, double y, double *c, double *gx,
                             double *gy)
 {
     double phi = 0.0, px = 0.0, py = 0.0;
-    const double r2w = near->r2;
     *gx = *gy = 0.0;
-    term_chunk t;
-    t.n = 0;
-    for (size_t k = 0; k < near->n_seg; k++) {
-        const double *sg = f->seg + FL_SEG * near->seg[k];
-        if (beyond_reach(sg, x, y, r2w))
-            continue;
-        chunk_add(&t, sg);
-        if (t.n == FL_TERM_CHUNK && !chunk_sum(&t, x, y, near->r1, near->r2, &phi, &px, &py)) {
-            *c = 0.0; /* on the route */
-            return 1;
-        }
-    }
-    if (t.n && !chunk_sum(&t, x, y, near->r1, near->r2, &phi, &px, &py)) {
-        *c = 0.0;
-        return 1;
-    }
-    if (!vertices_phi(f, near, x, y, &phi, &px, &py)) {
-        *c = 0.0; /* on a vertex */
+    if (!segments_sum(f, near->seg, near->n_seg, x, y, near->r1, near->r2, &phi, &px, &py) ||
+        !vertices_sum(f, near, x, y, &phi, &px, &py)) {
+        *c = 0.0; /* on the route */
         return 1;
     }
     if (isinf(phi)) {
