@@ -27,6 +27,7 @@ add_library(focusline SHARED
   foci.c
   roundabout_scan.c
   feature_batch.c
+  run_prepare.c
   roundabout.c
   geometry.c
   output.c

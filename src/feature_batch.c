@@ -91,6 +91,10 @@ OGRGeometryH fl_run_warp_geometry(run *r, const layer_job *job, OGRGeometryH g,
  * memory does not grow with the data. */
 #define FL_BATCH_FEATURES 4096
 #define FL_BATCH_VERTICES 262144
+/* While the model is set up, the reading thread reads on into at most
+ * this many batches (the set-up, not the reading, is what takes long:
+ * Munich's extract is 4 batches). */
+#define FL_READ_AHEAD 4
 
 typedef struct pending_geom {
     OGRGeometryH g;      /* working CRS when warp, else as it is */
@@ -152,6 +156,11 @@ void fl_run_free_batch(run *r)
     land(r);
     free_one(&r->batch);
     free_one(&r->flight);
+    for (size_t k = 0; k < r->n_ahead; k++)
+        free_one(&r->ahead[k]);
+    CPLFree(r->ahead);
+    r->ahead = NULL;
+    r->n_ahead = 0;
     for (int i = 0; i < r->n_warpers; i++)
         fl_geom_warper_clear(&r->warpers[i]);
     CPLFree(r->warpers);
@@ -226,7 +235,7 @@ static int write_batch(run *r, struct batch *b)
  * warp, and the one warped before it is written meanwhile. With more than
  * one thread the warp runs on threads of its own while this thread writes
  * and reads on, as ogr2ogr would; with one, it runs here. */
-static int send_batch(run *r, int last)
+static int pipeline_batch(run *r, int last)
 {
     land(r);
     struct batch *full = r->batch;
@@ -245,6 +254,40 @@ static int send_batch(run *r, int last)
         ok = ok && write_batch(r, r->flight);
     }
     return ok;
+}
+
+/* The batches held while the model was set up, then the one read last,
+ * through the pipeline in the order read, once the model is ready. What a
+ * failure leaves held, fl_run_drop_batch drops. */
+static int send_held(run *r, int last)
+{
+    if (!fl_run_await_model(r))
+        return 0;
+    r->ahead[r->n_ahead++] = r->batch; /* room for it: FL_READ_AHEAD + 1 */
+    r->batch = NULL;
+    for (size_t k = 0; k < r->n_ahead; k++) {
+        free_one(&r->batch); /* emptied by the pipeline: one too many now */
+        r->batch = r->ahead[k];
+        r->ahead[k] = NULL;
+        if (!pipeline_batch(r, last && k + 1 == r->n_ahead))
+            return 0;
+    }
+    r->n_ahead = 0;
+    return 1;
+}
+
+/* The batch read is full (or the source at its end): it goes to the warp,
+ * or is held while the model is still being set up. */
+static int send_batch(run *r, int last)
+{
+    if (!r->prepare_pending)
+        return pipeline_batch(r, last);
+    if (!last && r->n_ahead < FL_READ_AHEAD) {
+        r->ahead[r->n_ahead++] = r->batch;
+        r->batch = CPLCalloc(1, sizeof *r->batch);
+        return 1;
+    }
+    return send_held(r, last);
 }
 
 int fl_run_flush_batch(run *r)
@@ -315,6 +358,9 @@ void fl_run_drop_batch(run *r)
         drop_batch(r->batch);
     if (r->flight)
         drop_batch(r->flight);
+    for (size_t k = 0; k < r->n_ahead; k++)
+        free_one(&r->ahead[k]);
+    r->n_ahead = 0;
 }
 
 void fl_run_start_batch(run *r)
@@ -323,6 +369,7 @@ void fl_run_start_batch(run *r)
         return;
     r->batch = CPLCalloc(1, sizeof *r->batch);
     r->flight = CPLCalloc(1, sizeof *r->flight);
+    r->ahead = CPLCalloc(FL_READ_AHEAD + 1, sizeof *r->ahead);
     /* more than one thread: that many warp in the background, and this
      * one (warper 0) joins them once it has read the next batch */
     const int threads = fl_parallel_threads(r->n_threads);

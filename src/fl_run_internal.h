@@ -68,6 +68,12 @@ struct fl_run {
     int pipelined;              /* warps run in the background */
     fl_geom_warper *warpers;    /* one per thread of the batch warp */
     int n_warpers;
+    struct batch **ahead;       /* batches read while the model is set up */
+    size_t n_ahead;
+    struct fl_parallel_task *prepare_task; /* the model's set-up */
+    int prepare_pending;        /* started, not yet awaited */
+    fl_status prepare_status;
+    fl_error prepare_error;
 };
 
 #define FL_TRANSACTION_SIZE 100000
@@ -92,6 +98,9 @@ int fl_run_progress(run *r, double fraction);
 int fl_run_commit_group(run *r, int again);
 /* g made linear (consumed; curves approximated). */
 OGRGeometryH fl_run_linear(OGRGeometryH g);
+/* What the run does once its model is set up (the route's part of the
+ * quality report); 0 after a CPLError. */
+int fl_run_model_ready(run *r);
 
 /* roundabout_scan.c */
 /* Looks for the roundabouts the route runs along in the route's dataset
@@ -101,12 +110,26 @@ int fl_run_find_roundabouts(run *r, int n_src, GDALDatasetH *src);
 /* The kept roundabout that feature fid of job's layer belongs to, or -1. */
 int fl_run_kept_ring_of(const run *r, const layer_job *job, long long fid);
 
+/* run_prepare.c */
+/* Starts fl_model_prepare of r->model on a thread of its own; nothing may
+ * read the model until fl_run_await_model. With one thread (or none
+ * that can start), sets it up here and awaits it. 0 after a CPLError. */
+int fl_run_prepare_start(run *r);
+/* Waits for the set-up started (if any, and not yet awaited), then calls
+ * fl_run_model_ready; 0 after a CPLError (the set-up's own message). */
+int fl_run_await_model(run *r);
+/* Waits for a set-up still running, whatever it gives (a failed run). */
+void fl_run_prepare_stop(run *r);
+
 /* feature_batch.c */
 /* Reprojects, warps and reprojects back one geometry (consumed) on the
  * calling thread, measured for the report; NULL after a CPLError. */
 OGRGeometryH fl_run_warp_geometry(run *r, const layer_job *job, OGRGeometryH g,
                                   long long fid);
-/* Sets up the batch and one warper per thread (once per run). */
+/* Sets up the batch and one warper per thread (once per run). While the
+ * model's set-up runs (fl_run_prepare_start), up to FL_READ_AHEAD batches
+ * are read and held; then, or at the end of the source, the run awaits
+ * the model and warps them. */
 void fl_run_start_batch(run *r);
 /* A feature_fn: queues f (its attributes copied, its geometries taken) in
  * the run's batch (r->batch, r->warpers set up), warping and writing the
@@ -115,7 +138,7 @@ int fl_run_queue_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f);
 /* Warps the queued features (and waits for those in flight), measures
  * and writes them in the order read. 0 after a CPLError. */
 int fl_run_flush_batch(run *r);
-/* Forgets what is queued or in flight (after a failure), once the
+/* Forgets what is queued, held or in flight (after a failure), once the
  * background warp has stopped. */
 void fl_run_drop_batch(run *r);
 /* Releases the batch and the threads' warpers. */

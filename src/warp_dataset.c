@@ -816,8 +816,7 @@ static int build(run *r, int n_src, GDALDatasetH *src)
     fl_error err;
     if (fl_model_set_blend(r->model, (fl_blend)r->o->blend, &err) != FL_OK ||
         fl_model_set_separate_legs(r->model, r->o->separate_legs, &err) != FL_OK ||
-        fl_model_set_zoom_turns(r->model, r->o->zoom_turns, &err) != FL_OK ||
-        fl_model_prepare(r->model, r->n_threads, &err) != FL_OK) {
+        fl_model_set_zoom_turns(r->model, r->o->zoom_turns, &err) != FL_OK) {
         CPLError(CE_Failure, CPLE_AppDefined, "%s", err.message);
         return 0;
     }
@@ -866,12 +865,18 @@ static void fill_stats(run *r)
     snprintf(s->work_srs, sizeof s->work_srs, "%s", label);
 }
 
-/* The route lines of the model, for the distances of the quality report. */
+/* The quality report, before the features are read (it keeps a copy of
+ * each as it was); its route comes once the model is set up. */
 static int start_quality(run *r)
 {
     r->quality = fl_quality_new(r->model, r->w_old / 2.0, r->w_new / 2.0, r->tolerance,
                                 r->n_threads);
-    for (size_t i = 0; i < r->foci.n_lines; i++) {
+    return 1;
+}
+
+int fl_run_model_ready(run *r)
+{
+    for (size_t i = 0; r->quality && i < r->foci.n_lines; i++) {
         const fl_foci_line *l = &r->foci.lines[i];
         if (l->kind != FL_FOCUS_ROUTE)
             continue;
@@ -1028,6 +1033,10 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
         *usage = 1;
         return 0;
     }
+    /* the model is set up in the background while the output's layers are
+     * made and the first features read (feature_batch.c waits for it) */
+    if (!fl_run_prepare_start(r))
+        return 0;
     fl_geom_warper_init(&r->warper, r->model, r->tolerance);
     /* the route layer is written too, when it is not one of the sources */
     const int route_too =
@@ -1040,6 +1049,7 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
         ok = fl_run_progress(r, 0.0) && (i < n_src ? copy_dataset(r, src[i], NULL, 1)
                                             : copy_dataset(r, r->route_ds, r->route_layer, 0));
     }
+    ok = ok && fl_run_await_model(r); /* awaited already, unless no feature came */
     if (ok && r->out.multi_layer) {
         OGRSpatialReferenceH srs =
             o->t_srs ? fl_srs_from_user("-t_srs", o->t_srs) : fl_srs_clone(r->ref);
@@ -1084,6 +1094,7 @@ static int has_foci(const fl_warp_options *o)
 /* Releases what a run holds (not the run itself). */
 static void release(run *r)
 {
+    fl_run_prepare_stop(r); /* before the model goes */
     free_jobs(r);
     fl_geom_warper_clear(&r->warper);
     fl_run_free_batch(r);
@@ -1155,6 +1166,7 @@ GDALDatasetH fl_warp_dataset(const char *dest, GDALDatasetH dst_ds, int n_src,
         VSIUnlink(r.report_tmp); /* fails once renamed, as it should */
         CPLFree(r.report_tmp);
     }
+    fl_run_prepare_stop(&r); /* a failed run may leave it running */
     fl_quality_free(r.quality);
     fl_output_abandon(&r.out); /* after a commit, only frees what is left */
     usage = usage || r.usage;
@@ -1187,6 +1199,10 @@ fl_run *fl_run_open(const fl_warp_options *o, int n_src, GDALDatasetH *src)
     run *r = CPLCalloc(1, sizeof *r);
     r->o = o;
     if (!build(r, n_src, src)) {
+        fl_run_close(r);
+        return NULL;
+    }
+    if (!fl_run_prepare_start(r) || !fl_run_await_model(r)) {
         fl_run_close(r);
         return NULL;
     }

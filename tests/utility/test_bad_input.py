@@ -293,6 +293,21 @@ def test_two_layers_into_a_shp_name_are_refused_before_anything_is_written(tmp_p
           words=("output 'out.shp' (ESRI Shapefile) holds one layer, but the sources have 2",))
 
 
+def test_source_that_breaks_off_while_the_model_is_set_up(tmp_path):
+    """The flow model is set up in the background while the first features
+    are read: a source that breaks off then (the Munich extract cut at
+    500,000 bytes; -roundabouts none, so that nothing reads it before) fails
+    the run with the reading's message, once the set-up has stopped, and
+    leaves nothing behind."""
+    pbf = need(MUNICH)
+    cut = tmp_path / "cut.osm.pbf"
+    cut.write_bytes(pbf.read_bytes()[:500000])
+    err = fails(tmp_path, "-roundabouts", "none", "-route", pbf, "-route_layer",
+                "multilinestrings", "-route_where", TRAUMPFAD, "out.gpkg", "cut.osm.pbf",
+                words=("reading 'cut.osm.pbf' failed: ", "parsing"))
+    assert len(re.findall(r"^ERROR \d+: ", err, re.M)) == 1, err
+
+
 def test_failed_overwrite_keeps_the_old_output(tmp_path, town):
     out = tmp_path / "out.gpkg"
     run_ok(*ROUTE_ARGS, out, town)
