@@ -20,6 +20,7 @@ add_library(focusline SHARED
   flow_turns.c
   flow_index.c
   flow_memo.c
+  watch.c
   parallel.c
   densify.c
   options.c

@@ -28,6 +28,8 @@ const char *fl_status_string(fl_status status)
         return "non-finite value";
     case FL_ERR_NO_MEMORY:
         return "out of memory";
+    case FL_ERR_CANCELLED:
+        return "cancelled";
     }
     return "unknown status";
 }

@@ -107,6 +107,7 @@ typedef struct pending_feature {
     layer_job *job;
     OGRFeatureH out;     /* attributes and FID set, geometries to come */
     long long fid;       /* the source FID */
+    double fraction;     /* how much of its dataset was read with it */
     size_t first;        /* its geometries: geoms[first .. first + n) */
     int n;
 } pending_feature;
@@ -225,7 +226,7 @@ static int write_batch(run *r, struct batch *b)
         if (ok && r->in_transaction && r->stats.n_features % FL_TRANSACTION_SIZE == 0)
             ok = fl_run_commit_group(r, 1);
         if (ok && (r->stats.n_features & 255) == 0)
-            ok = fl_run_progress(r, r->fraction);
+            ok = fl_run_progress(r, pf->fraction);
     }
     drop_batch(b);
     return ok;
@@ -328,6 +329,7 @@ int fl_run_queue_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
     pending_feature *pf = &b->features[b->n_features++];
     pf->job = job;
     pf->fid = (long long)OGR_F_GetFID(f);
+    pf->fraction = r->fraction;
     pf->first = b->n_geoms;
     pf->n = kept;
     pf->out = OGR_F_Create(OGR_L_GetLayerDefn(job->dst));
@@ -345,6 +347,9 @@ int fl_run_queue_feature(run *r, void *ctx, OGRLayerH layer, OGRFeatureH f)
         if (pg->warp)
             b->n_vertices += vertex_count(pg->g);
     }
+    /* while the model is set up, its progress (and a stop) */
+    if (r->prepare_pending && (b->n_features & 255) == 0 && !fl_run_progress(r, 0.0))
+        return 0;
     if (b->n_features >= FL_BATCH_FEATURES || b->n_vertices >= FL_BATCH_VERTICES)
         return send_batch(r, 0);
     return 1;

@@ -16,6 +16,7 @@
 
 #include "fl_internal.h"
 #include "fl_parallel.h"
+#include "fl_watch.h"
 
 /* Nodes per tile side. */
 #define FL_TILE 32
@@ -203,6 +204,8 @@ typedef struct fl_flow {
     struct fl_flow_memo *memo; /* the exact integrations done while
                                 * warping (flow_memo.c), made once the
                                 * flow is built; NULL: none */
+    fl_watch *watch;       /* while it is built: the set-up's watch
+                            * (fl_watch.h), or NULL */
 } fl_flow;
 
 /* flow_memo.c: a bounded memo of displacements by the point's coordinates
@@ -441,6 +444,9 @@ typedef struct fl_legs_choice {
     const unsigned char *use; /* n_use flags, one per piece of a run (a
                                * ridge segment); NULL: all */
     size_t n_use;
+    int attempt;              /* FL_LEGS_AUTO's try, from 0 (with close
+                               * legs, try k takes [1 - 2^-k, 1 - 2^-k-1]
+                               * of the set-up's progress); -1: none */
 } fl_legs_choice;
 
 /* flow.c: builds the flow model of a model's route with the close legs

@@ -64,6 +64,8 @@ struct fl_model {
     size_t n_rings;
     struct fl_flow *flow; /* FL_BLEND_FLOW: built by fl_model_prepare,
                            * dropped by every change of the model */
+    fl_watch *watch;      /* during fl_model_prepare_watched only: the
+                           * caller's, else NULL */
 };
 
 /* A displacement vector. */

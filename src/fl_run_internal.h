@@ -14,6 +14,8 @@
 #include "fl_quality.h"
 #include "fl_run.h"
 
+#include <stdatomic.h>
+
 /* One source layer and where it goes. */
 typedef struct layer_job {
     OGRLayerH src, dst;
@@ -72,11 +74,18 @@ struct fl_run {
     size_t n_ahead;
     struct fl_parallel_task *prepare_task; /* the model's set-up */
     int prepare_pending;        /* started, not yet awaited */
+    atomic_int prepare_done;    /* set by the set-up's thread at its end */
+    fl_watch *watch;            /* the set-up's progress, while it runs */
+    double setup_share;         /* of the run's progress, the set-up's */
     fl_status prepare_status;
     fl_error prepare_error;
 };
 
 #define FL_TRANSACTION_SIZE 100000
+/* The flow model's set-up, as a share of a run's progress (on Munich it
+ * takes about 60 % of the run, on a generated city of 2 million vertices
+ * 85 %, on a route alone all of it). */
+#define FL_SETUP_SHARE 0.5
 
 
 /* warp_dataset.c */
@@ -91,7 +100,9 @@ int fl_run_for_each_feature(run *r, GDALDatasetH ds, OGRLayerH layer, feature_fn
 /* The CRS of a layer (the caller's copy): -s_srs overrides the sources'
  * own and fills in for any input without one; NULL after a CPLError. */
 OGRSpatialReferenceH fl_run_layer_srs(run *r, OGRLayerH l, GDALDatasetH ds, int is_source);
-/* Reports progress; 0 after a CPLError when the user cancelled. */
+/* Reports progress (while the model is set up in the background, the
+ * set-up's, whatever fraction says); 0 after a CPLError when the user
+ * cancelled. */
 int fl_run_progress(run *r, double fraction);
 /* Commits the open group of features (and starts the next when again);
  * 0 after a CPLError. */
@@ -115,11 +126,15 @@ int fl_run_kept_ring_of(const run *r, const layer_job *job, long long fid);
  * read the model until fl_run_await_model. With one thread (or none
  * that can start), sets it up here and awaits it. 0 after a CPLError. */
 int fl_run_prepare_start(run *r);
-/* Waits for the set-up started (if any, and not yet awaited), then calls
- * fl_run_model_ready; 0 after a CPLError (the set-up's own message). */
+/* Waits for the set-up started (if any, and not yet awaited), reporting
+ * its progress meanwhile, then calls fl_run_model_ready; 0 after a
+ * CPLError (the set-up's own message, or the progress callback's stop,
+ * which cancels the set-up). */
 int fl_run_await_model(run *r);
-/* Waits for a set-up still running, whatever it gives (a failed run). */
+/* Cancels a set-up still running and waits for it (a failed run). */
 void fl_run_prepare_stop(run *r);
+/* How far the set-up has come (1 once awaited). */
+double fl_run_setup_fraction(const run *r);
 
 /* feature_batch.c */
 /* Reprojects, warps and reprojects back one geometry (consumed) on the

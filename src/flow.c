@@ -739,8 +739,14 @@ static fl_status build_legs_flow(fl_flow *f, const fl_focus *ridges, size_t n,
                                    sizeof y[0], 2, gap, 2.0 * g->w1,
                                    0.0, NULL, err);
     }
+    /* the first 30 % of this build's share of the set-up's progress */
+    double lo, hi;
+    fl_watch_frame(f->watch, 0.0, 1.0, &lo, &hi);
+    fl_watch_frame(f->watch, lo, lo + 0.3 * (hi - lo), NULL, NULL);
+    m->watch = f->watch;
     if (st == FL_OK)
         st = fl_flow_build(m, n_threads, &f->legs_flow, err);
+    fl_watch_frame(f->watch, lo + 0.3 * (hi - lo), hi, NULL, NULL);
     fl_model_free(m);
     return st;
 }
@@ -789,6 +795,7 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
         return fl_set_error(err, FL_ERR_NO_MEMORY,
                             "out of memory for the flow model");
     f->frame = model->frame;
+    f->watch = model->watch;
     fl_status st = split_free_foci(f, model, err);
     if (st != FL_OK)
         goto fail;
@@ -823,6 +830,9 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
         }
         if (st == FL_OK && n_ridges)
             n_ridges = chosen_ridges(f, ridges, f->ridge_piece, n_ridges, legs);
+        if (st == FL_OK && legs->attempt >= 0 && f->leg_pieces > 0)
+            fl_watch_frame(f->watch, 1.0 - ldexp(1.0, -legs->attempt),
+                           1.0 - ldexp(1.0, -legs->attempt - 1), NULL, NULL);
         if (st == FL_OK && n_ridges)
             st = build_legs_flow(f, ridges, n_ridges, n_threads, err);
         if (st == FL_OK && f->legs_flow) {
@@ -892,20 +902,27 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
             f->nj = (long)ceil((y1 - y0) / h) + 1;
             f->ti = (f->ni + FL_TILE - 1) / FL_TILE;
             f->tj = (f->nj + FL_TILE - 1) / FL_TILE;
+            /* the stages' shares of the progress: what they took on
+             * Munich's route */
+            fl_watch_stage(f->watch, 0.0, 0.17, 0);
             st = fl_flow_grid_build(f, n_threads, err);
             if (st != FL_OK)
                 goto fail;
+            fl_watch_stage(f->watch, 0.17, 0.40, 0);
             if (st == FL_OK)
                 st = fl_flow_for_nodes(f, NULL, 0, n_threads, cap_node, NULL,
                                        err);
+            fl_watch_stage(f->watch, 0.40, 0.89, 0);
             if (st == FL_OK)
                 st = fl_flow_for_nodes(f, NULL, 0, n_threads, flow_node,
                                        NULL, err);
+            fl_watch_stage(f->watch, 0.89, 0.97, 0);
             if (st == FL_OK)
                 st = fl_flow_for_nodes(f, NULL, 0, n_threads, centre_node,
                                        NULL, err);
             if (st != FL_OK)
                 goto fail;
+            fl_watch_stage(f->watch, 0.97, 1.0, 0);
             st = fl_flow_repair(f, n_threads, err);
             if (st != FL_OK)
                 goto fail;

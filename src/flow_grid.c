@@ -160,7 +160,19 @@ static void for_tile_nodes(fl_flow *f, size_t t, fl_flow_node_fn fn, void *arg)
 static void run_tile(void *ctx, size_t k)
 {
     tiles_job *job = ctx;
+    if (fl_watch_stopped(job->flow->watch))
+        return; /* cancelled: the loop runs out at once */
     for_tile_nodes(job->flow, job->tiles[k], job->fn, job->arg);
+    fl_watch_step(job->flow->watch);
+}
+
+/* FL_ERR_CANCELLED when the set-up was asked to stop (its loops then left
+ * their work undone), else FL_OK. */
+static fl_status cancelled(const fl_flow *f, fl_error *err)
+{
+    return fl_watch_stopped(f->watch)
+               ? fl_set_error(err, FL_ERR_CANCELLED, "the flow model's set-up was cancelled")
+               : FL_OK;
 }
 
 fl_status fl_flow_for_nodes(fl_flow *f, const size_t *tiles, size_t n,
@@ -180,9 +192,10 @@ fl_status fl_flow_for_nodes(fl_flow *f, const size_t *tiles, size_t n,
         tiles = all;
     }
     tiles_job job = {f, tiles, fn, arg};
+    fl_watch_stage_units(f->watch, (long)n);
     fl_parallel_for(n, n_threads, run_tile, &job);
     free(all);
-    return FL_OK;
+    return cancelled(f, err);
 }
 
 static double field_of(const fl_flow_node *n, size_t field)
@@ -376,6 +389,8 @@ static void fill_tile(void *ctx, size_t k)
     fill_job *job = ctx;
     fl_flow *f = job->flow;
     const size_t t = job->tiles[k];
+    if (fl_watch_stopped(f->watch))
+        return;
     const long a = (long)(t % (size_t)f->ti), b = (long)(t / (size_t)f->ti);
     const double side = FL_TILE * f->p.h;
     fl_sdist_near terms;
@@ -388,6 +403,7 @@ static void fill_tile(void *ctx, size_t k)
     }
     for_tile_nodes(f, t, fill_node, &terms);
     fl_sdist_near_free(&terms);
+    fl_watch_step(f->watch);
 }
 
 /* Allocates and fills the listed tiles. */
@@ -403,11 +419,12 @@ static fl_status activate(fl_flow *f, size_t *list, size_t n, int n_threads,
     }
     fill_job job = {.flow = f, .tiles = list};
     atomic_init(&job.failed, 0);
+    fl_watch_stage_units(f->watch, (long)n);
     fl_parallel_for(n, n_threads, fill_tile, &job);
     if (atomic_load(&job.failed))
         return fl_set_error(err, FL_ERR_NO_MEMORY,
                             "out of memory for the flow model's grid");
-    return FL_OK;
+    return cancelled(f, err);
 }
 
 /* Non-zero when a node of active tile (a, b) within 4 nodes of its side

@@ -224,7 +224,7 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
 {
     *out = NULL;
     if (model->separate_legs != FL_LEGS_AUTO) {
-        const fl_legs_choice choice = {model->separate_legs != FL_LEGS_KEEP, NULL, 0};
+        const fl_legs_choice choice = {model->separate_legs != FL_LEGS_KEEP, NULL, 0, -1};
         fl_status st = fl_flow_build_with(model, &choice, n_threads, out, err);
         if (st == FL_OK && (*out)->legs_flow) {
             /* every run moves: what folds near them is repaired as far as
@@ -245,8 +245,8 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
     size_t pieces = 0;
     double at[2 * FL_FOLDS_LOOKED_AT];
     fl_status st = FL_OK;
-    for (;;) {
-        const fl_legs_choice choice = {1, use, pieces};
+    for (int attempt = 0;; attempt++) {
+        const fl_legs_choice choice = {1, use, pieces, attempt};
         fl_flow *f = NULL;
         st = fl_flow_build_with(model, &choice, n_threads, &f, err);
         if (st != FL_OK)
@@ -289,6 +289,8 @@ fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
                         fl_error *err)
 {
     const fl_status st = build_flow(model, n_threads, out, err);
+    if (st == FL_OK)
+        (*out)->watch = NULL; /* the caller's, and only while it builds */
     /* nothing changes the flow from here on: what its exact integrations
      * give may be kept (without the memo, only slower) */
     if (st == FL_OK && (*out)->tiles) {

@@ -53,7 +53,8 @@ typedef enum fl_status {
     FL_OK = 0,
     FL_ERR_INVALID_ARGUMENT = 1, /* a parameter is out of range or NULL */
     FL_ERR_NON_FINITE = 2,       /* a NaN or infinite coordinate or parameter */
-    FL_ERR_NO_MEMORY = 3         /* an allocation failed */
+    FL_ERR_NO_MEMORY = 3,        /* an allocation failed */
+    FL_ERR_CANCELLED = 4         /* stopped through fl_watch_cancel */
 } fl_status;
 
 #define FL_ERROR_MESSAGE_SIZE 512
@@ -326,6 +327,42 @@ FL_API fl_blend fl_model_get_blend(const fl_model *model);
  */
 FL_API fl_status fl_model_prepare(fl_model *model, int n_threads,
                                   fl_error *err);
+
+/** How far a set-up has come, and a way to stop it, for another thread. */
+typedef struct fl_watch fl_watch;
+
+/**
+ * A new watch, at 0 and not cancelled; NULL when out of memory. The caller
+ * owns it and frees it (fl_watch_free) once the set-up it watches has
+ * returned. One watch serves one set-up.
+ */
+FL_API fl_watch *fl_watch_new(void);
+
+/** Releases a watch; accepts NULL. */
+FL_API void fl_watch_free(fl_watch *watch);
+
+/**
+ * How far the set-up watched has come, from 0 to 1 (an estimate by its
+ * stages, never decreasing); 0 for NULL. Safe from any thread while the
+ * set-up runs.
+ */
+FL_API double fl_watch_fraction(const fl_watch *watch);
+
+/**
+ * Asks the set-up watched to stop as soon as it can (within a tile of its
+ * grid's work); it then fails with FL_ERR_CANCELLED. Safe from any thread;
+ * accepts NULL.
+ */
+FL_API void fl_watch_cancel(fl_watch *watch);
+
+/**
+ * fl_model_prepare that reports how far it has come to watch (NULL: as
+ * fl_model_prepare) and stops when another thread cancels it: it then
+ * fails with FL_ERR_CANCELLED, the model unprepared but otherwise
+ * unchanged. The watch stays the caller's.
+ */
+FL_API fl_status fl_model_prepare_watched(fl_model *model, int n_threads,
+                                          fl_watch *watch, fl_error *err);
 
 /**
  * Numbers of the prepared flow model, for reports: *folds_left the cells

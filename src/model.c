@@ -115,13 +115,22 @@ fl_blend fl_model_get_blend(const fl_model *model)
 
 fl_status fl_model_prepare(fl_model *model, int n_threads, fl_error *err)
 {
+    return fl_model_prepare_watched(model, n_threads, NULL, err);
+}
+
+fl_status fl_model_prepare_watched(fl_model *model, int n_threads,
+                                   fl_watch *watch, fl_error *err)
+{
     if (!model)
         return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
                             "fl_model_prepare: NULL model");
     unprepare(model);
     if (model->blend != FL_BLEND_FLOW)
         return FL_OK;
-    return fl_flow_build(model, n_threads, &model->flow, err);
+    model->watch = watch;
+    const fl_status st = fl_flow_build(model, n_threads, &model->flow, err);
+    model->watch = NULL;
+    return st;
 }
 
 void fl_model_flow_stats(const fl_model *model, long *folds_left,

@@ -151,7 +151,9 @@ int fl_run_progress(run *r, double fraction)
 {
     if (!r->o->progress)
         return 1;
-    const double done = r->progress_base + r->progress_span * fraction;
+    const double done = r->prepare_pending
+                            ? r->setup_share * fl_run_setup_fraction(r)
+                            : r->progress_base + r->progress_span * fraction;
     if (!r->o->progress(done > 1.0 ? 1.0 : done, "", r->o->progress_data)) {
         CPLError(CE_Failure, CPLE_UserInterrupt,
                  "interrupted by the progress callback: no output written");
@@ -1034,7 +1036,11 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
         return 0;
     }
     /* the model is set up in the background while the output's layers are
-     * made and the first features read (feature_batch.c waits for it) */
+     * made and the first features read (feature_batch.c waits for it); the
+     * flow model's set-up is the first part of the progress */
+    if (!fl_run_progress(r, 0.0))
+        return 0; /* nothing started yet */
+    r->setup_share = fl_model_get_blend(r->model) == FL_BLEND_FLOW ? FL_SETUP_SHARE : 0.0;
     if (!fl_run_prepare_start(r))
         return 0;
     fl_geom_warper_init(&r->warper, r->model, r->tolerance);
@@ -1044,8 +1050,8 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
     const int parts = n_src + route_too;
     int ok = 1;
     for (int i = 0; ok && i < parts; i++) {
-        r->progress_base = 0.95 * i / parts;
-        r->progress_span = 0.95 / parts;
+        r->progress_span = (0.95 - r->setup_share) / parts;
+        r->progress_base = r->setup_share + r->progress_span * i;
         ok = fl_run_progress(r, 0.0) && (i < n_src ? copy_dataset(r, src[i], NULL, 1)
                                             : copy_dataset(r, r->route_ds, r->route_layer, 0));
     }

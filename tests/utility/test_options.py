@@ -589,6 +589,46 @@ def test_progress_never_goes_backwards_with_a_separate_route_datasource(tmp_path
     assert calls == sorted(calls), f"progress went backwards: {calls}"
 
 
+def _long_route(tmp_path):
+    """An L-shaped route of 1.2 km (EPSG:3857 metres, default widths) and
+    2,000 points beside it: a flow model's set-up of some tenths of a
+    second."""
+    route = write_line(tmp_path / "route.gpkg", [(-600.0, 0.0), (0.0, 0.0), (0.0, 600.0)])
+    src = write_points(tmp_path / "src.gpkg",
+                       [(-590.0 + 0.3 * i, 5.0 + (i % 7)) for i in range(2000)])
+    return ["-route", str(route), "-legs", "keep"], src
+
+
+def test_the_flow_models_set_up_is_the_first_half_of_the_progress(tmp_path, lib):
+    """The set-up runs on threads of its own; the thread that called reports
+    its progress meanwhile: first the set-up's, up to 0.5, then the
+    features', up to 1, never going back."""
+    args, src = _long_route(tmp_path)
+    res, calls, _, _, _ = warp_with_progress(lib, args, tmp_path / "out.gpkg", [src],
+                                             lambda c: 1)
+    assert res
+    assert calls[0] == 0.0 and calls[-1] == 1.0
+    assert calls == sorted(calls), f"progress went backwards: {calls}"
+    in_set_up = sorted(set(c for c in calls if 0.0 < c <= 0.5))
+    assert len(in_set_up) >= 5, calls
+    assert 0.5 in calls  # the set-up done, before any feature is written
+
+
+def test_a_stop_during_the_set_up_cancels_it_and_writes_nothing(tmp_path, lib):
+    args, src = _long_route(tmp_path)
+    before = listing(tmp_path)
+    dest = tmp_path / "out.gpkg"
+    res, calls, err_no, msg, usage = warp_with_progress(
+        lib, args, dest, [src], lambda c: 0 if c[-1] > 0.1 else 1)
+    assert not res
+    assert 0.1 < calls[-1] < 0.5  # stopped in the set-up, which then ended
+    assert err_no == 9  # CPLE_UserInterrupt
+    assert "interrupted by the progress callback" in msg
+    assert usage == 0
+    assert not dest.exists() and temporaries(tmp_path) == []
+    assert listing(tmp_path) == before
+
+
 def _two_layer_source(tmp_path):
     return write_layers(tmp_path / "src.gpkg", [
         {"name": name, "geom": ogr.wkbPoint,
