@@ -124,6 +124,32 @@ def test_cancelling_stops_the_run_and_leaves_no_output(qgis_app, town_layer, tmp
     assert not [p for p in os.listdir(tmp_path) if "focusline-tmp" in p]
 
 
+def test_cancelling_during_the_set_up_stops_it(qgis_app, town_layer, tmp_path):
+    """The flow model's set-up is the first half of the progress bar: a
+    Cancel while it runs stops it there, and nothing is written."""
+    from qgis.core import QgsProcessingException, QgsProcessingFeedback
+
+    class CancelInTheSetUp(QgsProcessingFeedback):
+        seen = []
+
+        def setProgress(self, progress):  # noqa: N802
+            super().setProgress(progress)
+            self.seen.append(progress)
+            if progress > 5.0:
+                self.cancel()
+
+    feedback = CancelInTheSetUp()
+    out = tmp_path / "cancelled.gpkg"
+    with pytest.raises(QgsProcessingException, match="Cancelled: no output was written"):
+        run("focusline:warpmap", {"INPUTS": [town_layer("streets")],
+                                  "ROUTE": town_layer("route"), "OUTPUT": str(out)},
+            feedback=feedback)
+    assert any(0.0 < p < 50.0 for p in feedback.seen)
+    assert 5.0 < max(feedback.seen) < 50.0, feedback.seen
+    assert not out.exists()
+    assert not [p for p in os.listdir(tmp_path) if "focusline-tmp" in p]
+
+
 @pytest.mark.parametrize("params, message", [
     ({"WIDTH_OLD": 40, "WIDTH_NEW": 8}, "need 0 < old width <= new width"),
     ({"UNITS": 2}, "paper units (cm, mm) need -scale"),
