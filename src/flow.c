@@ -740,7 +740,7 @@ static fl_status build_legs_flow(fl_flow *f, const fl_focus *ridges, size_t n,
                                    0.0, NULL, err);
     }
     /* the first 30 % of this build's share of the set-up's progress */
-    double lo, hi;
+    double lo = 0.0, hi = 1.0; /* as they are without a watch */
     fl_watch_frame(f->watch, 0.0, 1.0, &lo, &hi);
     fl_watch_frame(f->watch, lo, lo + 0.3 * (hi - lo), NULL, NULL);
     m->watch = f->watch;
