@@ -77,6 +77,8 @@ struct fl_run {
     atomic_int prepare_done;    /* set by the set-up's thread at its end */
     fl_watch *watch;            /* the set-up's progress, while it runs */
     double setup_share;         /* of the run's progress, the set-up's */
+    double reported;            /* the progress reported last */
+    int report_again;           /* report it even when it has not moved */
     fl_status prepare_status;
     fl_error prepare_error;
 };
@@ -104,6 +106,8 @@ OGRSpatialReferenceH fl_run_layer_srs(run *r, OGRLayerH l, GDALDatasetH ds, int 
  * set-up's, whatever fraction says); 0 after a CPLError when the user
  * cancelled. */
 int fl_run_progress(run *r, double fraction);
+/* Reports progress done (0 to 1 of the whole run); the same. */
+int fl_run_progress_at(run *r, double done);
 /* Commits the open group of features (and starts the next when again);
  * 0 after a CPLError. */
 int fl_run_commit_group(run *r, int again);

@@ -15,9 +15,10 @@
 #include <cpl_multiproc.h>
 
 /* How often a waiting reading thread looks at the set-up, and at least
- * how often it then calls the progress callback (seconds). */
+ * how often it then calls the progress callback, moved or not, so that a
+ * stop is seen (seconds). */
 #define FL_SETUP_POLL 0.01
-#define FL_SETUP_REPORT 0.25
+#define FL_SETUP_REPORT 1.0
 
 static void prepare(void *ctx, size_t i, int thread)
 {
@@ -71,25 +72,28 @@ int fl_run_await_model(run *r)
 {
     if (!r->prepare_pending)
         return 1;
-    /* the set-up's progress while it runs; a stop cancels it */
-    double last = -1.0, since = FL_SETUP_REPORT;
+    /* the set-up's progress while it runs (fl_run_progress says only what
+     * moved, and once a while what did not); a stop cancels it */
+    double since = 0.0;
     while (r->prepare_task && !atomic_load(&r->prepare_done)) {
-        const double now = fl_watch_fraction(r->watch);
-        if (now != last || since >= FL_SETUP_REPORT) {
-            if (!fl_run_progress(r, 0.0)) {
-                fl_run_prepare_stop(r);
-                return 0; /* said why: interrupted */
-            }
-            last = now;
+        r->report_again = since >= FL_SETUP_REPORT;
+        if (r->report_again)
             since = 0.0;
+        if (!fl_run_progress(r, 0.0)) {
+            fl_run_prepare_stop(r);
+            return 0; /* said why: interrupted */
         }
         CPLSleep(FL_SETUP_POLL);
         since += FL_SETUP_POLL;
     }
+    r->report_again = 0;
     if (finish(r) != FL_OK) {
         CPLError(CE_Failure, CPLE_AppDefined, "%s", r->prepare_error.message);
         return 0;
     }
+    /* the set-up done: its share in full */
+    if (r->setup_share > 0.0 && !fl_run_progress_at(r, r->setup_share))
+        return 0;
     return fl_run_model_ready(r);
 }
 

@@ -151,9 +151,22 @@ int fl_run_progress(run *r, double fraction)
 {
     if (!r->o->progress)
         return 1;
-    const double done = r->prepare_pending
-                            ? r->setup_share * fl_run_setup_fraction(r)
-                            : r->progress_base + r->progress_span * fraction;
+    if (!r->prepare_pending)
+        return fl_run_progress_at(r, r->progress_base + r->progress_span * fraction);
+    /* while the model is set up, its progress: only what moved (or, when
+     * asked, a sign of life) */
+    const double done = r->setup_share * fl_run_setup_fraction(r);
+    if (done <= r->reported && !r->report_again)
+        return 1;
+    return fl_run_progress_at(r, done);
+}
+
+int fl_run_progress_at(run *r, double done)
+{
+    if (!r->o->progress)
+        return 1;
+    r->reported = done;
+    r->report_again = 0;
     if (!r->o->progress(done > 1.0 ? 1.0 : done, "", r->o->progress_data)) {
         CPLError(CE_Failure, CPLE_UserInterrupt,
                  "interrupted by the progress callback: no output written");
