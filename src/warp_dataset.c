@@ -579,18 +579,31 @@ static void free_jobs(run *r)
     r->n_jobs = 0;
 }
 
+/* Whether layer l of ds can be read: its definition and geometry type
+ * come without a failure (a VRT layer whose source layer is missing says
+ * so the first time it is looked at, and never again). 0 after a
+ * CPLError naming the layer. */
+static int layer_readable(GDALDatasetH ds, OGRLayerH l)
+{
+    CPLErrorReset();
+    (void)OGR_L_GetLayerDefn(l);
+    (void)OGR_L_GetGeomType(l);
+    if (CPLGetLastErrorType() == CE_Failure) {
+        CPLError(CE_Failure, CPLE_AppDefined, "cannot read layer '%s' of '%s': %s",
+                 OGR_L_GetName(l), GDALGetDescription(ds), fl_last_error());
+        return 0;
+    }
+    return 1;
+}
+
 /* Creates the output layer for src. */
 static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
 {
     const fl_warp_options *o = r->o;
-    CPLErrorReset();
+    if (!layer_readable(ds, src))
+        return 0;
     OGRFeatureDefnH sdefn = OGR_L_GetLayerDefn(src);
     const OGRwkbGeometryType type = OGR_GT_GetLinear(OGR_L_GetGeomType(src));
-    if (CPLGetLastErrorType() == CE_Failure) {
-        CPLError(CE_Failure, CPLE_AppDefined, "cannot read layer '%s' of '%s': %s",
-                 OGR_L_GetName(src), GDALGetDescription(ds), fl_last_error());
-        return 0;
-    }
     layer_job job;
     memset(&job, 0, sizeof job);
     job.src = src;
@@ -751,6 +764,12 @@ static int build(run *r, int n_src, GDALDatasetH *src)
     r->n_threads = threads_from_config();
     if (o->s_srs && !(r->s_srs = fl_srs_from_user("-s_srs", o->s_srs)))
         return 0;
+    /* every source layer looked at once before anything reads it: the
+     * first look is the one that tells a broken layer */
+    for (int i = 0; i < n_src; i++)
+        for (int k = 0; k < GDALDatasetGetLayerCount(src[i]); k++)
+            if (!layer_readable(src[i], GDALDatasetGetLayer(src[i], k)))
+                return 0;
     if (!locate_route(r, n_src, src))
         return 0;
 

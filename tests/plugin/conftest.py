@@ -15,6 +15,10 @@ BINARY = os.environ.get("FOCUSLINE_OGRFOCUSLINE",
 LIBRARY = os.environ.get("FOCUSLINE_LIBRARY",
                          os.path.join(ROOT, "build", "src", "libfocusline.so"))
 TOWN = os.path.join(ROOT, "testdata", "town.gpkg")
+SHARED = os.environ.get("FOCUSLINE_SHARED_DATA",
+                        os.path.join(os.path.dirname(ROOT), "shared", "data"))
+MUNICH = os.path.join(SHARED, "munich_altstadt", "munchen.osm.pbf")
+TRAUMPFAD = "name = 'Traumpfad München-Venedig'"
 
 
 

@@ -7,7 +7,7 @@ import subprocess
 
 import pytest
 
-from conftest import ROOT, TOWN, assert_same_layer, features, ogrfocusline
+from conftest import MUNICH, ROOT, TOWN, TRAUMPFAD, assert_same_layer, features, ogrfocusline
 
 PLUGIN = os.path.join(ROOT, "plugin", "focusline")
 
@@ -105,6 +105,47 @@ def test_distortion_grid_equals_the_grid_of_ogrfocusline(qgis_app, town_layer, t
                  for f in layer.getFeatures())
     want = sorted((a["axis"], a["value"], len(p)) for a, p in expected.values())
     assert got == want
+
+
+def test_warp_map_of_layers_of_an_osm_pbf(qgis_app, tmp_path):
+    """Layers of an OSM .pbf, as QGIS opens them: QGIS exports each to a
+    GeoPackage of one layer named after the file, and QGIS 3.22 still gives
+    the .pbf's layer name for it, which that file does not hold. The
+    plugin reads the layer the file holds: every feature is warped, as
+    ogrfocusline warps the same layers (0 features before)."""
+    if not os.path.exists(MUNICH):
+        pytest.skip("no shared Munich data")
+    from qgis.core import QgsProject, QgsVectorLayer
+    layers = []
+    for uri, name in (("%s|layername=lines" % MUNICH, "lines"),
+                      ("%s|layername=multipolygons" % MUNICH, "multipolygons"),
+                      ("%s|layername=multilinestrings|subset=%s" % (MUNICH, TRAUMPFAD),
+                       "route")):
+        layer = QgsVectorLayer(uri, name, "ogr")
+        assert layer.isValid(), uri
+        QgsProject.instance().addMapLayer(layer, False)
+        layers.append(layer)
+    try:
+        out = str(tmp_path / "plugin.gpkg")
+        run("focusline:warpmap", {"INPUTS": layers[:2], "ROUTE": layers[2],
+                                  "WIDTH_OLD": 8, "WIDTH_NEW": 40, "UNITS": 1,
+                                  "OUTPUT": out})
+    finally:
+        QgsProject.instance().removeAllMapLayers()
+    vrt = tmp_path / "in.vrt"
+    vrt.write_text("<OGRVRTDataSource>" + "".join(
+        "<OGRVRTLayer name='%s'><SrcDataSource shared='0'>%s</SrcDataSource>"
+        "<SrcLayer>%s</SrcLayer></OGRVRTLayer>" % (n, MUNICH, n)
+        for n in ("lines", "multipolygons")) + "</OGRVRTDataSource>")
+    ref = str(tmp_path / "ref.gpkg")
+    code, err = ogrfocusline("-q", "-route", MUNICH, "-route_layer", "multilinestrings",
+                             "-route_where", TRAUMPFAD, ref, vrt)
+    assert code == 0, err
+    for name, count in (("lines", 3785), ("multipolygons", 3052)):
+        got, want = features(out, name), features(ref, name)
+        assert len(got) == len(want) == count, name
+        # QGIS's export numbers the features anew: compared as sets of shapes
+        assert sorted(p for _, p in got.values()) == sorted(p for _, p in want.values())
 
 
 def test_cancelling_stops_the_run_and_leaves_no_output(qgis_app, town_layer, tmp_path):

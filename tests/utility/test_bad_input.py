@@ -293,6 +293,21 @@ def test_two_layers_into_a_shp_name_are_refused_before_anything_is_written(tmp_p
           words=("output 'out.shp' (ESRI Shapefile) holds one layer, but the sources have 2",))
 
 
+def test_vrt_layer_whose_source_layer_is_missing(tmp_path, town):
+    """A VRT layer whose source layer does not exist says so only the first
+    time it is looked at: with the flow model, the search for roundabouts
+    looked first and the layer was written empty without a word. Every
+    source layer is now looked at before anything reads it."""
+    (tmp_path / "src.vrt").write_text(
+        "<OGRVRTDataSource><OGRVRTLayer name='streets'><SrcDataSource>%s</SrcDataSource>"
+        "<SrcLayer>streets</SrcLayer></OGRVRTLayer><OGRVRTLayer name='ghost'>"
+        "<SrcDataSource>%s</SrcDataSource><SrcLayer>nothere</SrcLayer></OGRVRTLayer>"
+        "</OGRVRTDataSource>" % (town, town))
+    fails(tmp_path, "-route", town, *ROUTE_ARGS, "out.gpkg", "src.vrt",
+          words=("cannot read layer 'ghost' of 'src.vrt': ",
+                 "Failed to find layer 'nothere'"))
+
+
 def test_source_that_breaks_off_while_the_model_is_set_up(tmp_path):
     """The flow model is set up in the background while the first features
     are read: a source that breaks off then (the Munich extract cut at

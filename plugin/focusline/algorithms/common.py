@@ -161,6 +161,23 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
 
     # -- inputs ---------------------------------------------------------
 
+    @staticmethod
+    def layer_in_file(path, layer_name):
+        """The layer of path to read for a layer that QGIS made compatible:
+        layer_name when path holds it; else, where QGIS exported the layer
+        to a file of one layer (named after the file) but gave the source's
+        layer name (QGIS 3.22 does so for an OSM .pbf layer), that layer.
+        Anything else is left to the library, which names what it cannot
+        read."""
+        from osgeo import ogr
+        ds = ogr.Open(path)
+        if ds is None:
+            return layer_name
+        names = [ds.GetLayer(i).GetName() for i in range(ds.GetLayerCount())]
+        if layer_name in names or len(names) != 1:
+            return layer_name
+        return names[0]
+
     def ogr_layer(self, parameters, name, context, feedback):
         """(path, layer name) of a source parameter as OGR can open it; a
         memory layer, a database table or a selection is exported to a
@@ -172,7 +189,8 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
         path, layer = self.parameterAsCompatibleSourceLayerPathAndLayerName(
             parameters, name, context, ["gpkg", "shp", "geojson", "fgb"], "gpkg",
             feedback)
-        return path, layer or os.path.splitext(os.path.basename(path))[0]
+        return path, self.layer_in_file(
+            path, layer or os.path.splitext(os.path.basename(path))[0])
 
     @staticmethod
     def write_vrt(path, layers):

@@ -77,7 +77,7 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
                 name = "%s_%d" % (base, k)
                 k += 1
             used.add(name.lower())
-            entries.append((name, path, src_layer))
+            entries.append((name, path, self.layer_in_file(path, src_layer)))
         sources = [self.write_vrt(os.path.join(workdir, "inputs.vrt"), entries)]
         args = self.build_options(parameters, context, feedback, workdir)
         report = self.parameterAsFileOutput(parameters, self.REPORT, context)
