@@ -137,8 +137,6 @@ int fl_run_prepare_start(run *r);
 int fl_run_await_model(run *r);
 /* Cancels a set-up still running and waits for it (a failed run). */
 void fl_run_prepare_stop(run *r);
-/* How far the set-up has come (1 once awaited). */
-double fl_run_setup_fraction(const run *r);
 
 /* feature_batch.c */
 /* Reprojects, warps and reprojects back one geometry (consumed) on the

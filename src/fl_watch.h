@@ -28,13 +28,13 @@ struct fl_watch {
  * further, then put it back). Building thread only. */
 void fl_watch_frame(fl_watch *w, double lo, double hi, double *old_lo,
                     double *old_hi);
-/* The next stage: [s0, s1] of the frame, in `units` units (0: as many as
- * its first loop declares; a stage without units is done when the next
- * one starts). Building thread only, between loops. */
-void fl_watch_stage(fl_watch *w, double s0, double s1, long units);
-/* A loop of `units` units starts: the first loop of a stage declared
- * without units spans it; later loops only fill what is left. Building
- * thread only. */
+/* The next stage: [s0, s1] of the frame, in as many units as its first
+ * loop declares (a stage without a loop is done when the next one
+ * starts). Building thread only, between loops. */
+void fl_watch_stage(fl_watch *w, double s0, double s1);
+/* A loop of `units` units starts: the first loop of a stage spans it;
+ * later loops of the stage only fill what is left. Building thread
+ * only. */
 void fl_watch_stage_units(fl_watch *w, long units);
 /* One unit of the current stage done; from any of the loop's threads. */
 void fl_watch_step(fl_watch *w);

@@ -904,25 +904,25 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
             f->tj = (f->nj + FL_TILE - 1) / FL_TILE;
             /* the stages' shares of the progress: what they took on
              * Munich's route */
-            fl_watch_stage(f->watch, 0.0, 0.17, 0);
+            fl_watch_stage(f->watch, 0.0, 0.17);
             st = fl_flow_grid_build(f, n_threads, err);
             if (st != FL_OK)
                 goto fail;
-            fl_watch_stage(f->watch, 0.17, 0.40, 0);
+            fl_watch_stage(f->watch, 0.17, 0.40);
             if (st == FL_OK)
                 st = fl_flow_for_nodes(f, NULL, 0, n_threads, cap_node, NULL,
                                        err);
-            fl_watch_stage(f->watch, 0.40, 0.89, 0);
+            fl_watch_stage(f->watch, 0.40, 0.89);
             if (st == FL_OK)
                 st = fl_flow_for_nodes(f, NULL, 0, n_threads, flow_node,
                                        NULL, err);
-            fl_watch_stage(f->watch, 0.89, 0.97, 0);
+            fl_watch_stage(f->watch, 0.89, 0.97);
             if (st == FL_OK)
                 st = fl_flow_for_nodes(f, NULL, 0, n_threads, centre_node,
                                        NULL, err);
             if (st != FL_OK)
                 goto fail;
-            fl_watch_stage(f->watch, 0.97, 1.0, 0);
+            fl_watch_stage(f->watch, 0.97, 1.0);
             st = fl_flow_repair(f, n_threads, err);
             if (st != FL_OK)
                 goto fail;

@@ -63,11 +63,6 @@ int fl_run_prepare_start(run *r)
     return 1;
 }
 
-double fl_run_setup_fraction(const run *r)
-{
-    return r->prepare_pending ? fl_watch_fraction(r->watch) : 1.0;
-}
-
 int fl_run_await_model(run *r)
 {
     if (!r->prepare_pending)

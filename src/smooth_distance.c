@@ -201,25 +201,38 @@ static int vert_add(vert_chunk *t, const double *v, double x, double y, double r
     return 1;
 }
 
+/* Adds the n terms of a chunk computed side by side (defined where
+ * defined[k] > 0, weight w, integral phi_k, gradient g) to phi (and, when
+ * px is not NULL, to (px, py)) in order, skipping those of weight 0; 0 when
+ * one is not defined (P on its segment or vertex). */
+FL_EACH_CALLER static int add_terms(int n, const double *defined, const double *w,
+                                    const double *phi_k, const double *gx,
+                                    const double *gy, double *phi, double *px,
+                                    double *py)
+{
+    for (int k = 0; k < n; k++) {
+        if (!(defined[k] > 0.0))
+            return 0;
+        if (!(w[k] > 0.0))
+            continue;
+        *phi += phi_k[k];
+        if (px) {
+            *px += gx[k];
+            *py += gy[k];
+        }
+    }
+    return 1;
+}
+
 /* Adds the vertex chunk's terms to phi (and, when px is not NULL, their
  * gradient to (px, py)), windowed, in order; 0 when P lies on a vertex. */
 static int vert_sum(vert_chunk *t, double r1, double r2, double *phi, double *px,
                     double *py)
 {
     vert_terms(t, r1, r2);
-    for (int k = 0; k < t->n; k++) {
-        if (!(t->r2[k] > 0.0))
-            return 0;
-        if (!(t->w[k] > 0.0))
-            continue;
-        *phi += t->phi[k];
-        if (px) {
-            *px += t->gx[k];
-            *py += t->gy[k];
-        }
-    }
+    const int n = t->n;
     t->n = 0;
-    return 1;
+    return add_terms(n, t->r2, t->w, t->phi, t->gx, t->gy, phi, px, py);
 }
 
 /* The listed vertices' part of phi (and its gradient when px is not
@@ -242,19 +255,9 @@ FL_EACH_CALLER static int chunk_sum(term_chunk *t, double x, double y, double r1
                      double *phi, double *px, double *py)
 {
     chunk_terms(t, x, y, r1, r2);
-    for (int k = 0; k < t->n; k++) {
-        if (t->ok[k] == 0.0)
-            return 0;
-        if (!(t->w[k] > 0.0))
-            continue;
-        *phi += t->phi[k];
-        if (px) {
-            *px += t->gx[k];
-            *py += t->gy[k];
-        }
-    }
+    const int n = t->n;
     t->n = 0;
-    return 1;
+    return add_terms(n, t->ok, t->w, t->phi, t->gx, t->gy, phi, px, py);
 }
 
 /* The part of phi (and its gradient when px is not NULL) of the n

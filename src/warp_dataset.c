@@ -155,7 +155,7 @@ int fl_run_progress(run *r, double fraction)
         return fl_run_progress_at(r, r->progress_base + r->progress_span * fraction);
     /* while the model is set up, its progress: only what moved (or, when
      * asked, a sign of life) */
-    const double done = r->setup_share * fl_run_setup_fraction(r);
+    const double done = r->setup_share * fl_watch_fraction(r->watch);
     if (done <= r->reported && !r->report_again)
         return 1;
     return fl_run_progress_at(r, done);

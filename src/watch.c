@@ -61,13 +61,13 @@ void fl_watch_frame(fl_watch *w, double lo, double hi, double *old_lo,
     w->hi = hi;
 }
 
-void fl_watch_stage(fl_watch *w, double s0, double s1, long units)
+void fl_watch_stage(fl_watch *w, double s0, double s1)
 {
     if (!w || fl_watch_stopped(w))
         return; /* what is cancelled does not go on */
     w->s0 = w->lo + (w->hi - w->lo) * s0;
     w->s1 = w->lo + (w->hi - w->lo) * s1;
-    w->units = units;
+    w->units = 0;
     atomic_store(&w->done, 0);
     publish(w, w->s0);
 }
