@@ -32,6 +32,7 @@ add_library(focusline SHARED
   roundabout.c
   geometry.c
   output.c
+  output_fields.c
   display.c
   quality.c
   warp_dataset.c

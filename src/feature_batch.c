@@ -190,6 +190,34 @@ static void warp_pending(void *ctx, size_t i, int thread)
         pg->failed = 1;
 }
 
+/* Writes a feature with its source's FID. Where the output refuses that
+ * FID (an OpenFileGDB table numbers from 1, a Shapefile or GeoJSON source
+ * from 0), the feature is written with a new one, and so are the rest of
+ * its layer, with a warning once: as ogr2ogr without -preserve_fid. */
+static int write_feature(layer_job *job, OGRFeatureH out, long long src_fid)
+{
+    if (job->new_fids)
+        OGR_F_SetFID(out, OGRNullFID);
+    if (OGR_L_CreateFeature(job->dst, out) == OGRERR_NONE)
+        return 1;
+    if (job->new_fids || OGR_F_GetFID(out) == OGRNullFID)
+        return 0;
+    char *why = CPLStrdup(CPLGetLastErrorMsg());
+    OGR_F_SetFID(out, OGRNullFID);
+    const int ok = OGR_L_CreateFeature(job->dst, out) == OGRERR_NONE;
+    if (ok) {
+        job->new_fids = 1;
+        CPLError(CE_Warning, CPLE_AppDefined,
+                 "layer '%s': the output did not take feature %lld's id (%s); "
+                 "its features get new ids from there on",
+                 OGR_L_GetName(job->src), src_fid, why);
+    } else {
+        CPLError(CE_Failure, CPLE_AppDefined, "%s", why); /* the first reason */
+    }
+    CPLFree(why);
+    return ok;
+}
+
 /* Measures and writes a warped batch in the order read, and empties it. */
 static int write_batch(run *r, struct batch *b)
 {
@@ -217,7 +245,7 @@ static int write_batch(run *r, struct batch *b)
             }
             OGR_F_SetGeomFieldDirectly(pf->out, k, g);
         }
-        if (ok && OGR_L_CreateFeature(pf->job->dst, pf->out) != OGRERR_NONE) {
+        if (ok && !write_feature(pf->job, pf->out, pf->fid)) {
             CPLError(CE_Failure, CPLE_AppDefined, "cannot write feature %lld of layer '%s': %s",
                      pf->fid, OGR_L_GetName(pf->job->dst), fl_last_error());
             ok = 0;

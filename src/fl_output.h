@@ -6,6 +6,7 @@
 #define FL_OUTPUT_H
 
 #include <gdal.h>
+#include <ogr_api.h>
 
 typedef struct fl_output {
     char *dest;          /* the destination the user named */
@@ -23,6 +24,15 @@ const char *fl_unique_name(char ***names, const char *want);
 
 /* fl_unique_name over the layer names used so far in the output. */
 const char *fl_output_layer_name(fl_output *out, const char *want);
+
+/* Creates source field fd in output layer dst of a dataset of driver drv
+ * (output_fields.c): as String where drv has no fields of its list or
+ * Binary type, as Real where it has no Integer64 fields, and not at all
+ * where drv refuses it, with a warning each that names it with layer.
+ * Returns the field's index in dst, or -1 when it was left out. fd and
+ * layer stay the caller's. */
+int fl_output_create_field(GDALDriverH drv, OGRLayerH dst, const char *layer,
+                           OGRFieldDefnH fd);
 
 /* Picks the driver (format, or guessed from dest's extension like ogr2ogr),
  * refuses an existing dest unless overwrite, and creates the dataset under

@@ -23,6 +23,7 @@ typedef struct layer_job {
     int *field_map;  /* source field i -> output field field_map[i] */
     int n_geom;      /* geometry fields written */
     int fid_field;   /* source field holding the output FID, or -1 */
+    int new_fids;    /* the output refused a source FID: new ones from then on */
     OGRCoordinateTransformationH to_work, to_out;
 } layer_job;
 

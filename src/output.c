@@ -110,7 +110,15 @@ static int rename_dataset(const char *from, const char *to)
  * loose files beside it. */
 static int holds_several_layers(GDALDriverH drv, const char *dest)
 {
-    static const char *const per_file[] = {"ESRI Shapefile", "CSV", "MapInfo File"};
+    /* a file holds one layer, a directory one per file */
+    static const char *const per_file[] = {"ESRI Shapefile", "CSV", "MapInfo File",
+                                           "FlatGeobuf"};
+    /* several layers when read, one written: DXF and DGN write one layer
+     * of entities, GPX its fixed waypoints, routes and tracks */
+    static const char *const writes_one[] = {"DXF", "DGN", "GPX"};
+    for (size_t i = 0; i < sizeof writes_one / sizeof writes_one[0]; i++)
+        if (EQUAL(GDALGetDriverShortName(drv), writes_one[i]))
+            return 0;
     for (size_t i = 0; i < sizeof per_file / sizeof per_file[0]; i++) {
         if (!EQUAL(GDALGetDriverShortName(drv), per_file[i]))
             continue;

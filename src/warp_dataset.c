@@ -629,20 +629,10 @@ static int add_job(run *r, GDALDatasetH ds, OGRLayerH src, int is_source)
     }
     const int n_fields = OGR_FD_GetFieldCount(sdefn);
     job.field_map = CPLMalloc((size_t)(n_fields + 1) * sizeof(int));
-    for (int i = 0; ok && i < n_fields; i++) {
-        OGRFieldDefnH fd = OGR_FD_GetFieldDefn(sdefn, i);
-        if (OGR_L_CreateField(job.dst, fd, TRUE) != OGRERR_NONE) {
-            CPLError(CE_Failure, CPLE_AppDefined, "cannot create field '%s' of layer '%s': %s",
-                     OGR_Fld_GetNameRef(fd), name, fl_last_error());
-            ok = 0;
-            break;
-        }
-        /* by name: a driver may put the field elsewhere (GPX has fixed
-         * fields) or launder its name (Shapefile), then it was appended */
-        OGRFeatureDefnH ddefn = OGR_L_GetLayerDefn(job.dst);
-        const int by_name = OGR_FD_GetFieldIndex(ddefn, OGR_Fld_GetNameRef(fd));
-        job.field_map[i] = by_name >= 0 ? by_name : OGR_FD_GetFieldCount(ddefn) - 1;
-    }
+    for (int i = 0; ok && i < n_fields; i++)
+        job.field_map[i] =
+            fl_output_create_field(r->out.driver, job.dst, OGR_L_GetName(src),
+                                   OGR_FD_GetFieldDefn(sdefn, i));
     /* a source field named like the output's FID column gives the FID */
     job.fid_field = -1;
     if (ok && OGR_L_GetFIDColumn(job.dst)[0])

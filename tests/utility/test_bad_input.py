@@ -273,15 +273,15 @@ def test_error_messages_say_it_once_and_keep_the_reason(tmp_path, town, case):
 
 
 def test_failed_run_into_a_shp_directory_leaves_no_files_of_other_layers(tmp_path):
-    # layer b cannot be written to a shapefile (a Binary field): the run
-    # fails after layer a was written, and must leave nothing at all
+    # layer b cannot be written to a shapefile (a geometry collection): the
+    # run fails after layer a was written, and must leave nothing at all
     write_layers(tmp_path / "src.gpkg", [
         {"name": "a", "geom": ogr.wkbPoint, "features": [{"wkt": "POINT (50 40)"}]},
-        {"name": "b", "geom": ogr.wkbPoint, "fields": [("blob", ogr.OFTBinary)],
-         "features": [{"wkt": "POINT (50 45)"}]}])
+        {"name": "b", "geom": ogr.wkbGeometryCollection,
+         "features": [{"wkt": "GEOMETRYCOLLECTION (POINT (50 45))"}]}])
     fails(tmp_path, "-f", "ESRI Shapefile", "-focus_point", 50, 50, 10, 20, "-frame", 0, 0,
           100, 100, "outdir", "src.gpkg", dest="outdir",
-          words=("cannot create field 'blob' of layer 'b'", "Binary"))
+          words=("cannot create layer 'b'", "not supported in shapefiles"))
 
 
 def test_two_layers_into_a_shp_name_are_refused_before_anything_is_written(tmp_path):

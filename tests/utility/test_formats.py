@@ -9,7 +9,7 @@ from osgeo import gdal, ogr
 
 from conftest import (KREMS, MUNICH, TOWN_COUNTS, TRAUMPFAD, TOWN_X0, TOWN_Y0, extract_layers,
                       layer_names, listing, max_diff, need, open_vector, read_features, run,
-                      run_ok, summary, temporaries, town_route, vertices)
+                      run_ok, summary, temporaries, town_route, vertices, write_line)
 
 ROUTE_ARGS = ("-route_layer", "route")
 
@@ -71,7 +71,10 @@ def test_of_is_a_synonym_of_f(tmp_path, town, streets):
     run_ok("-of", "FlatGeobuf", "-lco", "SPATIAL_INDEX=NO", "-route", town, *ROUTE_ARGS, out,
            src)
     assert open_vector(out).GetDriver().ShortName == "FlatGeobuf"
-    streets_match(out, ref)
+    # a name without .fgb is a directory to GDAL's driver, of a file per layer
+    assert sorted(p.name for p in out.iterdir()) == ["focus_lines.fgb", "route.fgb",
+                                                     "streets.fgb"]
+    streets_match(out, ref, "streets")
 
 
 def test_gpx_waypoints_keep_their_names_and_positions(tmp_path, town):
@@ -180,6 +183,100 @@ def test_shapefile_directory_output_holds_every_layer(tmp_path, town):
     assert sorted(p.name for p in out.glob("*.shp")) == sorted(
         f"{n}.shp" for n in list(TOWN_COUNTS) + ["focus_lines"])
     assert listing(tmp_path) == ["outdir"] + sorted(f"outdir/{p.name}" for p in out.iterdir())
+
+
+def test_flatgeobuf_directory_output_holds_every_layer(tmp_path, town, streets):
+    # a FlatGeobuf directory holds a layer per file, as a Shapefile one does
+    out = tmp_path / "fgbdir"
+    run_ok("-f", "FlatGeobuf", "-lco", "SPATIAL_INDEX=NO", *ROUTE_ARGS, out, town)
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        f"{n}.fgb" for n in list(TOWN_COUNTS) + ["focus_lines"])
+    ds = open_vector(out)
+    counts = {ds.GetLayer(i).GetName(): ds.GetLayer(i).GetFeatureCount()
+              for i in range(ds.GetLayerCount())}
+    assert counts == dict(TOWN_COUNTS, focus_lines=16)
+    streets_match(out / "streets.fgb", streets[1])
+
+
+# Fields and feature ids that the output format cannot take as they are.
+# A GeoJSON layer in EPSG:25832 with list and Integer64 properties and the
+# ids 0 and 1: two lines 6 and 12 m beside the middle of a route along
+# y = 100, which the warp (W0 8 m, W1 40 m) pushes beyond 20 m from it.
+
+def _route_and_lists(tmp_path):
+    route = write_line(tmp_path / "route.geojson", [(689900.0, 100.0), (690100.0, 100.0)],
+                       srs=25832)
+    src = tmp_path / "arr.geojson"
+    feats = [{"type": "Feature", "id": i,
+              "properties": {"tags": ["a", "b"], "ints": [1, 2], "big": 12345678901234 + i,
+                             "name": f"street {i}"},
+              "geometry": {"type": "LineString", "coordinates": [[689990.0, 106.0 + 6 * i],
+                                                                 [690010.0, 106.0 + 6 * i]]}}
+             for i in range(2)]
+    src.write_text(json.dumps({"type": "FeatureCollection", "crs": {
+        "type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::25832"}},
+        "features": feats}))
+    return route, src
+
+
+@pytest.mark.parametrize("fmt,name,big_type", [
+    ("ESRI Shapefile", "outdir", "Integer64"), ("FlatGeobuf", "out.fgb", "Integer64"),
+    ("MapInfo File", "out.tab", "Real")])
+def test_list_fields_are_written_as_text_where_the_format_has_none(tmp_path, fmt, name,
+                                                                   big_type):
+    # ogr2ogr drops such fields with an error (Shapefile, MapInfo) or stops
+    # at the first feature (FlatGeobuf); the values go as OGR writes them
+    # as text, as the GeoPackage driver does by itself
+    route, src = _route_and_lists(tmp_path)
+    out = tmp_path / name
+    _, err = run_ok("-route", route, "-f", fmt, out, src)
+    for field, kind in (("tags", "StringList"), ("ints", "IntegerList")):
+        assert (f"field '{field}' of layer 'arr' is written as String: {fmt} has no "
+                f"{kind} fields") in err, err
+    assert ("field 'big' of layer 'arr' is written as Real" in err) == (big_type == "Real")
+    # (FlatGeobuf's spatial index orders them along a curve)
+    got = sorted(read_features(out / "arr.shp" if fmt == "ESRI Shapefile" else out),
+                 key=lambda f: f[1]["name"])
+    assert [a["tags"] for _, a, _ in got] == ["(2:a,b)"] * 2
+    assert [a["ints"] for _, a, _ in got] == ["(2:1,2)"] * 2
+    assert [a["big"] for _, a, _ in got] == [12345678901234, 12345678901235]
+    assert [a["name"] for _, a, _ in got] == ["street 0", "street 1"]
+    ds = open_vector(out / "arr.shp" if fmt == "ESRI Shapefile" else out)
+    defn = ds.GetLayer(0).GetLayerDefn()
+    assert defn.GetFieldDefn(defn.GetFieldIndex("tags")).GetTypeName() == "String"
+    assert defn.GetFieldDefn(defn.GetFieldIndex("big")).GetTypeName() == big_type
+    assert all(min(p[1] for p in g.GetPoints()) > 120.0 for _, _, g in got)
+
+
+def test_fields_a_fixed_schema_cannot_create_are_left_out_with_a_warning(tmp_path):
+    # DXF has fixed fields: the geometries are written, the fields named
+    route, src = _route_and_lists(tmp_path)
+    out = tmp_path / "out.dxf"
+    _, err = run_ok("-route", route, out, src)
+    for field in ("tags", "ints", "big", "name"):
+        assert f"field '{field}' of layer 'arr' is left out: DXF layer does not support" \
+            in err, err
+    got = read_features(out)
+    assert len(got) == 2
+    assert all(min(p[1] for p in g.GetPoints()) > 120.0 for _, _, g in got)
+
+
+def test_feature_ids_the_output_refuses_are_renumbered(tmp_path):
+    # an OpenFileGDB table numbers its features from 1; a GeoJSON (or
+    # Shapefile) source from 0
+    route, src = _route_and_lists(tmp_path)
+    out = tmp_path / "out.gdb"
+    _, err = run_ok("-route", route, out, src)
+    assert ("layer 'arr': the output did not take feature 0's id (Only 32 bit positive "
+            "integers FID supported by FileGDB); its features get new ids from there on") \
+        in err, err
+    assert err.count("the output did not take feature") == 2  # arr and the route
+    got = read_features(out, "arr")
+    assert [(fid, a["name"], a["big"]) for fid, a, _ in got] == [
+        (1, "street 0", 12345678901234), (2, "street 1", 12345678901235)]
+    assert all(min(p[1] for p in g.GetGeometryRef(0).GetPoints()) > 120.0
+               for _, _, g in got)
+    assert len(read_features(out, "route")) == 1
 
 
 def test_multi_layer_source_to_a_shp_name_keeps_every_layer_inside_the_output(tmp_path, town):
