@@ -1,4 +1,5 @@
-add_executable(ogrfocusline ogrfocusline.c)
+find_package(Threads REQUIRED)
+add_executable(ogrfocusline ogrfocusline.c stop_signals.c)
 target_compile_options(ogrfocusline PRIVATE ${FOCUSLINE_WARNINGS})
-target_link_libraries(ogrfocusline PRIVATE focusline GDAL::GDAL)
+target_link_libraries(ogrfocusline PRIVATE focusline GDAL::GDAL Threads::Threads)
 install(TARGETS ogrfocusline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

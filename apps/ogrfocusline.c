@@ -3,12 +3,14 @@
  * ogr2ogr: general options, open the sources, call, close.
  */
 #include "focusline_ogr.h"
+#include "stop_signals.h"
 
 #include <cpl_conv.h>
 #include <cpl_error.h>
 #include <cpl_string.h>
 #include <gdal.h>
 
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -109,6 +111,14 @@ static void print_summary(const fl_warp_stats *s, const char *dest)
                 s->n_invalid, s->n_non_finite);
 }
 
+/* GDAL's messages as usual, but for the library's "interrupted by the
+ * progress callback" after a signal stopped the run: main says why. */
+static void CPL_STDCALL after_signal_quiet(CPLErr cls, CPLErrorNum no, const char *msg)
+{
+    if (!(no == CPLE_UserInterrupt && fl_stop_signals_received(CPLGetErrorHandlerUserData())))
+        CPLDefaultErrorHandler(cls, no, msg);
+}
+
 int main(int argc, char **argv)
 {
     for (int i = 1; i < argc; i++) {
@@ -121,11 +131,14 @@ int main(int argc, char **argv)
             return 0;
         }
     }
+    /* before any other thread starts: they all leave the signals to it */
+    fl_stop_signals *stop = fl_stop_signals_new();
     early_config(argc, argv);
     GDALAllRegister();
     argc = GDALGeneralCmdLineProcessor(argc, &argv, GDAL_OF_VECTOR);
     if (argc < 1) {
         GDALDestroyDriverManager();
+        fl_stop_signals_free(stop);
         return argc == 0 ? 0 : 1;
     }
 
@@ -137,14 +150,21 @@ int main(int argc, char **argv)
         fl_warp_options_for_binary_clear(&bin);
         CSLDestroy(argv);
         GDALDestroyDriverManager();
+        fl_stop_signals_free(stop);
         return 1;
     }
     fl_warp_stats stats;
     memset(&stats, 0, sizeof stats);
     fl_warp_options_set_stats(opts, &stats);
-    /* progress goes to stdout: not when the dataset goes there too */
-    if (bin.progress && !bin.quiet && !STARTS_WITH_CI(bin.dest, "/vsistdout"))
+    /* progress goes to stdout: not when the dataset goes there too; a
+     * signal stops the run through the progress callback */
+    const int show = bin.progress && !bin.quiet && !STARTS_WITH_CI(bin.dest, "/vsistdout");
+    if (stop) {
+        fl_stop_signals_set_progress(stop, show ? GDALTermProgress : NULL, NULL);
+        fl_warp_options_set_progress(opts, fl_stop_signals_progress, stop);
+    } else if (show) {
         fl_warp_options_set_progress(opts, GDALTermProgress, NULL);
+    }
 
     const int n_src = CSLCount(bin.sources);
     GDALDatasetH *src = CPLCalloc((size_t)n_src, sizeof *src);
@@ -157,9 +177,15 @@ int main(int argc, char **argv)
             status = 1;
         }
     }
+    if (status == 0 && fl_stop_signals_received(stop))
+        status = 1; /* before the run: nothing to stop */
     if (status == 0) {
         int usage_error = 0;
+        if (stop)
+            CPLPushErrorHandlerEx(after_signal_quiet, stop);
         GDALDatasetH out = fl_warp_dataset(bin.dest, NULL, n_src, src, opts, &usage_error);
+        if (stop)
+            CPLPopErrorHandler();
         if (!out) {
             status = 1;
             if (usage_error)
@@ -181,5 +207,12 @@ int main(int argc, char **argv)
     fl_warp_options_for_binary_clear(&bin);
     CSLDestroy(argv);
     GDALDestroyDriverManager();
+    const int sig = fl_stop_signals_received(stop);
+    fl_stop_signals_free(stop);
+    if (sig) {
+        fprintf(stderr, "ogrfocusline: stopped by signal %d (%s); the output was not written\n",
+                sig, sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP");
+        return 128 + sig;
+    }
     return status;
 }

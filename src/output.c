@@ -69,35 +69,61 @@ static void remove_dataset(GDALDriverH drv, const char *path)
     CPLPopErrorHandler();
 }
 
-/* Renames the dataset at from (a directory, or the files GDAL lists for
- * it, all named like from) to to. GDALRenameDataset cannot be used: its
- * fallback opens raster datasets only. */
+/* The files next to the temporary dataset at path that are its own: every
+ * name in its folder that starts with its name without the extension and
+ * a dot (a.focusline-tmp-<pid>.), which holds the process id, so that
+ * none is anybody else's. GDAL's file list of a dataset can leave some out
+ * (the .xsd that GML writes, the .dat, .id and .map of a MapInfo table
+ * that failed half way). A CSL of full paths, the caller's. */
+static char **own_files(const char *path)
+{
+    char *dir = CPLStrdup(CPLGetPath(path));
+    char *prefix = CPLStrdup(CPLSPrintf("%s.", CPLGetBasename(path)));
+    char **names = VSIReadDir(dir[0] ? dir : ".");
+    char **files = NULL;
+    for (char **n = names; n && *n; n++)
+        if (strncmp(*n, prefix, strlen(prefix)) == 0)
+            files = CSLAddString(files, CPLFormFilename(dir, *n, NULL));
+    CSLDestroy(names);
+    CPLFree(prefix);
+    CPLFree(dir);
+    return files;
+}
+
+/* Deletes the temporary dataset at path: as its driver knows, then every
+ * file of its own that is left. */
+static void remove_temporary(GDALDriverH drv, const char *path)
+{
+    remove_dataset(drv, path);
+    char **files = own_files(path);
+    for (char **f = files; f && *f; f++)
+        VSIUnlink(*f);
+    CSLDestroy(files);
+}
+
+/* Renames the temporary dataset at from (a directory, or the files of its
+ * own, own_files) to to, each file keeping what follows its name's first
+ * part (a.focusline-tmp-1.shp.xml -> out.shp.xml). GDALRenameDataset
+ * cannot be used: its fallback opens raster datasets only. */
 static int rename_dataset(const char *from, const char *to)
 {
     VSIStatBufL st;
     if (VSIStatL(from, &st) == 0 && VSI_ISDIR(st.st_mode))
         return VSIRename(from, to) == 0;
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    GDALDatasetH ds = GDALOpenEx(from, GDAL_OF_VECTOR, NULL, NULL, NULL);
-    char **files = ds ? GDALGetFileList(ds) : NULL;
-    if (ds)
-        GDALClose(ds);
-    CPLPopErrorHandler();
+    char **files = own_files(from);
     if (!files)
         return VSIRename(from, to) == 0;
-    char *base = CPLStrdup(CPLGetBasename(from));
+    const size_t skip = strlen(CPLGetBasename(from)) + 1;
     char *to_dir = CPLStrdup(CPLGetPath(to));
     char *to_base = CPLStrdup(CPLGetBasename(to));
     int ok = 1;
     for (char **f = files; *f && ok; f++) {
-        if (!EQUAL(CPLGetBasename(*f), base))
-            continue; /* not one of this dataset's own files */
-        const char *ext = CPLGetExtension(*f);
-        char *target = CPLStrdup(CPLFormFilename(to_dir, to_base, ext[0] ? ext : NULL));
+        const char *rest = CPLGetFilename(*f) + skip;
+        char *target = CPLStrdup(CPLFormFilename(to_dir, CPLSPrintf("%s.%s", to_base, rest),
+                                                 NULL));
         ok = VSIRename(*f, target) == 0;
         CPLFree(target);
     }
-    CPLFree(base);
     CPLFree(to_dir);
     CPLFree(to_base);
     CSLDestroy(files);
@@ -181,7 +207,7 @@ int fl_output_open(fl_output *out, const char *dest, const char *format,
                                       (long)getpid());
         out->path = CPLStrdup(CPLFormFilename(CPLGetPath(dest), name,
                                               ext[0] ? ext : NULL));
-        remove_dataset(out->driver, out->path); /* a leftover of a crash */
+        remove_temporary(out->driver, out->path); /* a leftover of a crash */
     }
     out->ds = GDALCreate(out->driver, out->path, 0, 0, 0, GDT_Unknown, dsco);
     if (!out->ds) {
@@ -267,7 +293,7 @@ void fl_output_abandon(fl_output *out)
         out->ds = NULL;
     }
     if (out->path && !out->in_place)
-        remove_dataset(out->driver, out->path);
+        remove_temporary(out->driver, out->path);
     CPLFree(out->path);
     out->path = NULL;
     CPLFree(out->dest);

@@ -2,11 +2,13 @@
 nothing left behind (no output, no temporary file). Also -overwrite."""
 import os
 import re
+import signal
+import subprocess
 
 import pytest
 from osgeo import ogr
 
-from conftest import (MUNICH, TOWN_X0, TOWN_Y0, TRAUMPFAD, layer_names, listing, need,
+from conftest import (BINARY, MUNICH, TOWN_X0, TOWN_Y0, TRAUMPFAD, layer_names, listing, need,
                       read_features, run, run_ok, temporaries, write_layers, write_points, xy)
 
 ROUTE_ARGS = ("-route_layer", "route")
@@ -352,3 +354,31 @@ def test_full_output_when_it_is_closed(tmp_path, town):
                 words=("writing 'out.gpkg' failed: ", "database or disk is full"))
     assert "no transaction is active" not in err
     assert len(err) < 1000
+
+
+# Ctrl-C (SIGINT), SIGTERM and SIGHUP stop a run as a cancelled progress
+# does: nothing is left of the output being written, an existing output
+# stays as it was, and the exit status is 128 + the signal's number.
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
+def test_a_signal_stops_the_run_and_leaves_the_old_output(tmp_path, sig):
+    pbf = need(MUNICH)
+    args = ["-overwrite", "-route", pbf, "-route_layer", "multilinestrings", "-route_where",
+            TRAUMPFAD, "out.gpkg", pbf]
+    (tmp_path / "out.gpkg").write_bytes(b"an older output")
+    env = dict(os.environ, PROJ_NETWORK="OFF")
+    proc = subprocess.Popen([str(BINARY), "-progress", *map(str, args)], cwd=tmp_path,
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    # the first progress ("0") comes once the model's set-up has started,
+    # long before the run's end (about 2 s, more under the sanitizers)
+    assert proc.stdout.read(1) == b"0"
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=120)
+    err = err.decode()
+    assert proc.returncode == 128 + sig, err
+    name = signal.Signals(sig).name
+    assert f"ogrfocusline: stopped by signal {int(sig)} ({name}); the output was not written" \
+        in err, err
+    assert "progress callback" not in err and "wrote" not in err, err
+    assert listing(tmp_path) == ["out.gpkg"]
+    assert (tmp_path / "out.gpkg").read_bytes() == b"an older output"

@@ -279,6 +279,34 @@ def test_feature_ids_the_output_refuses_are_renumbered(tmp_path):
     assert len(read_features(out, "route")) == 1
 
 
+def test_files_a_driver_writes_beside_the_dataset_are_renamed_with_it(tmp_path):
+    # GML writes its schema as out.xsd beside out.gml, which GDAL's list of
+    # the dataset's files leaves out: it was left under the temporary name
+    route, src = _route_and_lists(tmp_path)
+    run_ok("-route", route, tmp_path / "out.gml", src)
+    assert [p for p in listing(tmp_path) if p.startswith("out.")] == ["out.gml", "out.xsd"]
+    assert 'schemaLocation="http://ogr.maptools.org/ out.xsd"' in (
+        tmp_path / "out.gml").read_text()
+    assert [a["name"] for _, a, _ in read_features(tmp_path / "out.gml")] == [
+        "street 0", "street 1"]
+
+
+def test_a_mapinfo_table_that_fails_half_way_leaves_none_of_its_files(tmp_path):
+    # a table is four files (.tab, .dat, .id, .map); the source breaks off
+    # after 2,500 features
+    route = write_line(tmp_path / "route.geojson", [(689900.0, 100.0), (690100.0, 100.0)],
+                       srs=25832)
+    lines = [json.dumps({"type": "Feature", "properties": {"n": i}, "geometry": {
+        "type": "Point", "coordinates": [690000.0 + 0.1 * i, 110.0]}}) for i in range(3000)]
+    lines.insert(2500, '{"type": "Feature", "properties": {"n":')
+    (tmp_path / "broken.geojsonl").write_text("\n".join(lines) + "\n")
+    rc, _, err = run("-route", route, "-s_srs", "EPSG:25832", "out.tab", "broken.geojsonl",
+                     cwd=tmp_path)
+    assert rc == 1, err
+    assert "reading 'broken.geojsonl' failed: JSON parsing error" in err
+    assert listing(tmp_path) == ["broken.geojsonl", "route.geojson"]
+
+
 def test_multi_layer_source_to_a_shp_name_keeps_every_layer_inside_the_output(tmp_path, town):
     # as ogr2ogr does (it makes out.shp a folder), or by refusing: never by
     # writing the other layers as loose files beside the output
