@@ -36,7 +36,8 @@ typedef struct fl_foci {
 void fl_foci_clear(fl_foci *foci);
 
 /* Adds every line string of g (a linear geometry in the working CRS; points
- * and polygons are ignored) as one polyline. Returns the number added. */
+ * and polygons are ignored) that has two distinct vertices as one polyline.
+ * Returns the number added. */
 size_t fl_foci_add_lines(fl_foci *foci, OGRGeometryH g, fl_focus_kind kind,
                          double w_old, double w_new, double damping);
 

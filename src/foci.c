@@ -74,7 +74,10 @@ size_t fl_foci_add_lines(fl_foci *foci, OGRGeometryH g, fl_focus_kind kind,
     const OGRwkbGeometryType t = wkbFlatten(OGR_G_GetGeometryType(g));
     if (t == wkbLineString) {
         const int n = OGR_G_GetPointCount(g);
-        if (n < 2)
+        int distinct = 0; /* a segment needs two distinct vertices */
+        for (int i = 1; i < n && !distinct; i++)
+            distinct = OGR_G_GetX(g, i) != OGR_G_GetX(g, 0) || OGR_G_GetY(g, i) != OGR_G_GetY(g, 0);
+        if (!distinct)
             return 0;
         fl_foci_line *l = new_line(foci, (size_t)n);
         OGR_G_GetPoints(g, l->x, sizeof(double), l->y, sizeof(double), NULL, 0);

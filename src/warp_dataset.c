@@ -800,10 +800,15 @@ static int build(run *r, int n_src, GDALDatasetH *src)
         ok = fl_srs_transform(r->ref, r->work, &ct) &&
              (!ct || OGR_G_Transform(rr.collection, ct) == OGRERR_NONE);
         OCTDestroyCoordinateTransformation(ct);
-        if (ok)
-            fl_foci_add_lines(&r->foci, rr.collection, FL_FOCUS_ROUTE, r->w_old, r->w_new,
-                              r->damping);
-        else
+        if (ok && !fl_foci_add_lines(&r->foci, rr.collection, FL_FOCUS_ROUTE, r->w_old,
+                                     r->w_new, r->damping)) {
+            CPLError(CE_Failure, CPLE_AppDefined,
+                     "the route layer '%s' of '%s' has no segment: its lines%s have no two "
+                     "distinct vertices",
+                     OGR_L_GetName(r->route_layer), GDALGetDescription(r->route_src_ds),
+                     o->route_where ? " matching -route_where" : "");
+            ok = 0;
+        } else if (!ok)
             CPLError(CE_Failure, CPLE_AppDefined,
                      "the route cannot be transformed into the working CRS");
     }

@@ -93,6 +93,18 @@ def test_route_layer_of_points(tmp_path, town):
           words=("route layer 'pois'", "has no line geometries"))
 
 
+def test_route_whose_lines_have_no_segment(tmp_path, town):
+    # a line of one point repeated (a track recorded standing still) gave
+    # no focus line, and the map was written unwarped without a word
+    write_layers(tmp_path / "still.gpkg", [
+        {"name": "track", "geom": ogr.wkbLineString, "srs": 25833, "features": [
+            {"wkt": "LINESTRING (500400 5800300, 500400 5800300, 500400 5800300)"},
+            {"wkt": "LINESTRING (500500 5800300, 500500 5800300)"}]}])
+    fails(tmp_path, "-route", "still.gpkg", "out.gpkg", town,
+          words=("the route layer 'track' of 'still.gpkg' has no segment: its lines have no "
+                 "two distinct vertices",))
+
+
 def test_route_where_matching_nothing(tmp_path, town):
     fails(tmp_path, *ROUTE_ARGS, "-route_where", "name = 'no such route'", "out.gpkg", town,
           words=("has no line geometries matching -route_where",))
