@@ -33,6 +33,7 @@ add_library(focusline SHARED
   geometry.c
   output.c
   output_fields.c
+  captured_errors.c
   display.c
   quality.c
   warp_dataset.c

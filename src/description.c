@@ -5,6 +5,7 @@
  * driver's options mean exactly what the program's mean.
  */
 #include "fl_description.h"
+#include "fl_ogr_internal.h"
 
 #include <cpl_conv.h>
 #include <cpl_error.h>
@@ -203,12 +204,17 @@ static int parse_element(const char *file, const char *dir, const CPLXMLNode *no
 
 static char **from_file(const char *file)
 {
+    /* the parser's reason in one message with the file's name */
+    fl_captured cap;
+    fl_capture_push(&cap);
     CPLXMLNode *root = CPLParseXMLFile(file);
-    if (!root) {
+    fl_capture_pop(&cap);
+    if (!root)
         CPLError(CE_Failure, CPLE_AppDefined, "%s: not a valid XML file: %s", file,
-                 CPLGetLastErrorMsg()[0] ? CPLSPrintf("%s", CPLGetLastErrorMsg()) : "unreadable");
+                 cap.failure ? cap.failure : "unreadable");
+    fl_capture_clear(&cap);
+    if (!root)
         return NULL;
-    }
     const CPLXMLNode *top = CPLGetXMLNode(root, "=" FL_ROOT);
     char **argv = NULL, **sources = NULL;
     int ok = top != NULL;

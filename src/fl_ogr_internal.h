@@ -19,6 +19,21 @@ static inline const char *fl_last_error(void)
     return CPLSPrintf("%s", CPLGetLastErrorMsg());
 }
 
+/* GDAL's errors held while a call runs (captured_errors.c): the last
+ * failure (its message and number, NULL and CPLE_None when there was
+ * none) and the first 20 warnings. Push before the call; pop after it,
+ * which passes the warnings on, in order, and keeps the failure for the
+ * caller until fl_capture_clear. Pushes and pops nest as GDAL's handlers
+ * do. */
+typedef struct fl_captured {
+    CPLErrorNum failure_no;
+    char *failure;
+    char **warnings;
+} fl_captured;
+void fl_capture_push(fl_captured *c);
+void fl_capture_pop(fl_captured *c);
+void fl_capture_clear(fl_captured *c);
+
 /* How a length given by the user is to be read. */
 typedef enum fl_length_unit {
     FL_UNIT_WORK = 0, /* plain number: working CRS units */

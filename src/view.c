@@ -167,11 +167,10 @@ static int add_display_layers(fl_view *v)
     return ok;
 }
 
-fl_view *fl_view_open(const char *name)
+/* Opens the view; after a CPLError NULL. Errors are held (fl_captured)
+ * by fl_view_open, which gives the last one with the description's name. */
+static fl_view *open_view(char **args)
 {
-    char **args = fl_description_to_argv(name);
-    if (!args)
-        return NULL;
     /* the program's parser takes a destination before the sources: a
      * placeholder, never written */
     char **with_dest = CSLInsertString(args, 0, "/vsimem/focusline-view-unused");
@@ -179,7 +178,6 @@ fl_view *fl_view_open(const char *name)
     v->options = fl_warp_options_new(with_dest, &v->bin);
     CSLDestroy(with_dest);
     if (!v->options) {
-        CPLError(CE_Failure, CPLE_AppDefined, "%s: %s", name, CPLSPrintf("%s", CPLGetLastErrorMsg()));
         fl_view_close(v);
         return NULL;
     }
@@ -189,7 +187,7 @@ fl_view *fl_view_open(const char *name)
         v->src[i] = GDALOpenEx(v->bin.sources[i], GDAL_OF_VECTOR | GDAL_OF_VERBOSE_ERROR, NULL,
                                (const char *const *)v->bin.open_options, NULL);
         if (!v->src[i]) {
-            CPLError(CE_Failure, CPLE_OpenFailed, "%s: cannot open source '%s': %s", name,
+            CPLError(CE_Failure, CPLE_OpenFailed, "cannot open source '%s': %s",
                      v->bin.sources[i], CPLSPrintf("%s", CPLGetLastErrorMsg()));
             fl_view_close(v);
             return NULL;
@@ -202,11 +200,26 @@ fl_view *fl_view_open(const char *name)
             ok = add_layer(v, v->src[i], GDALDatasetGetLayer(v->src[i], k), 1);
     ok = ok && add_display_layers(v);
     if (!ok) {
-        CPLError(CE_Failure, CPLE_AppDefined, "%s: %s", name,
-                 CPLSPrintf("%s", CPLGetLastErrorMsg()));
         fl_view_close(v);
         return NULL;
     }
+    return v;
+}
+
+fl_view *fl_view_open(const char *name)
+{
+    char **args = fl_description_to_argv(name);
+    if (!args)
+        return NULL;
+    /* one message, naming the description: not GDAL's and then ours */
+    fl_captured cap;
+    fl_capture_push(&cap);
+    fl_view *v = open_view(args);
+    fl_capture_pop(&cap);
+    if (!v)
+        CPLError(CE_Failure, cap.failure ? cap.failure_no : CPLE_AppDefined, "%s: %s", name,
+                 cap.failure ? cap.failure : "cannot open it");
+    fl_capture_clear(&cap);
     return v;
 }
 

@@ -20,29 +20,6 @@
 #include <string.h>
 
 /* ------------------------------------------------------------------ */
-/* Errors: GDAL's errors are captured while the run goes on; the last   */
-/* failure becomes the run's message, warnings are passed on after.     */
-/* ------------------------------------------------------------------ */
-
-typedef struct captured {
-    CPLErrorNum failure_no;
-    char *failure;
-    char **warnings;
-} captured;
-
-static void CPL_STDCALL capture_error(CPLErr cls, CPLErrorNum no, const char *msg)
-{
-    captured *c = CPLGetErrorHandlerUserData();
-    if (cls == CE_Failure || cls == CE_Fatal) {
-        CPLFree(c->failure);
-        c->failure = CPLStrdup(msg);
-        c->failure_no = no;
-    } else if (cls == CE_Warning && CSLCount(c->warnings) < 20) {
-        c->warnings = CSLAddString(c->warnings, msg);
-    }
-}
-
-/* ------------------------------------------------------------------ */
 /* Helpers                                                              */
 /* ------------------------------------------------------------------ */
 
@@ -1167,8 +1144,10 @@ GDALDatasetH fl_warp_dataset(const char *dest, GDALDatasetH dst_ds, int n_src,
     memset(&r, 0, sizeof r);
     r.o = o;
     r.dest = dest;
-    captured cap = {CPLE_None, NULL, NULL};
-    CPLPushErrorHandlerEx(capture_error, &cap);
+    /* GDAL's errors held while the run goes on: the last failure becomes
+     * the run's message, warnings are passed on after */
+    fl_captured cap;
+    fl_capture_push(&cap);
 
     GDALDatasetH result = NULL;
     int usage = 0;
@@ -1208,14 +1187,11 @@ GDALDatasetH fl_warp_dataset(const char *dest, GDALDatasetH dst_ds, int n_src,
     if (o->stats && result)
         *o->stats = r.stats;
 
-    CPLPopErrorHandler();
-    for (char **w = cap.warnings; w && *w; w++)
-        CPLError(CE_Warning, CPLE_AppDefined, "%s", *w);
+    fl_capture_pop(&cap);
     if (!result)
         CPLError(CE_Failure, cap.failure ? cap.failure_no : CPLE_AppDefined, "%s",
                  cap.failure ? cap.failure : "the run failed");
-    CPLFree(cap.failure);
-    CSLDestroy(cap.warnings);
+    fl_capture_clear(&cap);
     if (usage_error)
         *usage_error = usage;
     return result;

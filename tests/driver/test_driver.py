@@ -1,6 +1,7 @@
 """The FocusLine OGR driver: GDAL programs open a description of a warped
 map (or a FOCUSLINE: string) and read the same map ogrfocusline writes."""
 import os
+import re
 
 import pytest
 
@@ -102,6 +103,10 @@ def test_broken_descriptions_fail_to_open_with_a_clear_error(tmp_path, body, mes
     assert code != 0
     assert message in err, err
     assert "Segmentation" not in err and code > 0
+    # one message, naming the description (not GDAL's, then the same again)
+    errors = re.findall(r"^ERROR \d+: (.*)$", err, re.M)
+    assert len(errors) == 1, err
+    assert str(desc) in errors[0], err
 
 
 def test_identify_claims_nothing_else(tmp_path):
