@@ -11,6 +11,8 @@
 typedef struct fl_output {
     char *dest;          /* the destination the user named */
     char *path;          /* where it is written: a temporary name, or dest */
+    char *ext;           /* the dataset's extension (shp.zip, gpkg, ""), or NULL
+                          * when written in place */
     GDALDriverH driver;
     GDALDatasetH ds;
     int in_place;        /* written straight to dest (/vsistdout/) */

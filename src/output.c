@@ -30,22 +30,51 @@ static int can_create_vector(GDALDriverH drv)
 }
 
 /* The first vector driver that creates datasets with this extension. */
+/* Whether drv lists ext (without the dot) among its extensions. */
+static int lists_ext(GDALDriverH drv, const char *ext)
+{
+    const char *exts = GDALGetMetadataItem(drv, GDAL_DMD_EXTENSIONS, NULL);
+    char **list = CSLTokenizeString(exts ? exts : "");
+    const int found = ext[0] && CSLFindString(list, ext) >= 0;
+    CSLDestroy(list);
+    return found;
+}
+
+/* The last two parts of the file name's extension ("shp.zip" of
+ * "out.shp.zip"), or "" when it has fewer; points into name. */
+static const char *double_ext(const char *name)
+{
+    const char *file = CPLGetFilename(name);
+    const char *last = strrchr(file, '.');
+    if (!last || last == file)
+        return "";
+    for (const char *c = last - 1; c > file; c--)
+        if (*c == '.')
+            return c + 1;
+    return "";
+}
+
+/* The extension of dest that names the dataset: its last two parts where
+ * drv lists them (a zipped shapefile, out.shp.zip), else its last part
+ * (which may be "" or one drv does not list); points into dest. */
+static const char *dataset_ext(GDALDriverH drv, const char *dest)
+{
+    const char *two = double_ext(dest);
+    if (drv && lists_ext(drv, two))
+        return two;
+    const char *dot = strrchr(CPLGetFilename(dest), '.');
+    return dot && dot != CPLGetFilename(dest) ? dot + 1 : "";
+}
+
 static GDALDriverH guess_driver(const char *dest)
 {
-    const char *ext = CPLGetExtension(dest);
-    if (!ext[0])
-        return NULL;
-    for (int i = 0; i < GDALGetDriverCount(); i++) {
-        GDALDriverH drv = GDALGetDriver(i);
-        if (!can_create_vector(drv))
-            continue;
-        const char *exts = GDALGetMetadataItem(drv, GDAL_DMD_EXTENSIONS, NULL);
-        char **list = CSLTokenizeString(exts ? exts : "");
-        const int found = CSLFindString(list, ext) >= 0;
-        CSLDestroy(list);
-        if (found)
-            return drv;
-    }
+    const char *exts[2] = {double_ext(dest), dataset_ext(NULL, dest)};
+    for (int e = 0; e < 2; e++)
+        for (int i = 0; exts[e][0] && i < GDALGetDriverCount(); i++) {
+            GDALDriverH drv = GDALGetDriver(i);
+            if (can_create_vector(drv) && lists_ext(drv, exts[e]))
+                return drv;
+        }
     return NULL;
 }
 
@@ -69,16 +98,28 @@ static void remove_dataset(GDALDriverH drv, const char *path)
     CPLPopErrorHandler();
 }
 
-/* The files next to the temporary dataset at path that are its own: every
- * name in its folder that starts with its name without the extension and
- * a dot (a.focusline-tmp-<pid>.), which holds the process id, so that
- * none is anybody else's. GDAL's file list of a dataset can leave some out
- * (the .xsd that GML writes, the .dat, .id and .map of a MapInfo table
- * that failed half way). A CSL of full paths, the caller's. */
-static char **own_files(const char *path)
+/* path without "." ext at its end (all of it when ext is ""). A copy,
+ * the caller's. */
+static char *stem_of(const char *path, const char *ext)
 {
+    const size_t n = strlen(path), k = ext[0] ? strlen(ext) + 1 : 0;
+    char *stem = CPLStrdup(path);
+    if (k && n > k && path[n - k] == '.' && EQUAL(path + n - k + 1, ext))
+        stem[n - k] = '\0';
+    return stem;
+}
+
+/* The files of the temporary dataset at path (whose extension is ext)
+ * that are its own: every name in its folder that starts with its stem
+ * and a dot (a.focusline-tmp-<pid>.), which holds the process id, so
+ * that none is anybody else's. GDAL's file list of a dataset can leave
+ * some out (the .xsd that GML writes, the .dat, .id and .map of a MapInfo
+ * table that failed half way). A CSL of full paths, the caller's. */
+static char **own_files(const char *path, const char *ext)
+{
+    char *stem = stem_of(path, ext);
     char *dir = CPLStrdup(CPLGetPath(path));
-    char *prefix = CPLStrdup(CPLSPrintf("%s.", CPLGetBasename(path)));
+    char *prefix = CPLStrdup(CPLSPrintf("%s.", CPLGetFilename(stem)));
     char **names = VSIReadDir(dir[0] ? dir : ".");
     char **files = NULL;
     for (char **n = names; n && *n; n++)
@@ -87,45 +128,44 @@ static char **own_files(const char *path)
     CSLDestroy(names);
     CPLFree(prefix);
     CPLFree(dir);
+    CPLFree(stem);
     return files;
 }
 
 /* Deletes the temporary dataset at path: as its driver knows, then every
  * file of its own that is left. */
-static void remove_temporary(GDALDriverH drv, const char *path)
+static void remove_temporary(GDALDriverH drv, const char *path, const char *ext)
 {
     remove_dataset(drv, path);
-    char **files = own_files(path);
+    char **files = own_files(path, ext);
     for (char **f = files; f && *f; f++)
         VSIUnlink(*f);
     CSLDestroy(files);
 }
 
 /* Renames the temporary dataset at from (a directory, or the files of its
- * own, own_files) to to, each file keeping what follows its name's first
- * part (a.focusline-tmp-1.shp.xml -> out.shp.xml). GDALRenameDataset
- * cannot be used: its fallback opens raster datasets only. */
-static int rename_dataset(const char *from, const char *to)
+ * own, own_files) to to, both with the extension ext, each file keeping
+ * what follows its stem (a.focusline-tmp-1.shp.xml -> out.shp.xml).
+ * GDALRenameDataset cannot be used: its fallback opens raster datasets
+ * only. */
+static int rename_dataset(const char *from, const char *to, const char *ext)
 {
     VSIStatBufL st;
     if (VSIStatL(from, &st) == 0 && VSI_ISDIR(st.st_mode))
         return VSIRename(from, to) == 0;
-    char **files = own_files(from);
+    char **files = own_files(from, ext);
     if (!files)
         return VSIRename(from, to) == 0;
-    const size_t skip = strlen(CPLGetBasename(from)) + 1;
-    char *to_dir = CPLStrdup(CPLGetPath(to));
-    char *to_base = CPLStrdup(CPLGetBasename(to));
+    char *from_stem = stem_of(from, ext), *to_stem = stem_of(to, ext);
+    const size_t skip = strlen(CPLGetFilename(from_stem)) + 1;
     int ok = 1;
     for (char **f = files; *f && ok; f++) {
-        const char *rest = CPLGetFilename(*f) + skip;
-        char *target = CPLStrdup(CPLFormFilename(to_dir, CPLSPrintf("%s.%s", to_base, rest),
-                                                 NULL));
+        char *target = CPLStrdup(CPLSPrintf("%s.%s", to_stem, CPLGetFilename(*f) + skip));
         ok = VSIRename(*f, target) == 0;
         CPLFree(target);
     }
-    CPLFree(to_dir);
-    CPLFree(to_base);
+    CPLFree(from_stem);
+    CPLFree(to_stem);
     CSLDestroy(files);
     return ok;
 }
@@ -148,11 +188,9 @@ static int holds_several_layers(GDALDriverH drv, const char *dest)
     for (size_t i = 0; i < sizeof per_file / sizeof per_file[0]; i++) {
         if (!EQUAL(GDALGetDriverShortName(drv), per_file[i]))
             continue;
-        const char *exts = GDALGetMetadataItem(drv, GDAL_DMD_EXTENSIONS, NULL);
-        char **list = CSLTokenizeString(exts ? exts : "");
-        const int file = CPLGetExtension(dest)[0] && CSLFindString(list, CPLGetExtension(dest)) >= 0;
-        CSLDestroy(list);
-        return !file;
+        /* out.shp.zip holds several shapefiles, out.shz one */
+        const char *ext = dataset_ext(drv, dest);
+        return !lists_ext(drv, ext) || EQUAL(ext, "shp.zip");
     }
     const char *multi = GDALGetMetadataItem(drv, GDAL_DCAP_MULTIPLE_VECTOR_LAYERS, NULL);
     return multi && CPLTestBool(multi);
@@ -202,12 +240,15 @@ int fl_output_open(fl_output *out, const char *dest, const char *format,
     if (out->in_place) {
         out->path = CPLStrdup(dest);
     } else {
-        const char *ext = CPLGetExtension(dest);
-        const char *name = CPLSPrintf("%s.focusline-tmp-%ld", CPLGetBasename(dest),
-                                      (long)getpid());
-        out->path = CPLStrdup(CPLFormFilename(CPLGetPath(dest), name,
-                                              ext[0] ? ext : NULL));
-        remove_temporary(out->driver, out->path); /* a leftover of a crash */
+        /* the dataset's extension kept at the end (out.shp.zip ->
+         * out.focusline-tmp-<pid>.shp.zip), which tells the driver what
+         * to make */
+        out->ext = CPLStrdup(dataset_ext(out->driver, dest));
+        char *stem = stem_of(dest, out->ext);
+        out->path = CPLStrdup(CPLSPrintf("%s.focusline-tmp-%ld%s%s", stem, (long)getpid(),
+                                         out->ext[0] ? "." : "", out->ext));
+        CPLFree(stem);
+        remove_temporary(out->driver, out->path, out->ext); /* a crash's leftover */
     }
     out->ds = GDALCreate(out->driver, out->path, 0, 0, 0, GDT_Unknown, dsco);
     if (!out->ds) {
@@ -269,7 +310,7 @@ GDALDatasetH fl_output_commit(fl_output *out)
     }
     if (exists(out->dest))
         remove_dataset(GDALIdentifyDriver(out->dest, NULL), out->dest);
-    if (!rename_dataset(out->path, out->dest)) {
+    if (!rename_dataset(out->path, out->dest, out->ext)) {
         CPLError(CE_Failure, CPLE_FileIO, "cannot rename '%s' to '%s'", out->path,
                  out->dest);
         fl_output_abandon(out);
@@ -279,6 +320,8 @@ GDALDatasetH fl_output_commit(fl_output *out)
                                  NULL, NULL, NULL);
     CPLFree(out->path);
     out->path = NULL;
+    CPLFree(out->ext);
+    out->ext = NULL;
     CPLFree(out->dest);
     out->dest = NULL;
     return ds;
@@ -293,9 +336,11 @@ void fl_output_abandon(fl_output *out)
         out->ds = NULL;
     }
     if (out->path && !out->in_place)
-        remove_temporary(out->driver, out->path);
+        remove_temporary(out->driver, out->path, out->ext ? out->ext : "");
     CPLFree(out->path);
     out->path = NULL;
+    CPLFree(out->ext);
+    out->ext = NULL;
     CPLFree(out->dest);
     out->dest = NULL;
     CSLDestroy(out->names);

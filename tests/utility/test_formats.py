@@ -185,6 +185,27 @@ def test_shapefile_directory_output_holds_every_layer(tmp_path, town):
     assert listing(tmp_path) == ["outdir"] + sorted(f"outdir/{p.name}" for p in out.iterdir())
 
 
+def test_zipped_shapefiles_are_guessed_from_their_double_extension(tmp_path, town, streets):
+    # as ogr2ogr: out.shp.zip holds a shapefile per layer, out.shz one
+    out = tmp_path / "out.shp.zip"
+    run_ok(*ROUTE_ARGS, out, town)
+    assert [p for p in listing(tmp_path) if p.startswith("out")] == ["out.shp.zip"]
+    with zipfile.ZipFile(out) as z:
+        assert sorted(n for n in z.namelist() if n.endswith(".shp")) == sorted(
+            f"{n}.shp" for n in list(TOWN_COUNTS) + ["focus_lines"])
+    ds = open_vector(out)
+    assert ds.GetDriver().ShortName == "ESRI Shapefile"
+    counts = {ds.GetLayer(i).GetName(): ds.GetLayer(i).GetFeatureCount()
+              for i in range(ds.GetLayerCount())}
+    assert counts == dict(TOWN_COUNTS, focus_lines=16)
+    one = tmp_path / "streets.shz"
+    src, ref = streets
+    run_ok("-route", town, *ROUTE_ARGS, one, src)
+    streets_match(one, ref)
+    rc, _, err = run(*ROUTE_ARGS, tmp_path / "all.shz", town)
+    assert rc == 1 and "output" in err and "holds one layer, but the sources have 6" in err
+
+
 def test_flatgeobuf_directory_output_holds_every_layer(tmp_path, town, streets):
     # a FlatGeobuf directory holds a layer per file, as a Shapefile one does
     out = tmp_path / "fgbdir"
