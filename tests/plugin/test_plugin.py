@@ -207,6 +207,32 @@ def test_bad_parameters_give_the_library_message(qgis_app, town_layer, tmp_path,
     assert not (tmp_path / "bad.gpkg").exists()
 
 
+def test_a_layer_that_cannot_be_read_is_named_not_the_plugins_vrt(qgis_app, tmp_path):
+    """The plugin reads its inputs through a VRT of its own; the library's
+    message named that VRT ('/tmp/focusline-.../input.vrt'). A GeoJSONSeq
+    file is in WGS 84 by definition: metre coordinates in it fail in PROJ
+    when the warp reprojects them."""
+    from qgis.core import QgsProcessingException, QgsProject, QgsVectorLayer
+    src = tmp_path / "metres.geojsonl"
+    src.write_text("".join(
+        '{"type": "Feature", "properties": {"n": %d}, "geometry": {"type": "Point", '
+        '"coordinates": [690000.0, %r]}}\n' % (i, 110.0 + i) for i in range(3)))
+    route = tmp_path / "route.geojson"
+    route.write_text('{"type": "FeatureCollection", "features": [{"type": "Feature", '
+                     '"properties": {}, "geometry": {"type": "LineString", "coordinates": '
+                     '[[11.574, 48.1369], [11.578, 48.1371]]}}]}')
+    layers = [QgsVectorLayer(str(p), p.stem, "ogr") for p in (src, route)]
+    assert all(layer.isValid() for layer in layers)
+    QgsProject.instance().addMapLayers(layers)
+    with pytest.raises(QgsProcessingException) as caught:
+        run("focusline:warplayer", {"INPUT": layers[0], "ROUTE": layers[1],
+                                    "OUTPUT": str(tmp_path / "out.gpkg")})
+    message = str(caught.value)
+    assert message.startswith("reading layer 'metres' failed: "), message
+    assert ".vrt" not in message, message
+    assert not (tmp_path / "out.gpkg").exists()
+
+
 def test_plugin_changes_nothing_process_wide():
     """No GDAL error handler, config option or exception mode is set by the
     plugin's code (QGIS owns them)."""

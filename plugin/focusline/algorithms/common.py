@@ -192,9 +192,16 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
         return path, self.layer_in_file(
             path, layer or os.path.splitext(os.path.basename(path))[0])
 
-    @staticmethod
-    def write_vrt(path, layers):
-        """An OGR VRT with one layer per (name, path, source layer)."""
+    def write_vrt(self, path, layers, shown=None):
+        """An OGR VRT with one layer per (name, path, source layer). The
+        library's messages name the VRT; run_library puts what it reads in
+        its place: shown, the names of the layers in the project (one per
+        layer), or else their files (which QGIS may have exported)."""
+        if not hasattr(self, "_vrt_layers"):
+            self._vrt_layers = {}
+        self._vrt_layers[path] = " or ".join(
+            ["layer '%s'" % name for name in shown] if shown else
+            ["'%s' (layer '%s')" % (src, src_layer) for _, src, src_layer in layers])
         with open(path, "w", encoding="utf-8") as fh:
             fh.write("<OGRVRTDataSource>\n")
             for name, src, src_layer in layers:
@@ -273,7 +280,14 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
         except libfocusline.FocusLineError as e:
             if e.cancelled:
                 raise QgsProcessingException("Cancelled: no output was written")
-            raise QgsProcessingException(str(e))
+            raise QgsProcessingException(self.user_message(str(e)))
+
+    def user_message(self, message):
+        """The library's message with the layers a VRT of write_vrt reads
+        in the VRT's place: the user knows those, not the VRT."""
+        for path, layers in getattr(self, "_vrt_layers", {}).items():
+            message = message.replace("'%s'" % path, layers).replace(path, layers)
+        return message
 
     @staticmethod
     def workdir():

@@ -42,7 +42,8 @@ class WarpLayerAlgorithm(FocusLineAlgorithm):
             raise QgsProcessingException(self.invalidSourceError(parameters, self.INPUT))
         workdir = self.workdir()
         path, layer = self.ogr_layer(parameters, self.INPUT, context, feedback)
-        sources = [self.write_vrt(os.path.join(workdir, "input.vrt"), [("input", path, layer)])]
+        sources = [self.write_vrt(os.path.join(workdir, "input.vrt"), [("input", path, layer)],
+                                  [source.sourceName()])]
         args = self.build_options(parameters, context, feedback, workdir)
         dest = os.path.join(workdir, "warped.gpkg")
         self.run_library(dest, sources, args, feedback)

@@ -78,7 +78,8 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
                 k += 1
             used.add(name.lower())
             entries.append((name, path, self.layer_in_file(path, src_layer)))
-        sources = [self.write_vrt(os.path.join(workdir, "inputs.vrt"), entries)]
+        sources = [self.write_vrt(os.path.join(workdir, "inputs.vrt"), entries,
+                                  [layer.name() for layer in layers])]
         args = self.build_options(parameters, context, feedback, workdir)
         report = self.parameterAsFileOutput(parameters, self.REPORT, context)
         if report:
