@@ -50,8 +50,9 @@ int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after,
  * the counts of *stats. Returns 0 after a CPLError. */
 int fl_quality_finish(fl_quality *q, fl_warp_stats *stats);
 
-/* Writes the report as JSON (after fl_quality_finish). 0 after a CPLError. */
-int fl_quality_write_json(const fl_quality *q, const char *path,
+/* Writes the report as JSON to path (after fl_quality_finish); messages
+ * name it shown (the name the user gave). 0 after a CPLError. */
+int fl_quality_write_json(const fl_quality *q, const char *path, const char *shown,
                           const fl_warp_stats *stats);
 
 /* Number of corridor intrusions and fold cells recorded, and their

@@ -19,6 +19,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
 
 #define N_BANDS 5
@@ -1015,11 +1016,13 @@ static void json_least(VSILFILE *fp, const char *indent, const fold_totals *t)
                 t->least, indent, t->least_x, t->least_y);
 }
 
-int fl_quality_write_json(const fl_quality *q, const char *path, const fl_warp_stats *s)
+int fl_quality_write_json(const fl_quality *q, const char *path, const char *shown,
+                          const fl_warp_stats *s)
 {
     VSILFILE *fp = VSIFOpenL(path, "wb");
     if (!fp) {
-        CPLError(CE_Failure, CPLE_FileIO, "-report '%s': cannot write it", path);
+        CPLError(CE_Failure, CPLE_FileIO, "-report '%s': cannot write it: %s", shown,
+                 VSIStrerror(errno));
         return 0;
     }
     VSIFPrintfL(fp, "{\n  \"focusline_version\": \"%s\",\n  \"blend\": \"%s\",\n",

@@ -17,6 +17,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
 
 /* ------------------------------------------------------------------ */
@@ -875,6 +876,20 @@ static void fill_stats(run *r)
  * each as it was); its route comes once the model is set up. */
 static int start_quality(run *r)
 {
+    const fl_warp_options *o = r->o;
+    if (o->report) {
+        /* written under this name at the end, renamed when the output is:
+         * whether it can be is known now, before the warp */
+        r->report_tmp = CPLStrdup(CPLSPrintf("%s.focusline-tmp-%ld", o->report,
+                                             (long)CPLGetPID()));
+        VSILFILE *fp = VSIFOpenL(r->report_tmp, "wb");
+        if (!fp) {
+            CPLError(CE_Failure, CPLE_FileIO, "-report '%s': cannot write it: %s", o->report,
+                     VSIStrerror(errno));
+            return 0;
+        }
+        VSIFCloseL(fp);
+    }
     r->quality = fl_quality_new(r->model, r->w_old / 2.0, r->w_new / 2.0, r->tolerance,
                                 r->n_threads);
     return 1;
@@ -999,12 +1014,8 @@ static int finish_quality(run *r)
                  "the output format holds one layer: the conflicts, folds and corridor "
                  "layers are not written");
     }
-    if (o->report) {
-        r->report_tmp = CPLStrdup(CPLSPrintf("%s.focusline-tmp-%ld", o->report,
-                                             (long)CPLGetPID()));
-        if (!fl_quality_write_json(r->quality, r->report_tmp, &r->stats))
-            return 0;
-    }
+    if (o->report && !fl_quality_write_json(r->quality, r->report_tmp, o->report, &r->stats))
+        return 0;
     return 1;
 }
 

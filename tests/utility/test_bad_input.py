@@ -394,3 +394,12 @@ def test_a_signal_stops_the_run_and_leaves_the_old_output(tmp_path, sig):
     assert "progress callback" not in err and "wrote" not in err, err
     assert listing(tmp_path) == ["out.gpkg"]
     assert (tmp_path / "out.gpkg").read_bytes() == b"an older output"
+
+
+def test_a_report_that_cannot_be_written_fails_before_the_warp(tmp_path, town):
+    # it was found out after the whole warp, and the message named the
+    # report's temporary file
+    err = fails(tmp_path, *ROUTE_ARGS, "-report", "nodir/report.json", "out.gpkg", town,
+                words=("-report 'nodir/report.json': cannot write it: No such file or "
+                       "directory",))
+    assert "focusline-tmp" not in err
