@@ -233,6 +233,31 @@ def test_a_layer_that_cannot_be_read_is_named_not_the_plugins_vrt(qgis_app, tmp_
     assert not (tmp_path / "out.gpkg").exists()
 
 
+def test_a_focus_layer_without_its_fields_is_named_not_the_plugins_vrt(qgis_app, town_layer,
+                                                                       tmp_path):
+    from osgeo import ogr, osr
+    from qgis.core import QgsProcessingException, QgsProject, QgsVectorLayer
+    path = str(tmp_path / "centres.gpkg")
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(25833)
+    ds = ogr.GetDriverByName("GPKG").CreateDataSource(path)
+    lyr = ds.CreateLayer("centres", srs, ogr.wkbPoint)
+    lyr.CreateField(ogr.FieldDefn("r_old", ogr.OFTReal))
+    f = ogr.Feature(lyr.GetLayerDefn())
+    f.SetField("r_old", 10.0)
+    f.SetGeometry(ogr.CreateGeometryFromWkt("POINT (500400 5800300)"))
+    lyr.CreateFeature(f)
+    ds = None
+    layer = QgsVectorLayer(path, "centres", "ogr")
+    assert layer.isValid()
+    QgsProject.instance().addMapLayer(layer)
+    with pytest.raises(QgsProcessingException) as caught:
+        run("focusline:warplayer", {"INPUT": town_layer("pois"), "FOCUS_POINTS": layer,
+                                    "OUTPUT": str(tmp_path / "out.gpkg")})
+    assert str(caught.value) == \
+        "-foci layer 'centres': feature 1 has no value in field 'r_new'", str(caught.value)
+
+
 def test_plugin_changes_nothing_process_wide():
     """No GDAL error handler, config option or exception mode is set by the
     plugin's code (QGIS owns them)."""

@@ -226,14 +226,15 @@ class FocusLineAlgorithm(QgsProcessingAlgorithm):
         route = self.ogr_layer(parameters, self.ROUTE, context, feedback)
         if route:
             args += ["-route", route[0], "-route_layer", route[1]]
-        foci = []
+        foci, shown = [], []
         for name, key in (("focus_points", self.FOCUS_POINTS),
                           ("focus_lines", self.FOCUS_LINES)):
             layer = self.ogr_layer(parameters, key, context, feedback)
             if layer:
                 foci.append((name, layer[0], layer[1]))
+                shown.append(self.parameterAsSource(parameters, key, context).sourceName())
         if foci:
-            args += ["-foci", self.write_vrt(os.path.join(workdir, "foci.vrt"), foci)]
+            args += ["-foci", self.write_vrt(os.path.join(workdir, "foci.vrt"), foci, shown)]
         if not route and not foci:
             raise QgsProcessingException(
                 "Nothing to distort: give a route, focus points or focus lines")
