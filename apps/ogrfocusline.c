@@ -177,6 +177,7 @@ int main(int argc, char **argv)
             status = 1;
         }
     }
+    int written = 0; /* the output complete: a signal came too late to stop it */
     if (status == 0 && fl_stop_signals_received(stop))
         status = 1; /* before the run: nothing to stop */
     if (status == 0) {
@@ -197,6 +198,7 @@ int main(int argc, char **argv)
                 status = 1;
             else if (!bin.quiet)
                 print_summary(&stats, bin.dest);
+            written = status == 0;
         }
     }
     for (int i = 0; i < n_src; i++)
@@ -210,8 +212,13 @@ int main(int argc, char **argv)
     const int sig = fl_stop_signals_received(stop);
     fl_stop_signals_free(stop);
     if (sig) {
-        fprintf(stderr, "ogrfocusline: stopped by signal %d (%s); the output was not written\n",
-                sig, sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP");
+        fprintf(stderr, "ogrfocusline: stopped by signal %d (%s)%s\n", sig,
+                sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP",
+                written ? " after the output was written" : "; the output was not written");
+        /* ended by the signal, cleaned up: a shell running a loop of
+         * ogrfocusline sees that and stops too */
+        signal(sig, SIG_DFL);
+        raise(sig);
         return 128 + sig;
     }
     return status;

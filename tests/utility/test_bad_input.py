@@ -370,7 +370,8 @@ def test_full_output_when_it_is_closed(tmp_path, town):
 
 # Ctrl-C (SIGINT), SIGTERM and SIGHUP stop a run as a cancelled progress
 # does: nothing is left of the output being written, an existing output
-# stays as it was, and the exit status is 128 + the signal's number.
+# stays as it was, and the program then ends by the signal (a shell sees
+# 128 + its number), so that a shell's loop of runs stops too.
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
 def test_a_signal_stops_the_run_and_leaves_the_old_output(tmp_path, sig):
@@ -387,7 +388,7 @@ def test_a_signal_stops_the_run_and_leaves_the_old_output(tmp_path, sig):
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=120)
     err = err.decode()
-    assert proc.returncode == 128 + sig, err
+    assert proc.returncode == -sig, err  # ended by the signal
     name = signal.Signals(sig).name
     assert f"ogrfocusline: stopped by signal {int(sig)} ({name}); the output was not written" \
         in err, err
