@@ -209,12 +209,13 @@ static char **from_file(const char *file)
     fl_capture_push(&cap);
     CPLXMLNode *root = CPLParseXMLFile(file);
     fl_capture_pop(&cap);
-    if (!root)
+    if (!root) {
         CPLError(CE_Failure, CPLE_AppDefined, "%s: not a valid XML file: %s", file,
                  cap.failure ? cap.failure : "unreadable");
-    fl_capture_clear(&cap);
-    if (!root)
+        fl_capture_clear(&cap);
         return NULL;
+    }
+    fl_capture_clear(&cap);
     const CPLXMLNode *top = CPLGetXMLNode(root, "=" FL_ROOT);
     char **argv = NULL, **sources = NULL;
     int ok = top != NULL;

@@ -29,7 +29,6 @@ static int can_create_vector(GDALDriverH drv)
            GDALGetMetadataItem(drv, GDAL_DCAP_CREATE, NULL);
 }
 
-/* The first vector driver that creates datasets with this extension. */
 /* Whether drv lists ext (without the dot) among its extensions. */
 static int lists_ext(GDALDriverH drv, const char *ext)
 {
@@ -66,6 +65,8 @@ static const char *dataset_ext(GDALDriverH drv, const char *dest)
     return dot && dot != CPLGetFilename(dest) ? dot + 1 : "";
 }
 
+/* The first vector driver that creates datasets with dest's extension,
+ * its double one first (out.shp.zip). */
 static GDALDriverH guess_driver(const char *dest)
 {
     const char *exts[2] = {double_ext(dest), dataset_ext(NULL, dest)};

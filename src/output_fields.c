@@ -6,8 +6,8 @@
  * that the format does not list as a field type is written as String,
  * with the values as OGR gives them as text ("(2:a,b)", hex), as GDAL's
  * GeoPackage driver does by itself, and an Integer64 as Real, as ogr2ogr
- * does; a field the format cannot create at
- * all (DXF and GPX have fixed fields) is left out. Both with a warning.
+ * does; a field the format cannot create at all (DXF and GPX have fixed
+ * fields) is left out. Each with a warning.
  */
 #include "fl_output.h"
 #include "fl_ogr_internal.h"

@@ -16,10 +16,10 @@
 #include <cpl_vsi.h>
 #include <geos_c.h>
 
+#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
-#include <errno.h>
 #include <string.h>
 
 #define N_BANDS 5

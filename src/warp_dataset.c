@@ -15,9 +15,9 @@
 #include <cpl_string.h>
 #include <cpl_vsi.h>
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
-#include <errno.h>
 #include <string.h>
 
 /* ------------------------------------------------------------------ */
