@@ -105,7 +105,8 @@ int fl_display_write_foci(fl_output *out, const fl_model *model,
 
 int fl_display_write_grid(fl_output *out, const fl_model *model, double spacing,
                           double tolerance, OGRSpatialReferenceH srs,
-                          OGRCoordinateTransformationH ct, char **lco)
+                          OGRCoordinateTransformationH ct, char **lco,
+                          GDALProgressFunc progress, void *progress_data)
 {
     OGRLayerH l = create_layer(out, "grid", srs, wkbLineString, lco);
     if (!l || !add_field(l, "axis", OFTString) || !add_field(l, "value", OFTReal))
@@ -115,11 +116,18 @@ int fl_display_write_grid(fl_output *out, const fl_model *model, double spacing,
     fl_path path;
     fl_path_init(&path);
     int ok = 1;
+    const double lines = floor((frame[2] - frame[0]) / spacing + 1e-9) +
+                         floor((frame[3] - frame[1]) / spacing + 1e-9) + 2.0;
+    double done = 0.0;
     for (int axis = 0; axis < 2 && ok; axis++) {
         const double lo = frame[axis], hi = frame[axis + 2];
         const double from = frame[1 - axis], to = frame[3 - axis];
         const long steps = (long)floor((hi - lo) / spacing + 1e-9);
-        for (long k = 0; k <= steps && ok; k++) {
+        for (long k = 0; k <= steps && ok; k++, done++) {
+            if (progress && !progress(done / lines, "", progress_data)) {
+                ok = 0; /* the callback said why */
+                break;
+            }
             const double v = lo + (double)k * spacing;
             const double x[2] = {axis == 0 ? v : from, axis == 0 ? v : to};
             const double y[2] = {axis == 0 ? from : v, axis == 0 ? to : v};

@@ -21,10 +21,13 @@ int fl_display_write_foci(fl_output *out, const fl_model *model,
 
 /* Writes the layer grid: lines every spacing across the frame (fields axis
  * "x" or "y" and value, the line's working coordinate), warped and
- * densified at tolerance. Returns 1, or -1 after a CPLError. */
+ * densified at tolerance, reporting its progress (0 to 1) to progress
+ * (NULL: none). Returns 1, or -1 after a CPLError or when progress
+ * returned FALSE (which says why). */
 int fl_display_write_grid(fl_output *out, const fl_model *model,
                           double spacing, double tolerance,
                           OGRSpatialReferenceH srs,
-                          OGRCoordinateTransformationH ct, char **lco);
+                          OGRCoordinateTransformationH ct, char **lco,
+                          GDALProgressFunc progress, void *progress_data);
 
 #endif /* FL_DISPLAY_H */

@@ -47,8 +47,11 @@ int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after,
                    int role, int ring, const char *layer, long long fid);
 
 /* Computes what needs everything (folds, crossings, junctions) and fills
- * the counts of *stats. Returns 0 after a CPLError. */
-int fl_quality_finish(fl_quality *q, fl_warp_stats *stats);
+ * the counts of *stats, reporting its progress to progress (NULL: none)
+ * from 0 to 1 on this thread. Returns 0 after a CPLError, or when
+ * progress returned FALSE (which says why). */
+int fl_quality_finish(fl_quality *q, fl_warp_stats *stats, GDALProgressFunc progress,
+                      void *progress_data);
 
 /* Writes the report as JSON to path (after fl_quality_finish); messages
  * name it shown (the name the user gave). 0 after a CPLError. */

@@ -121,6 +121,12 @@ struct fl_quality {
     fold_totals fine;
     located *fine_folds;
     size_t n_fine_kept, fine_cap;
+    /* while fl_quality_finish measures: its progress, reported as
+     * [lo, hi] of the caller's, and whether the caller said stop */
+    GDALProgressFunc progress;
+    void *progress_data;
+    double progress_lo, progress_hi;
+    int stopped;
 };
 
 /* ------------------------------------------------------------------ */
@@ -692,6 +698,17 @@ static void warp_row(const fl_quality *q, double x0, double y0, double gx, doubl
                NULL, NULL);
 }
 
+/* Reports that the share done of the current measure is done (in
+ * [0, 1]); 0 once the caller said stop (and from then on). */
+static int go_on(fl_quality *q, double done)
+{
+    if (!q->stopped && q->progress &&
+        !q->progress(q->progress_lo + (q->progress_hi - q->progress_lo) * done, "",
+                     q->progress_data))
+        q->stopped = 1;
+    return !q->stopped;
+}
+
 /* Warps the grid of nx x ny cells of size gx x gy from (x0, y0) row by row
  * and counts its folded cells (count_row). */
 static void count_folds(fl_quality *q, double x0, double y0, double gx, double gy,
@@ -700,6 +717,8 @@ static void count_folds(fl_quality *q, double x0, double y0, double gx, double g
     double *rows[2] = {CPLMalloc(2 * (nx + 1) * sizeof(double)),
                        CPLMalloc(2 * (nx + 1) * sizeof(double))};
     for (size_t j = 0; j <= ny; j++) {
+        if (j % 16 == 0 && !go_on(q, (double)j / (double)(ny + 1)))
+            break;
         warp_row(q, x0, y0, gx, gy, nx, j, rows[j & 1]);
         if (j > 0)
             count_row(q, x0, y0, gx, gy, nx, j, rows[(j - 1) & 1], rows[j & 1], c);
@@ -785,6 +804,8 @@ static void measure_fine_folds(fl_quality *q)
                               sizeof(double)),
                     step};
     for (double y = q->frame[1]; y < q->frame[3]; y += tile) {
+        if (!go_on(q, (y - q->frame[1]) / (q->frame[3] - q->frame[1])))
+            break;
         for (double x = q->frame[0]; x < q->frame[2]; x += tile) {
             if (!(distance_to(q, q->near_before, x + 0.5 * tile, y + 0.5 * tile) < near))
                 continue;
@@ -830,6 +851,8 @@ static void measure_crossings(fl_quality *q)
         GEOSSTRtree_insert_r(q->ctx, tree, q->lines[i].after, (void *)(uintptr_t)i);
     query_ctx c = {q, 0, NULL, 0, 0};
     for (size_t i = 0; i < q->n_lines; i++) {
+        if (i % 256 == 0 && !go_on(q, (double)i / (double)q->n_lines))
+            break;
         c.self = i;
         c.n_hits = 0;
         GEOSSTRtree_query_r(q->ctx, tree, q->lines[i].after, collect_hit, &c);
@@ -915,16 +938,31 @@ static void measure_junctions(fl_quality *q)
     }
 }
 
-int fl_quality_finish(fl_quality *q, fl_warp_stats *stats)
+int fl_quality_finish(fl_quality *q, fl_warp_stats *stats, GDALProgressFunc progress,
+                      void *progress_data)
 {
     if (!ready(q))
         return 0;
+    q->progress = progress;
+    q->progress_data = progress_data;
+    /* the shares of the three measures that take time, about as Munich's
+     * report spends it */
+    q->progress_lo = 0.0;
+    q->progress_hi = 0.1;
     measure_folds(q);
-    if (q->n_route)
+    q->progress_lo = 0.1;
+    q->progress_hi = 0.55;
+    if (q->n_route && !q->stopped)
         measure_fine_folds(q);
-    measure_crossings(q);
-    if (q->n_route)
+    q->progress_lo = 0.55;
+    q->progress_hi = 1.0;
+    if (!q->stopped)
+        measure_crossings(q);
+    if (q->n_route && !q->stopped)
         measure_junctions(q);
+    q->progress = NULL;
+    if (q->stopped || !go_on(q, 1.0))
+        return 0; /* the caller's progress said why */
     stats->has_report = 1;
     stats->n_intrusions = q->n_intrusions;
     stats->n_intrusions_not_moved = q->n_intrusions_not_moved;

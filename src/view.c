@@ -155,7 +155,7 @@ static int add_display_layers(fl_view *v)
                                                  fl_run_metres_per_unit(v->run));
         ok = fl_display_write_grid(&out, fl_run_model(v->run), spacing,
                                    s->densify > 0.0 ? s->densify : spacing / 100.0, srs, ct,
-                                   NULL) > 0;
+                                   NULL, NULL, NULL) > 0;
     }
     OCTDestroyCoordinateTransformation(ct);
     fl_srs_release(srs);

@@ -541,6 +541,35 @@ static int choose_frame(run *r, OGRCoordinateTransformationH from_coord, double 
     return 1;
 }
 
+/* Lines of the -grid layer at most: beyond, a spacing is a slip (a
+ * millimetre grid over a town is millions of warped lines). */
+#define FL_GRID_MAX_LINES 20000.0
+
+/* The grid's spacing in working units (-grid). */
+static double grid_spacing(const run *r)
+{
+    return fl_length_resolve(&r->o->grid, r->o->scale, OSRGetLinearUnits(r->work, NULL));
+}
+
+/* Whether the -grid layer has a reasonable number of lines in the frame;
+ * checked before anything is written. */
+static int grid_fits(const run *r, const double frame[4])
+{
+    if (!r->o->has_grid)
+        return 1;
+    const double spacing = grid_spacing(r);
+    const double w = frame[2] - frame[0], h = frame[3] - frame[1];
+    const double lines = floor(w / spacing + 1e-9) + floor(h / spacing + 1e-9) + 2.0;
+    if (lines <= FL_GRID_MAX_LINES)
+        return 1;
+    CPLError(CE_Failure, CPLE_IllegalArg,
+             "-grid: a line every %g working units across the frame (%.0f x %.0f) "
+             "makes %.0f lines, more than %.0f; give a spacing of at least %.3g",
+             spacing, w, h, lines, FL_GRID_MAX_LINES,
+             (w + h) / (FL_GRID_MAX_LINES - 2.0));
+    return 0;
+}
+
 /* ------------------------------------------------------------------ */
 /* Copying layers                                                       */
 /* ------------------------------------------------------------------ */
@@ -812,7 +841,7 @@ static int build(run *r, int n_src, GDALDatasetH *src)
         (o->blend == FL_BLEND_FLOW || o->report || o->conflicts || o->corridor))
         ok = fl_run_find_roundabouts(r, n_src, src);
     double frame[4];
-    ok = ok && choose_frame(r, from_coord, frame);
+    ok = ok && choose_frame(r, from_coord, frame) && grid_fits(r, frame);
     OCTDestroyCoordinateTransformation(from_coord);
     fl_srs_release(coord);
     if (!ok)
@@ -987,13 +1016,21 @@ static int write_corridor_layer(run *r, OGRSpatialReferenceH srs,
     return ok;
 }
 
+/* The progress of what comes after the features, as GDALProgressFunc:
+ * [0, 1] of the run's current span. */
+static int CPL_STDCALL finish_progress(double done, const char *message, void *data)
+{
+    (void)message;
+    return fl_run_progress(data, done);
+}
+
 /* Measures what needs every feature, writes the quality layers and the
  * report (under a temporary name, renamed with the output). */
 static int finish_quality(run *r)
 {
     const fl_warp_options *o = r->o;
     fill_stats(r);
-    if (!fl_quality_finish(r->quality, &r->stats))
+    if (!fl_quality_finish(r->quality, &r->stats, finish_progress, r))
         return 0;
     if ((o->conflicts || o->corridor) && r->out.multi_layer) {
         OGRSpatialReferenceH srs =
@@ -1063,9 +1100,13 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
     const int route_too =
         r->route_ds && r->out.multi_layer && !is_a_source(r->o->route, n_src, src);
     const int parts = n_src + route_too;
+    /* what needs every feature (the grid, the report's folds and
+     * crossings) comes last; with a report it takes about a third of
+     * Munich's run */
+    const double finish = r->quality ? 0.3 : 0.05;
     int ok = 1;
     for (int i = 0; ok && i < parts; i++) {
-        r->progress_span = (0.95 - r->setup_share) / parts;
+        r->progress_span = (1.0 - finish - r->setup_share) / parts;
         r->progress_base = r->setup_share + r->progress_span * i;
         ok = fl_run_progress(r, 0.0) && (i < n_src ? copy_dataset(r, src[i], NULL, 1)
                                             : copy_dataset(r, r->route_ds, r->route_layer, 0));
@@ -1080,11 +1121,12 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
         ok = n >= 0;
         r->stats.n_layers += ok ? n : 0;
         if (ok && o->has_grid) {
-            const double mpu = OSRGetLinearUnits(r->work, NULL);
-            const double spacing = fl_length_resolve(&o->grid, o->scale, mpu);
+            r->progress_base = 1.0 - finish;
+            r->progress_span = r->quality ? finish / 4.0 : finish;
+            const double spacing = grid_spacing(r);
             ok = fl_display_write_grid(&r->out, r->model, spacing,
                                        r->tolerance > 0.0 ? r->tolerance : spacing / 100.0,
-                                       srs, ct, o->lco) > 0;
+                                       srs, ct, o->lco, finish_progress, r) > 0;
             r->stats.n_layers += ok;
         }
         OCTDestroyCoordinateTransformation(ct);
@@ -1094,8 +1136,11 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
                  "the output format holds one layer: the route, foci and grid "
                  "layers are not written");
     }
-    if (ok && r->quality)
+    if (ok && r->quality) {
+        r->progress_base = 1.0 - (o->has_grid && r->out.multi_layer ? 0.75 : 1.0) * finish;
+        r->progress_span = 1.0 - r->progress_base;
         ok = finish_quality(r);
+    }
     r->progress_base = 0.0;
     r->progress_span = 1.0;
     return ok && fl_run_progress(r, 1.0);

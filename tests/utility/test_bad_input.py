@@ -172,6 +172,9 @@ def test_destination_without_source(tmp_path):
     (("-scale", "0"), ("-scale", "must be > 0")),
     (("-densify", "0"), ("-densify", "must be > 0 (or NONE)")),
     (("-grid", "-5"), ("-grid", "must be > 0")),
+    (("-grid", "0.01"), ("-grid: a line every 0.01 working units across the frame (1300 x 1180)",
+                         "makes 248002 lines, more than 20000",
+                         "give a spacing of at least 0.124")),
     (("-blend", "smooth"), ("-blend: unknown blend 'smooth' (known: flow, paper)",)),
     (("-route_where",), ("-route_where needs 1 argument",)),
     (("-frame", "10", "0", "5", "100"), ("-frame 10 0 5 100", "empty or inverted")),
@@ -179,7 +182,8 @@ def test_destination_without_source(tmp_path):
     (("-damping", "-3"), ("-damping", ">= 0")),
     (("-work_srs", "EPSG:4326"), ("-work_srs EPSG:4326", "not a projected CRS")),
     (("-t_srs", "NOT_A_CRS"), ("-t_srs", "NOT_A_CRS")),
-], ids=["unit", "not_a_length", "scale", "densify", "grid", "blend", "route_where_arity",
+], ids=["unit", "not_a_length", "scale", "densify", "grid", "grid_too_fine", "blend",
+        "route_where_arity",
         "frame", "focus_line_length", "damping", "work_srs", "t_srs"])
 def test_bad_option_values(tmp_path, town, args, words):
     # options after the datasets are allowed; a truncated one is last

@@ -550,6 +550,28 @@ def test_cancelling_through_the_progress_callback_writes_nothing(tmp_path, lib):
     assert listing(tmp_path) == before
 
 
+@pytest.mark.parametrize("args,start", [(["-grid", "5"], 0.95),
+                                        (["-report", "REPORT"], 0.7)],
+                         ids=["grid", "report"])
+def test_a_stop_after_the_features_writes_nothing(tmp_path, lib, town, args, start):
+    # the grid's lines and the report's folds and crossings come after every
+    # feature; a stop there is seen within a few lines, not at the end
+    report = tmp_path / "report.json"
+    args = [str(report) if a == "REPORT" else a for a in args]
+    before = listing(tmp_path)
+    dest = tmp_path / "out.gpkg"
+    res, calls, err_no, msg, _ = warp_with_progress(
+        lib, ["-route_layer", "route", *args], dest, [town],
+        lambda c: 0 if c[-1] > start + 0.01 else 1)
+    assert not res
+    assert start < calls[-1] < 1.0
+    assert any(abs(c - start) < 1e-9 for c in calls)  # the features were all done
+    assert err_no == 9 and "interrupted by the progress callback" in msg
+    assert not dest.exists() and not report.exists()
+    assert temporaries(tmp_path) == []
+    assert listing(tmp_path) == before
+
+
 def test_cancelling_at_the_very_start_writes_nothing(tmp_path, lib, town):
     before = listing(tmp_path)
     dest = tmp_path / "out.gpkg"
