@@ -88,6 +88,9 @@ typedef struct fl_flow_params {
     double b_star;       /* blockage length that stops a gradient line */
     double room0, room1; /* room fade: no motion for F <= room0 c1 */
     double kappa;        /* least slope of the level map at the fade end */
+    double cap_sigma;    /* the caps' smoothing across lines (flow_cap.c) */
+    double cap_lo, cap_hi; /* levels over which it takes over */
+    double cap_top, cap_fade; /* and over which it fades out again */
     int steps;           /* RK4 steps of the flow */
     double h;            /* node spacing */
     double sigma;        /* Gaussian of the repair's reference map in
@@ -111,8 +114,9 @@ typedef struct fl_flow_node {
     double ell;    /* blockage cap of the gradient line through the node */
     double dx, dy; /* the flow's displacement of the node */
     double cx, cy; /* fl_flow_base at the cell centre (+h/2, +h/2) */
-    double tx, ty; /* scratch of the separable smoothing */
-    double rx, ry; /* the displacement smoothed at this round's sigma */
+    double tx, ty; /* scratch of the separable smoothing (the caps' too) */
+    double rx, ry; /* the displacement smoothed at this round's sigma;
+                    * before the flow, rx marks a cap set by the frame */
     double sx, sy; /* the repair's reference displacement */
     double k;      /* repair window weight in [0, 1] */
     double keep;   /* fl_flow_keep at the node */
@@ -295,8 +299,15 @@ fl_status fl_flow_for_nodes(fl_flow *flow, const size_t *tiles, size_t n,
  * region until its border lies beyond the band. */
 fl_status fl_flow_grid_build(fl_flow *flow, int n_threads, fl_error *err);
 
-/* flow_cap.c: the blockage cap of the gradient line through (x, y). */
-double fl_flow_trace_cap(const fl_flow *flow, double x, double y);
+/* flow_cap.c: the blockage cap of the gradient line through (x, y);
+ * *by_frame set when the line leaves the frame below fmax, unblocked. */
+double fl_flow_trace_cap(const fl_flow *flow, double x, double y, int *by_frame);
+/* Smooths the nodes' caps (ell) across the gradient lines away from the
+ * route: a Gaussian of cap_sigma, taking over from level cap_lo to
+ * cap_hi and fading out from cap_top - cap_fade to cap_top, that never
+ * raises the cap of a line that leaves the frame or the grid (marked by
+ * rx != 0, as cap_node leaves it). Uses the nodes' tx, ty as scratch. */
+fl_status fl_flow_smooth_caps(fl_flow *flow, int n_threads, fl_error *err);
 
 /* flow_legs.c: the segments of the ridges between route legs closer than
  * 2 w1 (kind FL_FOCUS_ROUTE, w0 half the narrowest gap along the segment,

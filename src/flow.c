@@ -334,6 +334,11 @@ static fl_flow_params params_for(double w0, double w1)
     if (h > w1 / 5.0)
         h = w1 / 5.0;
     p.h = h;
+    p.cap_sigma = 4.0 * h;
+    p.cap_lo = 1.2 * w1;
+    p.cap_hi = 2.2 * w1;
+    p.cap_top = 0.9 * p.fmax;
+    p.cap_fade = 0.2 * p.fmax;
     p.sigma = h;
     p.sigma_strong = 1.5 * h;
     p.gentle_rounds = 4;
@@ -361,7 +366,9 @@ static void cap_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
      * the corners of their cell, less than 2 h higher (|grad d_s| <= 1):
      * a node above fmax + 2 h needs no trace. */
     const double reach = f->p.fmax + 2.0 * f->p.h;
-    n->ell = n->q < reach * reach ? fl_flow_trace_cap(f, x, y) : f->p.fmax;
+    int by_frame = 0;
+    n->ell = n->q < reach * reach ? fl_flow_trace_cap(f, x, y, &by_frame) : f->p.fmax;
+    n->rx = by_frame;
 }
 
 static void flow_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
@@ -912,6 +919,8 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
             if (st == FL_OK)
                 st = fl_flow_for_nodes(f, NULL, 0, n_threads, cap_node, NULL,
                                        err);
+            if (st == FL_OK)
+                st = fl_flow_smooth_caps(f, n_threads, err);
             fl_watch_stage(f->watch, 0.40, 0.89);
             if (st == FL_OK)
                 st = fl_flow_for_nodes(f, NULL, 0, n_threads, flow_node,

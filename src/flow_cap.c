@@ -7,10 +7,19 @@
  * the level where B reaches b_star, where the line leaves the frame, or
  * fmax. B is the integral of a continuous function, so the cap changes
  * continuously from one line to the next.
+ *
+ * It can still change within a few metres across lines: the lines that
+ * pass through the blocked core inside a concave corner of the route, or
+ * at the end of a ridge between legs, are capped low and carry that cap
+ * out as a thin ray, 100 m and more, beside lines that run free, and the
+ * map shears across the ray (a crease that folds 1 m cells; Helsinki's
+ * derived helsinki_b route had one 130 m long). Away from the route the
+ * caps are therefore smoothed across the lines (fl_flow_smooth_caps).
  */
 #include "fl_flow.h"
 
 #include <math.h>
+#include <stdlib.h>
 
 static double smoothstep(double t)
 {
@@ -35,8 +44,9 @@ static double border_distance(const fl_frame *fr, double x, double y)
     return b;
 }
 
-double fl_flow_trace_cap(const fl_flow *f, double x, double y)
+double fl_flow_trace_cap(const fl_flow *f, double x, double y, int *by_frame)
 {
+    *by_frame = 0;
     const fl_flow_params *p = &f->p;
     const double floor_level = 0.5 * p->h, gmin2 = p->gmin * p->gmin;
     double c, gx, gy;
@@ -78,10 +88,12 @@ double fl_flow_trace_cap(const fl_flow *f, double x, double y)
         double hx, hy, c2;
         if (!fl_flow_sample(f, fx, fy, &cc, &gx, &gy)) {
             ell = cc < p->fmax ? cc : p->fmax;
+            *by_frame = cc < p->fmax; /* the grid ends: as at the frame */
             break;
         }
         if (border_distance(&f->frame, fx, fy) <= 0.0 || cc >= p->fmax) {
             ell = cc < p->fmax ? cc : p->fmax;
+            *by_frame = cc < p->fmax;
             break;
         }
         const double dc = 0.25 * p->h + 0.05 * cc;
@@ -91,6 +103,7 @@ double fl_flow_trace_cap(const fl_flow *f, double x, double y)
         if (!fl_flow_sample(f, fx + 0.5 * dc * gx / g2, fy + 0.5 * dc * gy / g2,
                             &c2, &hx, &hy)) {
             ell = cc < p->fmax ? cc : p->fmax;
+            *by_frame = cc < p->fmax;
             break;
         }
         double h2 = hx * hx + hy * hy;
@@ -110,4 +123,74 @@ double fl_flow_trace_cap(const fl_flow *f, double x, double y)
     }
     const double lo = c > p->fmax ? c : p->fmax;
     return ell < lo ? ell : lo;
+}
+
+/* The caps' smoothing: a separable Gaussian of the nodes' caps (pass 0
+ * along x into tx, pass 1 along y into ty), then (pass 2) each node's cap
+ * moved towards it by its weight at the node's level. */
+typedef struct cap_smoothing {
+    const double *w; /* kernel weights, 2 radius + 1 */
+    long radius;
+    int pass;
+} cap_smoothing;
+
+static void smooth_cap_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
+                            double y, void *arg)
+{
+    (void)x;
+    (void)y;
+    const cap_smoothing *sm = arg;
+    const fl_flow_params *p = &f->p;
+    if (sm->pass == 2) {
+        /* full weight from cap_hi up to cap_top - cap_fade, none from
+         * cap_top on: next to the fade's end a cap raised a little moves
+         * what stood still before, up to the grid's edge */
+        const double c = sqrt(n->q);
+        const double weight = smoothstep((c - p->cap_lo) / (p->cap_hi - p->cap_lo)) *
+                              smoothstep((p->cap_top - c) / p->cap_fade);
+        double smooth = n->ty;
+        if (n->rx != 0.0 && smooth > n->ell)
+            smooth = n->ell; /* a line that leaves the frame ends there */
+        n->ell += weight * (smooth - n->ell);
+        return;
+    }
+    /* the nodes below half this node's level are left out (the weights
+     * normalised over the others), so that the caps of the route's own
+     * side are not mixed with those across it or next to it; so are the
+     * nodes beyond the grid */
+    double sum = 0.0, wsum = 0.0;
+    for (long r = -sm->radius; r <= sm->radius; r++) {
+        const fl_flow_node *m =
+            sm->pass == 0 ? fl_flow_node_at(f, i + r, j) : fl_flow_node_at(f, i, j + r);
+        if (!m || m->q < 0.25 * n->q)
+            continue;
+        const double w = sm->w[r + sm->radius];
+        sum += w * (sm->pass == 0 ? m->ell : m->tx);
+        wsum += w;
+    }
+    if (sm->pass == 0)
+        n->tx = sum / wsum; /* the node itself is always counted */
+    else
+        n->ty = sum / wsum;
+}
+
+fl_status fl_flow_smooth_caps(fl_flow *f, int n_threads, fl_error *err)
+{
+    const double s = f->p.cap_sigma / f->p.h;
+    const long radius = (long)(4.0 * s + 0.5);
+    double *w = malloc((size_t)(2 * radius + 1) * sizeof *w);
+    if (!w)
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the flow model's fade lengths");
+    double sum = 0.0;
+    for (long r = -radius; r <= radius; r++)
+        sum += w[r + radius] = exp(-0.5 * (double)(r * r) / (s * s));
+    for (long r = -radius; r <= radius; r++)
+        w[r + radius] /= sum;
+    cap_smoothing sm = {w, radius, 0};
+    fl_status st = FL_OK;
+    for (; st == FL_OK && sm.pass < 3; sm.pass++)
+        st = fl_flow_for_nodes(f, NULL, 0, n_threads, smooth_cap_node, &sm, err);
+    free(w);
+    return st;
 }

@@ -195,6 +195,32 @@ static void test_hairpin_does_not_fold(void **state)
     fl_model_free(m);
 }
 
+/* A piece of a route derived from the Helsinki data (helsinki_b, shifted
+ * to the origin): it comes down a street, jogs east round a corner and
+ * south round another, out along a block and back (a loop 13 m wide),
+ * and on south. The lines of d_s that pass through the blocked core
+ * inside the concave corner at (8, 9) are capped there and carried that
+ * cap north-east as a ray a few metres wide, 100 m and more, beside
+ * lines that run free and move 11 m: a crease folded along it (290 of
+ * the 0.5 m triangles below) until the caps were smoothed across the
+ * lines away from the route; 4 are left, two cells at (113, 122), 150 m
+ * from the corner. */
+static void test_a_corner_casts_no_crease(void **state)
+{
+    (void)state;
+    const double x[] = {-85.31, -85.26, -83.53, -83.04, -82.94, -77.3, -74.99, -31.32,
+                        -2.7,   -2.47,  -2.14,  7.17,   7.31,   7.91,  18.33,  52.67,
+                        59.03,  61.72,  61.96,  55.11,  34.22,  17.19, 17.17,  9.53,
+                        9.47,   10.43,  11.42,  13.13};
+    const double y[] = {134.49, 110.59, 97.64, 81.56, 78.29, 78.37, 75.29, 75.96,
+                        76.79,  70.52,  47.25, 47.59, 40.3,  8.52,  9.23,  9.27,
+                        10.77,  0.53,   -0.67, -3.55, -3.67, -3.7,  -9.06, -9.12,
+                        -11.48, -54.2,  -98.0, -163.48};
+    fl_model *m = repaired_model(x, y, sizeof x / sizeof x[0], 12);
+    assert_true(folded_triangles(m, 40.0, 40.0, 130.0, 150.0, 0.5) <= 4);
+    fl_model_free(m);
+}
+
 static double segment_distance(double px, double py, double ax, double ay,
                                double bx, double by)
 {
@@ -1464,6 +1490,7 @@ int main(void)
         cmocka_unit_test(test_what_does_not_move),
         cmocka_unit_test(test_the_frame_stays_and_nothing_crosses_it),
         cmocka_unit_test(test_hairpin_does_not_fold),
+        cmocka_unit_test(test_a_corner_casts_no_crease),
         cmocka_unit_test(test_zigzag_pocket_is_closed),
         cmocka_unit_test(test_collinear_pieces_are_one_segment),
         cmocka_unit_test(test_a_route_of_many_short_pieces_maps_as_the_straight_one),

@@ -62,15 +62,16 @@ def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
     assert rb["kept"][0]["features"] == [{"layer": "streets", "fid": 68}]
     assert rb["max_spread_after"] < 2e-3
     assert r["folds"]["count"] == 0
-    # on the fine grid (1 m within 120 m of the route) 5 cells fold: 3 on
-    # the bisector of the zoomed 45-degree turn, where the two arms' pushes
-    # meet inside the zoom's fade, 2 beside its eastern arm
+    # on the fine grid (1 m within 120 m of the route) no cell folds either
+    # (5 before the caps were smoothed across the gradient lines: 3 on the
+    # bisector of the zoomed 45-degree turn, where the two arms' pushes
+    # meet inside the zoom's fade, 2 beside its eastern arm), but the map
+    # comes close to it
     fine = r["folds"]["fine"]
     assert fine["grid_step"] == 1.0 and fine["within"] == 120.0
-    assert fine["cells"] == 507904 and fine["count"] == 5 and fine["within_w_old"] == 0
-    # 4 of them fold on their sub-cells of 0.25 m too
-    assert fine["confirmed"] == 4
-    assert fine["least_area_ratio"] < 0.0
+    assert fine["cells"] == 507904 and fine["count"] == 0 and fine["within_w_old"] == 0
+    assert fine["confirmed"] == 0
+    assert 0.0 < fine["least_area_ratio"] < 0.001
     # on the coarse grid nothing turns over, but the map comes close to it
     # on the bisector of the right-angled turn at (500700, 5800310), where
     # the gradient lines from the two arms converge (a crease)
@@ -189,15 +190,17 @@ def test_munich_with_the_flow_model(tmp_path):
     assert moved[0] == pytest.approx(0.699, abs=0.002) and moved[18] < 2.3
     assert 16.6 < moved[19] and moved[-1] < 17.0
     assert r["folds"]["count"] == 0
-    # 3 of the 4 lie within W0/2 of the route, under its own symbol (13
-    # and 12 when the blockage cap next to the route mixed in the nodes
-    # across it; 7 and 6 when it took the nodes within centimetres of the
-    # route at full weight)
-    assert r["folds"]["fine"]["count"] == 4 and r["folds"]["fine"]["within_w_old"] == 3
+    # all 3 lie within W0/2 of the route, under its own symbol (4 and 3
+    # before the caps were smoothed across the gradient lines; 13 and 12
+    # when the blockage cap next to the route mixed in the nodes across it;
+    # 7 and 6 when it took the nodes within centimetres of the route at
+    # full weight)
+    assert r["folds"]["fine"]["count"] == 3 and r["folds"]["fine"]["within_w_old"] == 3
     # the one at the route vertex (239, -388) does not on its sub-cells:
     # the map bends there so strongly that the 1 m cell's straight-edged
     # image flips while it stays one-to-one
-    assert r["folds"]["fine"]["confirmed"] == 3
+    assert r["folds"]["fine"]["confirmed"] == 2
+    assert [239.2, -387.8] in [[round(v, 1) for v in p] for p in r["folds"]["fine"]["first"]]
     # the 8 pairs were 0.5 to 24 mm apart before the warp (lines that nearly
     # touch in the data): within the densify tolerance of 0.1 m
     x = r["new_crossings"]
@@ -386,11 +389,11 @@ def test_a_chamfered_acute_turn_is_zoomed_like_a_sharp_one(tmp_path):
     assert r["route_segments"] == 17
     assert r["corridor_intrusions"]["count"] == 0
     assert r["folds"]["count"] == 0
-    # on the fine grid, 7 cells fold where the sharp corner's 5 do (test
-    # above): on the turn's bisector, inside the zoom's fade
+    # on the fine grid no cell folds, as at the sharp corner (test above;
+    # 7 cells on the turn's bisector, inside the zoom's fade, before the
+    # caps were smoothed across the gradient lines)
     fine = r["folds"]["fine"]
-    assert fine["count"] == 7 and fine["confirmed"] == 5 and fine["within_w_old"] == 0
-    assert all(500600 < x < 500660 and 5800640 < y < 5800690 for x, y in fine["first"])
+    assert fine["count"] == 0 and fine["confirmed"] == 0 and fine["within_w_old"] == 0
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"]["count"] == 0
 
@@ -415,7 +418,7 @@ def test_auto_keeps_legs_whose_moving_folds_the_map(tmp_path):
     # moved anyway: fewer intrusions, but the map folds
     assert b["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
                                "pieces_moved_apart": 1}
-    assert b["folds"]["count"] == 3 and b["corridor_intrusions"]["count"] == 1
+    assert b["folds"]["count"] == 2 and b["corridor_intrusions"]["count"] == 1
     rc, _, err = run("-route", route, tmp_path / "c.gpkg", TOWN)
     assert rc == 0, err
     assert ("close legs: 0 of 1 runs moved apart (0 of 1 pieces); moving the others "
@@ -436,7 +439,7 @@ def test_auto_moves_the_pieces_of_a_run_that_fold_nothing(tmp_path):
                                "pieces_moved_apart": 1}
     assert a["folds"]["count"] == 0 and a["corridor_intrusions"]["count"] == 18
     assert b["close_legs"]["pieces_moved_apart"] == 2
-    assert b["folds"]["count"] == 3 and b["corridor_intrusions"]["count"] == 0
+    assert b["folds"]["count"] == 2 and b["corridor_intrusions"]["count"] == 0
     assert c["close_legs"]["runs"] == 0
     assert c["folds"]["count"] == 0 and c["corridor_intrusions"]["count"] == 41
     rc, _, err = run("-route", route, tmp_path / "d.gpkg", TOWN)
@@ -608,16 +611,19 @@ def test_a_roundabout_with_something_on_its_island_is_enlarged(tmp_path):
     exactly where it is (the island is kept as it is) and out of the
     corridor, nothing folds; with -roundabouts keep the fountain stays
     inside the corridor (19 m from the route's arc, which the flow widened
-    to 20 m). What it costs: the moved ring changes the flow far from it,
-    and 2 grid cells fold in the wedge of the 45-degree turn 180 m away
-    (0 with keep): a weakness left (docs/quality.md, "Roundabouts")."""
+    to 20 m). The moved ring changes the flow far from it: 2 grid cells
+    folded in the wedge of the 45-degree turn 180 m away before the caps
+    were smoothed across the gradient lines (docs/quality.md,
+    "Roundabouts"); one cell of the fine grid still does, 70 m from the
+    ring."""
     town = tmp_path / "island.gpkg"
     fountain = town_with_island(TOWN, town)
     r = report(tmp_path, "-route_layer", "route", town)
     assert r["corridor_intrusions"]["count"] == 0
-    assert r["folds"]["count"] == 2 and r["new_crossings"]["count"] == 0
-    assert all(math.hypot(x - 500700.0, y - 5800500.0) > 150.0
-               for x, y in r["folds"]["first"])
+    assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
+    assert r["folds"]["fine"]["count"] == 1
+    x, y = r["folds"]["fine"]["first"][0]
+    assert 60.0 < math.hypot(x - 500700.0, y - 5800500.0) < 80.0
     assert r["roundabouts"]["count"] == 1
     assert r["roundabouts"]["max_spread_after"] < 0.02  # 0.015: round within 1.5 %
     radii = ring_radii(tmp_path / "out.gpkg", "streets", [68], (500700.0, 5800500.0))
