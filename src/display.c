@@ -103,6 +103,18 @@ int fl_display_write_foci(fl_output *out, const fl_model *model,
     return written;
 }
 
+/* Lines of constant coordinate every spacing from lo to hi, less one. */
+static long grid_steps(double lo, double hi, double spacing)
+{
+    return (long)floor((hi - lo) / spacing + 1e-9);
+}
+
+double fl_display_grid_lines(const double frame[4], double spacing)
+{
+    return (double)grid_steps(frame[0], frame[2], spacing) +
+           (double)grid_steps(frame[1], frame[3], spacing) + 2.0;
+}
+
 int fl_display_write_grid(fl_output *out, const fl_model *model, double spacing,
                           double tolerance, OGRSpatialReferenceH srs,
                           OGRCoordinateTransformationH ct, char **lco,
@@ -116,13 +128,12 @@ int fl_display_write_grid(fl_output *out, const fl_model *model, double spacing,
     fl_path path;
     fl_path_init(&path);
     int ok = 1;
-    const double lines = floor((frame[2] - frame[0]) / spacing + 1e-9) +
-                         floor((frame[3] - frame[1]) / spacing + 1e-9) + 2.0;
+    const double lines = fl_display_grid_lines(frame, spacing);
     double done = 0.0;
     for (int axis = 0; axis < 2 && ok; axis++) {
         const double lo = frame[axis], hi = frame[axis + 2];
         const double from = frame[1 - axis], to = frame[3 - axis];
-        const long steps = (long)floor((hi - lo) / spacing + 1e-9);
+        const long steps = grid_steps(lo, hi, spacing);
         for (long k = 0; k <= steps && ok; k++, done++) {
             if (progress && !progress(done / lines, "", progress_data)) {
                 ok = 0; /* the callback said why */

@@ -19,6 +19,10 @@ int fl_display_write_foci(fl_output *out, const fl_model *model,
                           OGRSpatialReferenceH srs,
                           OGRCoordinateTransformationH ct, char **lco);
 
+/* The number of lines of the grid every spacing across frame (xmin,
+ * ymin, xmax, ymax): those of constant x and those of constant y. */
+double fl_display_grid_lines(const double frame[4], double spacing);
+
 /* Writes the layer grid: lines every spacing across the frame (fields axis
  * "x" or "y" and value, the line's working coordinate), warped and
  * densified at tolerance, reporting its progress (0 to 1) to progress

@@ -300,7 +300,8 @@ fl_status fl_flow_for_nodes(fl_flow *flow, const size_t *tiles, size_t n,
 fl_status fl_flow_grid_build(fl_flow *flow, int n_threads, fl_error *err);
 
 /* flow_cap.c: the blockage cap of the gradient line through (x, y);
- * *by_frame set when the line leaves the frame below fmax, unblocked. */
+ * *by_frame set when the line leaves the frame or the grid below fmax,
+ * unblocked. */
 double fl_flow_trace_cap(const fl_flow *flow, double x, double y, int *by_frame);
 /* Smooths the nodes' caps (ell) across the gradient lines away from the
  * route: a Gaussian of cap_sigma, taking over from level cap_lo to

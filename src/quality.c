@@ -961,7 +961,7 @@ int fl_quality_finish(fl_quality *q, fl_warp_stats *stats, GDALProgressFunc prog
     if (q->n_route && !q->stopped)
         measure_junctions(q);
     q->progress = NULL;
-    if (q->stopped || !go_on(q, 1.0))
+    if (q->stopped)
         return 0; /* the caller's progress said why */
     stats->has_report = 1;
     stats->n_intrusions = q->n_intrusions;

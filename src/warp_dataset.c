@@ -559,7 +559,7 @@ static int grid_fits(const run *r, const double frame[4])
         return 1;
     const double spacing = grid_spacing(r);
     const double w = frame[2] - frame[0], h = frame[3] - frame[1];
-    const double lines = floor(w / spacing + 1e-9) + floor(h / spacing + 1e-9) + 2.0;
+    const double lines = fl_display_grid_lines(frame, spacing);
     if (lines <= FL_GRID_MAX_LINES)
         return 1;
     CPLError(CE_Failure, CPLE_IllegalArg,
@@ -1104,6 +1104,10 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
      * crossings) comes last; with a report it takes about a third of
      * Munich's run */
     const double finish = r->quality ? 0.3 : 0.05;
+    /* of it, the grid's lines take a quarter when a report follows */
+    const double grid_share = o->has_grid && r->out.multi_layer
+                                  ? (r->quality ? finish / 4.0 : finish)
+                                  : 0.0;
     int ok = 1;
     for (int i = 0; ok && i < parts; i++) {
         r->progress_span = (1.0 - finish - r->setup_share) / parts;
@@ -1122,7 +1126,7 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
         r->stats.n_layers += ok ? n : 0;
         if (ok && o->has_grid) {
             r->progress_base = 1.0 - finish;
-            r->progress_span = r->quality ? finish / 4.0 : finish;
+            r->progress_span = grid_share;
             const double spacing = grid_spacing(r);
             ok = fl_display_write_grid(&r->out, r->model, spacing,
                                        r->tolerance > 0.0 ? r->tolerance : spacing / 100.0,
@@ -1137,8 +1141,8 @@ static int write_all(run *r, int n_src, GDALDatasetH *src, int *usage)
                  "layers are not written");
     }
     if (ok && r->quality) {
-        r->progress_base = 1.0 - (o->has_grid && r->out.multi_layer ? 0.75 : 1.0) * finish;
-        r->progress_span = 1.0 - r->progress_base;
+        r->progress_base = 1.0 - finish + grid_share;
+        r->progress_span = finish - grid_share;
         ok = finish_quality(r);
     }
     r->progress_base = 0.0;
