@@ -195,6 +195,11 @@ typedef struct fl_flow {
     fl_focus *free_foci;   /* free focus lines, applied after it, their
                             * geometry moved by the maps before them */
     size_t n_free;
+    fl_focus *own;         /* the legs' flow: its route (the ridges) with
+                            * each piece's own half gap as w0, from which
+                            * the level map's start is blended (flow.c);
+                            * NULL: p.c0 everywhere */
+    size_t n_own;
     fl_focus *ridges;      /* the ridges of the legs' flow, NULL: none */
     size_t *ridge_piece;   /* the piece of each of them (the unit that
                             * -legs auto moves or keeps) */

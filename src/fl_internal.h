@@ -26,7 +26,7 @@ typedef struct fl_focus {
     double damping;  /* damping length a */
 } fl_focus;
 
-/* model.c: sets f's ends A, B, its length and unit direction (A != B). */
+/* focus_line.c: sets f's ends A, B, its length and unit direction (A != B). */
 void fl_focus_set_ends(fl_focus *f, double ax, double ay, double bx, double by);
 
 struct fl_flow;
@@ -55,6 +55,10 @@ struct fl_model {
     int separate_legs;    /* FL_BLEND_FLOW: fl_legs, which close legs to move
                            * apart first (FL_LEGS_AUTO) */
     int zoom_turns;       /* FL_BLEND_FLOW: zoom acute turns about their apex */
+    int own_widths;       /* FL_BLEND_FLOW, the legs' flow (flow.c): the
+                           * level map starts at a blend of the route
+                           * segments' own w_old, the rest of the model
+                           * takes the narrowest */
     fl_focus *kept;       /* FL_BLEND_FLOW: lines kept like the route
                            * (fl_model_add_kept_line), kind FL_FOCUS_ROUTE,
                            * widths taken from the route when built */

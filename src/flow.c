@@ -86,6 +86,29 @@ static void fade_at(const fl_flow *f, double x, double y, double c, double c0,
     *rho = r;
 }
 
+/* The legs' flow: where its level map starts at (x, y), 0.84 of a blend
+ * of the pieces' own half gaps, weighted by (d^2 + h^2)^-3 with d the
+ * distance to each piece: a piece's own value next to it, changing
+ * smoothly between pieces. A wide gap's legs are not pushed as far as the
+ * narrowest gap's would need, and what lies between them is magnified
+ * less. */
+static double own_c0(const fl_flow *f, double x, double y)
+{
+    const double e2 = f->p.h * f->p.h;
+    double sw = 0.0, sc = 0.0;
+    for (size_t i = 0; i < f->n_own; i++) {
+        const fl_focus *g = &f->own[i];
+        double u = (x - g->ax) * g->ux + (y - g->ay) * g->uy;
+        u = u < 0.0 ? 0.0 : (u > g->length ? g->length : u);
+        const double qx = g->ax + u * g->ux - x, qy = g->ay + u * g->uy - y;
+        const double d2 = qx * qx + qy * qy + e2;
+        const double w = 1.0 / (d2 * d2 * d2);
+        sw += w;
+        sc += w * g->w0;
+    }
+    return 0.84 * sc / sw;
+}
+
 /* The velocity at (x, y) and time t; *z is the warm start of the level
  * inverse and receives it. */
 static void velocity(const fl_flow *f, double x, double y, double t,
@@ -102,7 +125,7 @@ static void velocity(const fl_flow *f, double x, double y, double t,
         return;
     /* where a turn's zoom widened the map by m, the level c0 m is what
      * the route's information reaches: the level map starts there */
-    double c0 = p->c0;
+    double c0 = f->n_own ? own_c0(f, x, y) : p->c0;
     size_t n_near;
     const size_t *near = fl_flow_box_index_query(&f->turn_index, x, y, &n_near);
     for (size_t k = 0; k < n_near; k++)
@@ -418,6 +441,7 @@ void fl_flow_free(fl_flow *f)
     free(f->rings);
     free(f->ridges);
     free(f->ridge_piece);
+    free(f->own);
     fl_flow_box_index_free(&f->turn_index);
     fl_flow_box_index_free(&f->pocket_index);
     fl_sdist_free(&f->field);
@@ -720,17 +744,15 @@ static fl_status make_rings(fl_flow *f, const fl_model *model,
 }
 
 /* The flow that moves close legs apart (flow_legs.c): the ridges between
- * them are the route of a flow model of their own, with the narrowest gap
- * as old width and 3.6 w1 as new width (flow_legs.c). Its level map sends
- * 0.84 of half that gap to 1.8 w1, so the legs end farther than 1.8 w1
- * from the ridge;
- * it keeps the ridges and the frame's border in place. */
+ * them are the route of a flow model of their own, each piece with its
+ * own gap as old width and 3.6 w1 as new width (flow_legs.c). Its level
+ * map sends 0.84 of half a piece's gap to 1.8 w1 (blended between pieces,
+ * own_c0), so the legs end farther than 1.8 w1 from the ridge; the rest
+ * of that model (its grid, its blockage) takes the narrowest gap. It
+ * keeps the ridges and the frame's border in place. */
 static fl_status build_legs_flow(fl_flow *f, const fl_focus *ridges, size_t n,
                                  int n_threads, fl_error *err)
 {
-    double gap = INFINITY;
-    for (size_t i = 0; i < n; i++)
-        gap = fmin(gap, 2.0 * ridges[i].w0);
     fl_model *m = fl_model_new(f->frame.xmin, f->frame.ymin, f->frame.xmax,
                                f->frame.ymax, err);
     if (!m)
@@ -739,11 +761,12 @@ static fl_status build_legs_flow(fl_flow *f, const fl_focus *ridges, size_t n,
     fl_status st = fl_model_set_blend(m, FL_BLEND_FLOW, err);
     m->zoom_turns = 0;
     m->separate_legs = FL_LEGS_KEEP; /* the ridges have no legs of their own */
+    m->own_widths = 1;
     for (size_t i = 0; st == FL_OK && i < n; i++) {
         const fl_focus *g = &ridges[i];
         const double x[2] = {g->ax, g->bx}, y[2] = {g->ay, g->by};
         st = fl_model_add_polyline(m, FL_FOCUS_ROUTE, x, sizeof x[0], y,
-                                   sizeof y[0], 2, gap, 2.0 * g->w1,
+                                   sizeof y[0], 2, 2.0 * g->w0, 2.0 * g->w1,
                                    0.0, NULL, err);
     }
     /* the first 30 % of this build's share of the set-up's progress */
@@ -819,6 +842,22 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
     for (size_t i = 0; i < model->n_foci; i++)
         if (model->foci[i].kind == FL_FOCUS_ROUTE)
             route[n_route++] = model->foci[i];
+    if (model->own_widths && n_route) {
+        /* the legs' flow: each piece's own width for the level map, the
+         * narrowest for the rest */
+        f->own = malloc(n_route * sizeof *f->own);
+        if (!f->own) {
+            st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the legs' flow");
+            goto fail;
+        }
+        memcpy(f->own, route, n_route * sizeof *route);
+        f->n_own = n_route;
+        double narrowest = route[0].w0;
+        for (size_t i = 1; i < n_route; i++)
+            narrowest = fmin(narrowest, route[i].w0);
+        for (size_t i = 0; i < n_route; i++)
+            route[i].w0 = narrowest;
+    }
     if (f->n_points)
         st = move_route(f, &route, &n_route, f->points, f->n_points, err);
     /* legs too close: moved apart next (found on the route as the points

@@ -10,7 +10,10 @@
  * leg, not the same one round a bend; a hairpin's legs count beyond its
  * half circle, pi d / 2) lies within 2 w1 but not within 2 w0, on a leg
  * running within 40 degrees of the same or the opposite way (the two
- * sides of a narrow V-shaped U-turn), pairs with it. Separate pieces side
+ * sides of a narrow V-shaped U-turn), pairs with it, unless the sample
+ * lies beyond an end of the route on that leg (its nearest point is the
+ * end, not its foot): nothing lies between the two there, and the
+ * midpoints would bend the ridge towards the sample's own leg. Separate pieces side
  * by side (the two carriageways of one street, drawn as two ways) and the
  * arms of an acute turn at one vertex keep their places, unless they run
  * within 20 degrees of each other (the zoom opens such a turn instead,
@@ -20,7 +23,7 @@
  * the ridge's segments are the pieces of the run that -legs auto moves or
  * keeps one by one (flow_legs_auto.c). Each ridge segment carries the
  * narrowest gap along it; flow.c makes the ridges the route of a flow
- * model of their own that moves what lies at the narrowest gap's half
+ * model of their own that moves what lies at 0.84 of that gap's half
  * from them to FL_LEGS_APART = 1.8 w1 (room for both corridors and for
  * the route flow's fade between them), and so the legs apart.
  */
@@ -52,6 +55,22 @@ typedef struct sample {
     double mx, my; /* midpoint between the sample and its partner */
     size_t seg;    /* route segment of the sample */
 } sample;
+
+/* Whether (x, y) lies beyond an end of the route on segment j (the start
+ * of a polyline's first segment or the end of its last): its projection
+ * on the segment's line falls outside the segment there, by more than a
+ * micrometre. */
+static int beyond_route_end(const fl_focus *route, size_t n, size_t j, double x,
+                            double y)
+{
+    const fl_focus *g = &route[j];
+    const double u = (x - g->ax) * g->ux + (y - g->ay) * g->uy;
+    if (u < -1e-6)
+        return j == 0 || route[j - 1].bx != g->ax || route[j - 1].by != g->ay;
+    if (u > g->length + 1e-6)
+        return j + 1 == n || route[j + 1].ax != g->bx || route[j + 1].ay != g->by;
+    return 0;
+}
 
 static double closest(const fl_focus *g, double x, double y, double *t)
 {
@@ -86,6 +105,9 @@ static void pair(sample *a, const fl_focus *route, const double *start,
         const int arms = j == a->seg + 1 && own->bx == route[j].ax && own->by == route[j].ay;
         if (fabs(cosine) < (arms ? FL_LEGS_ARMS_ALONGSIDE : FL_LEGS_ALONGSIDE))
             continue; /* crossing or an acute turn, not running alongside */
+        if (beyond_route_end(route, n, j, a->x, a->y))
+            continue; /* beyond the end of the other leg: nothing lies
+                       * between the two there */
         best = d;
         bx = route[j].ax + t * route[j].ux;
         by = route[j].ay + t * route[j].uy;

@@ -7,6 +7,18 @@
 
 #include <math.h>
 
+void fl_focus_set_ends(fl_focus *f, double ax, double ay, double bx, double by)
+{
+    const double length = hypot(bx - ax, by - ay);
+    f->ax = ax;
+    f->ay = ay;
+    f->bx = bx;
+    f->by = by;
+    f->length = length;
+    f->ux = (bx - ax) / length;
+    f->uy = (by - ay) / length;
+}
+
 /* eq. (3) with u = t / a: 2u^3 - 3u^2 + 1 */
 static double damping_by_distance(double t, double a)
 {

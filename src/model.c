@@ -238,18 +238,6 @@ static double coord(const double *base, size_t stride, size_t i)
     return *(const double *)(const void *)((const char *)base + i * stride);
 }
 
-void fl_focus_set_ends(fl_focus *f, double ax, double ay, double bx, double by)
-{
-    const double length = hypot(bx - ax, by - ay);
-    f->ax = ax;
-    f->ay = ay;
-    f->bx = bx;
-    f->by = by;
-    f->length = length;
-    f->ux = (bx - ax) / length;
-    f->uy = (by - ay) / length;
-}
-
 static void push_segment(fl_model *model, fl_focus_kind kind, double ax,
                          double ay, double bx, double by, double w_old,
                          double w_new, double damping)

@@ -25,6 +25,10 @@ focusline_c_test(test_watch)
 target_sources(test_parallel PRIVATE ${PROJECT_SOURCE_DIR}/src/parallel.c)
 focusline_c_test(test_flow_memo)
 target_sources(test_flow_memo PRIVATE ${PROJECT_SOURCE_DIR}/src/flow_memo.c)
+focusline_c_test(test_flow_legs)
+target_sources(test_flow_legs PRIVATE ${PROJECT_SOURCE_DIR}/src/flow_legs.c
+               ${PROJECT_SOURCE_DIR}/src/focus_line.c ${PROJECT_SOURCE_DIR}/src/frame.c
+               ${PROJECT_SOURCE_DIR}/src/distortion.c ${PROJECT_SOURCE_DIR}/src/error.c)
 focusline_c_test(test_reference_cases ${CMAKE_CURRENT_SOURCE_DIR}/data/reference_cases.txt)
 focusline_c_test(test_warp_options ${PROJECT_SOURCE_DIR}/testdata/town.gpkg
                  ${CMAKE_CURRENT_BINARY_DIR}/scratch_warp_options)

@@ -572,6 +572,55 @@ static void test_separate_legs_move_apart(void **state)
     fl_model_free(m);
 }
 
+/* Two U-turns of one route, 15 m and 30 m wide, 1000 m apart: each
+ * ridge's level map starts at 0.84 of its own half gap (6.3 and 12.6 m)
+ * and sends it to 36 m, so each pair of legs goes to its own level map,
+ * within 5 cm as above: 74.40 m and 76.78 m apart. With the narrowest
+ * gap's start for both, as before, the wide U-turn's legs went 89.15 m
+ * apart, and the legs' flow sent what lay half way between its ridge
+ * and a leg to 37.20 m from the ridge instead of 27.07 m (the route's
+ * flow then pushes it away from the moved leg). */
+static double legs_level_from(double c, double c0)
+{
+    const double fade = 180.0 - 18.0 * log(2.0);
+    return fade * fl_distortion(c / fade, c0 / fade, 36.0 / fade);
+}
+
+static void test_each_pair_of_legs_moves_by_its_own_gap(void **state)
+{
+    (void)state;
+    fl_error err;
+    const double x[8] = {0.0, 400.0, 400.0, 0.0, 0.0, 400.0, 400.0, 0.0};
+    const double y[8] = {15.0, 15.0, 0.0, 0.0, -1000.0, -1000.0, -1030.0, -1030.0};
+    fl_model *m = flow_model(x, y, 8, 1400.0, 0);
+    assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_SEPARATE, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    size_t pieces = 0, moved = 0;
+    fl_model_legs_pieces(m, &pieces, &moved);
+    assert_true(pieces == 2 && moved == 2);
+    const double narrow = legs_level_from(7.5, 0.84 * 7.5);
+    const double wide = legs_level_from(15.0, 0.84 * 15.0);
+    FL_ASSERT_NEAR(2.0 * narrow, 74.395, 1e-3);
+    FL_ASSERT_NEAR(2.0 * wide, 76.785, 1e-3);
+    FL_ASSERT_NEAR(2.0 * legs_level_from(15.0, 0.84 * 7.5), 89.148, 1e-3);
+    FL_ASSERT_NEAR(legs_level_from(7.5, 0.84 * 15.0), 27.066, 1e-3);
+    FL_ASSERT_NEAR(legs_level_from(7.5, 0.84 * 7.5), 37.198, 1e-3);
+    /* the middle of the legs (the legs' flow fades over 5 x 36 m from the
+     * ridges' ends, and farther from the wider one's) */
+    for (double px = 175.0; px <= 225.0; px += 25.0) {
+        FL_ASSERT_WARP(m, px, 0.0, px, 7.5 - narrow, 0.05);
+        FL_ASSERT_WARP(m, px, 15.0, px, 7.5 + narrow, 0.05);
+        /* within 15 cm: the legs' flow has the narrow gap's grid (h =
+         * 3.75 m), so the wide legs, 15 m = 4 h from their ridge, take
+         * the nodes' interpolated displacement where the level map
+         * magnifies the most (9 cm farther out than the level map); alone,
+         * with h = 7.2 m, they are integrated exactly (within 5 mm) */
+        FL_ASSERT_WARP(m, px, -1030.0, px, -1015.0 - wide, 0.15);
+        FL_ASSERT_WARP(m, px, -1000.0, px, -1015.0 + wide, 0.15);
+    }
+    fl_model_free(m);
+}
+
 /* A new model moves the legs of one piece apart where that folds nothing
  * (FL_LEGS_AUTO, as this U-turn); FL_LEGS_KEEP keeps them, FL_LEGS_SEPARATE
  * moves them; separate pieces of the route side by side (two
@@ -1500,6 +1549,7 @@ int main(void)
         cmocka_unit_test(test_close_carriageways_leave_the_street_between),
         cmocka_unit_test(test_a_blocked_side_stays_in_the_repair_too),
         cmocka_unit_test(test_separate_legs_move_apart),
+        cmocka_unit_test(test_each_pair_of_legs_moves_by_its_own_gap),
         cmocka_unit_test(test_legs_of_one_piece_move_apart_when_asked),
         cmocka_unit_test(test_auto_keeps_legs_whose_moving_folds),
         cmocka_unit_test(test_auto_moves_legs_whose_fold_the_repair_undoes),

@@ -1,0 +1,107 @@
+/*
+ * test_flow_legs.c: the ridges between close legs of the route
+ * (src/flow_legs.c), which the flow model moves the legs apart from: where
+ * they run, and the gap each piece carries.
+ */
+#include "fl_test.h"
+
+#include "fl_flow.h"
+
+#include <stdlib.h>
+
+/* W0 8, W1 40: half-widths 4 and 20. */
+#define HALF_OLD 4.0
+#define HALF_NEW 20.0
+
+/* The route's segments along the polyline x, y of n vertices. */
+static fl_focus *polyline(const double *x, const double *y, size_t n)
+{
+    fl_focus *r = calloc(n - 1, sizeof *r);
+    assert_non_null(r);
+    for (size_t i = 0; i + 1 < n; i++) {
+        r[i].kind = FL_FOCUS_ROUTE;
+        fl_focus_set_ends(&r[i], x[i], y[i], x[i + 1], y[i + 1]);
+        r[i].w0 = HALF_OLD;
+        r[i].w1 = HALF_NEW;
+    }
+    return r;
+}
+
+/* The ridges of the route along x, y (n vertices); the caller frees them. */
+static fl_focus *ridges_of(const double *x, const double *y, size_t n, size_t *n_out)
+{
+    fl_focus *route = polyline(x, y, n);
+    fl_focus *ridges = NULL;
+    fl_error err;
+    assert_int_equal(fl_flow_leg_foci(route, n - 1, HALF_OLD, HALF_NEW, &ridges, n_out,
+                                      &err),
+                     FL_OK);
+    free(route);
+    return ridges;
+}
+
+static void ridge_box(const fl_focus *g, size_t n, double *xmin, double *xmax,
+                      double *ymin, double *ymax)
+{
+    *xmin = *ymin = INFINITY;
+    *xmax = *ymax = -INFINITY;
+    for (size_t k = 0; k < n; k++) {
+        *xmin = fmin(*xmin, fmin(g[k].ax, g[k].bx));
+        *xmax = fmax(*xmax, fmax(g[k].ax, g[k].bx));
+        *ymin = fmin(*ymin, fmin(g[k].ay, g[k].by));
+        *ymax = fmax(*ymax, fmax(g[k].ay, g[k].by));
+    }
+}
+
+/* A U-turn whose second leg ends at x = 100 beside the first, which goes
+ * on to x = 0: the first leg's samples beyond x = 100 have the second
+ * leg's end within 2 w1, but nothing lies between the two there. The
+ * ridge runs midway (y = 7.5) and stops where the second leg ends (the
+ * samples are 5 m apart); paired with that end, as before, it ran on to
+ * x = 81.4, the midpoint of (62.8, 0) and (100, 15), 40 m apart. */
+static void test_a_ridge_ends_where_the_other_leg_ends(void **state)
+{
+    (void)state;
+    const double x[4] = {0.0, 400.0, 400.0, 100.0}, y[4] = {0.0, 0.0, 15.0, 15.0};
+    size_t n = 0;
+    fl_focus *ridges = ridges_of(x, y, 4, &n);
+    assert_int_equal(n, 1);
+    double xmin, xmax, ymin, ymax;
+    ridge_box(ridges, n, &xmin, &xmax, &ymin, &ymax);
+    assert_true(xmin >= 97.5 && xmin <= 105.0);
+    assert_true(xmax > 390.0 && xmax < 400.0);
+    FL_ASSERT_NEAR(ymin, 7.5, 1e-9);
+    FL_ASSERT_NEAR(ymax, 7.5, 1e-9);
+    FL_ASSERT_NEAR(2.0 * ridges[0].w0, 15.0, 1e-9); /* the gap */
+    FL_ASSERT_NEAR(ridges[0].w1, 1.8 * HALF_NEW, 1e-12);
+    free(ridges);
+}
+
+/* Two U-turns of one route, 15 m and 30 m wide, 1000 m apart: two runs,
+ * each ridge carrying its own gap (the legs' flow moves each by its own,
+ * tests/test_flow.c). */
+static void test_each_ridge_carries_its_own_gap(void **state)
+{
+    (void)state;
+    const double x[8] = {0.0, 400.0, 400.0, 0.0, 0.0, 400.0, 400.0, 0.0};
+    const double y[8] = {15.0, 15.0, 0.0, 0.0, -1000.0, -1000.0, -1030.0, -1030.0};
+    size_t n = 0;
+    fl_focus *ridges = ridges_of(x, y, 8, &n);
+    assert_int_equal(n, 2);
+    for (size_t k = 0; k < n; k++) {
+        const int upper = ridges[k].ay > -500.0;
+        FL_ASSERT_NEAR(ridges[k].ay, upper ? 7.5 : -1015.0, 1e-9);
+        FL_ASSERT_NEAR(ridges[k].by, upper ? 7.5 : -1015.0, 1e-9);
+        FL_ASSERT_NEAR(2.0 * ridges[k].w0, upper ? 15.0 : 30.0, 1e-9);
+    }
+    free(ridges);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_a_ridge_ends_where_the_other_leg_ends),
+        cmocka_unit_test(test_each_ridge_carries_its_own_gap),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
