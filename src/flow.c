@@ -28,6 +28,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The level map sends this share of the old half width to the new one
+ * (c0 = 0.84 w0): a sample just outside w0 ends clearly outside w1. */
+#define FL_FLOW_C0_SHARE 0.84
+
 static double smoothstep(double t)
 {
     t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
@@ -86,12 +90,11 @@ static void fade_at(const fl_flow *f, double x, double y, double c, double c0,
     *rho = r;
 }
 
-/* The legs' flow: where its level map starts at (x, y), 0.84 of a blend
+/* The legs' flow: where its level map starts at (x, y), c0 of a blend
  * of the pieces' own half gaps, weighted by (d^2 + h^2)^-3 with d the
  * distance to each piece: a piece's own value next to it, changing
- * smoothly between pieces. A wide gap's legs are not pushed as far as the
- * narrowest gap's would need, and what lies between them is magnified
- * less. */
+ * smoothly between pieces. So a wide pair of legs is not pushed as if it
+ * were the narrowest, and what lies between them is magnified less. */
 static double own_c0(const fl_flow *f, double x, double y)
 {
     const double e2 = f->p.h * f->p.h;
@@ -106,7 +109,7 @@ static double own_c0(const fl_flow *f, double x, double y)
         sw += w;
         sc += w * g->w0;
     }
-    return 0.84 * sc / sw;
+    return FL_FLOW_C0_SHARE * sc / sw;
 }
 
 /* The velocity at (x, y) and time t; *z is the warm start of the level
@@ -338,7 +341,7 @@ static fl_flow_params params_for(double w0, double w1)
 {
     fl_flow_params p;
     p.w0 = w0;
-    p.c0 = 0.84 * w0;
+    p.c0 = FL_FLOW_C0_SHARE * w0;
     p.c1 = w1;
     p.fmax = 5.0 * w1;
     p.temper = 0.5 * w1;
