@@ -28,6 +28,9 @@ typedef struct fl_focus {
 
 /* focus_line.c: sets f's ends A, B, its length and unit direction (A != B). */
 void fl_focus_set_ends(fl_focus *f, double ax, double ay, double bx, double by);
+/* focus_line.c: the squared distance from (x, y) to segment f (A != B),
+ * and in *t the arc length from A of the segment's point nearest to it. */
+double fl_focus_nearest2(const fl_focus *f, double x, double y, double *t);
 
 struct fl_flow;
 

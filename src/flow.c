@@ -101,10 +101,8 @@ static double own_c0(const fl_flow *f, double x, double y)
     double sw = 0.0, sc = 0.0;
     for (size_t i = 0; i < f->n_own; i++) {
         const fl_focus *g = &f->own[i];
-        double u = (x - g->ax) * g->ux + (y - g->ay) * g->uy;
-        u = u < 0.0 ? 0.0 : (u > g->length ? g->length : u);
-        const double qx = g->ax + u * g->ux - x, qy = g->ay + u * g->uy - y;
-        const double d2 = qx * qx + qy * qy + e2;
+        double t;
+        const double d2 = fl_focus_nearest2(g, x, y, &t) + e2;
         const double w = 1.0 / (d2 * d2 * d2);
         sw += w;
         sc += w * g->w0;

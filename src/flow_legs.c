@@ -72,15 +72,6 @@ static int beyond_route_end(const fl_focus *route, size_t n, size_t j, double x,
     return 0;
 }
 
-static double closest(const fl_focus *g, double x, double y, double *t)
-{
-    double u = (x - g->ax) * g->ux + (y - g->ay) * g->uy;
-    u = u < 0.0 ? 0.0 : (u > g->length ? g->length : u);
-    *t = u;
-    const double qx = g->ax + u * g->ux - x, qy = g->ay + u * g->uy - y;
-    return sqrt(qx * qx + qy * qy);
-}
-
 /* Pairs sample a with the nearest route point of another leg. */
 static void pair(sample *a, const fl_focus *route, const double *start,
                  size_t n, double w0, double w1)
@@ -89,7 +80,7 @@ static void pair(sample *a, const fl_focus *route, const double *start,
     const fl_focus *own = &route[a->seg];
     for (size_t j = 0; j < n; j++) {
         double t;
-        const double d = closest(&route[j], a->x, a->y, &t);
+        const double d = sqrt(fl_focus_nearest2(&route[j], a->x, a->y, &t));
         if (!(d < best) || !(d < 2.0 * w1))
             continue;
         if (start[j] + t < a->s)

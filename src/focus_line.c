@@ -19,6 +19,15 @@ void fl_focus_set_ends(fl_focus *f, double ax, double ay, double bx, double by)
     f->uy = (by - ay) / length;
 }
 
+double fl_focus_nearest2(const fl_focus *f, double x, double y, double *t)
+{
+    double u = (x - f->ax) * f->ux + (y - f->ay) * f->uy;
+    u = u < 0.0 ? 0.0 : (u > f->length ? f->length : u);
+    *t = u;
+    const double qx = f->ax + u * f->ux - x, qy = f->ay + u * f->uy - y;
+    return qx * qx + qy * qy;
+}
+
 /* eq. (3) with u = t / a: 2u^3 - 3u^2 + 1 */
 static double damping_by_distance(double t, double a)
 {
