@@ -19,6 +19,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -39,6 +40,14 @@ typedef struct located {
     int layer;
     long long fid;
 } located;
+
+/* A polygon made invalid: which, where and why (GEOS's reason). */
+typedef struct invalid_rec {
+    int layer;
+    long long fid;
+    double x, y;
+    char reason[64];
+} invalid_rec;
 
 typedef struct line_rec {
     GEOSGeometry *before, *after;
@@ -96,6 +105,7 @@ struct fl_quality {
     long long crossings_listed[MAX_LISTED][2];
     double crossings_gap[MAX_LISTED]; /* their distance before */
     long long n_polygons, n_valid_before, n_made_invalid, n_invalid_close;
+    invalid_rec invalid_listed[MAX_LISTED]; /* the first polygons made invalid */
     long long n_not_measured;  /* features GEOS could not read */
     /* junctions */
     street_end *ends;
@@ -535,6 +545,33 @@ static int skip(fl_quality *q, GEOSGeometry *b, GEOSGeometry *a)
     return 1;
 }
 
+/* Records where and why GEOS finds the warped polygon a invalid. */
+static void list_invalid(fl_quality *q, const GEOSGeometry *a, int layer, long long fid,
+                         invalid_rec *rec)
+{
+    rec->layer = layer;
+    rec->fid = fid;
+    rec->x = rec->y = NAN;
+    snprintf(rec->reason, sizeof rec->reason, "%s", "invalid");
+    char *reason = NULL;
+    GEOSGeometry *where = NULL;
+    if (GEOSisValidDetail_r(q->ctx, a, 0, &reason, &where) == 0) {
+        if (reason)
+            snprintf(rec->reason, sizeof rec->reason, "%s", reason);
+        if (where) {
+            double x, y;
+            if (GEOSGeomGetX_r(q->ctx, where, &x) == 1 && GEOSGeomGetY_r(q->ctx, where, &y) == 1) {
+                rec->x = x;
+                rec->y = y;
+            }
+        }
+    }
+    if (reason)
+        GEOSFree_r(q->ctx, reason);
+    if (where)
+        GEOSGeom_destroy_r(q->ctx, where);
+}
+
 /* Appends the vertices of line string g to (*x, *y)[0..*n). */
 static void add_vertices(OGRGeometryH g, double **x, double **y, size_t *n, size_t *cap)
 {
@@ -594,6 +631,8 @@ int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after, int r
         if (GEOSisValid_r(q->ctx, b) == 1) {
             q->n_valid_before++;
             if (GEOSisValid_r(q->ctx, a) != 1) {
+                if (q->n_made_invalid < MAX_LISTED)
+                    list_invalid(q, a, li, fid, &q->invalid_listed[q->n_made_invalid]);
                 q->n_made_invalid++;
                 /* a ring that came closer to itself (or to another ring)
                  * than the densify tolerance: the output's accuracy */
@@ -1134,8 +1173,20 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const char *sho
     VSIFPrintfL(fp, "]\n  },\n");
     VSIFPrintfL(fp, "  \"polygons_made_invalid\": {\n    \"polygons\": %lld,\n"
                     "    \"valid_before\": %lld,\n    \"count\": %lld,\n"
-                    "    \"closer_than_tolerance\": %lld\n  },\n",
+                    "    \"closer_than_tolerance\": %lld,\n    \"first\": [",
                 q->n_polygons, q->n_valid_before, q->n_made_invalid, q->n_invalid_close);
+    for (long long i = 0; i < q->n_made_invalid && i < MAX_LISTED; i++) {
+        const invalid_rec *r = &q->invalid_listed[i];
+        VSIFPrintfL(fp, "%s\n      [", i ? "," : "");
+        json_string(fp, q->layers[r->layer]);
+        if (isfinite(r->x))
+            VSIFPrintfL(fp, ", %lld, %.3f, %.3f, ", r->fid, r->x, r->y);
+        else
+            VSIFPrintfL(fp, ", %lld, null, null, ", r->fid);
+        json_string(fp, r->reason);
+        VSIFPrintfL(fp, "]");
+    }
+    VSIFPrintfL(fp, "]\n  },\n");
     /* a roundabout's roundness from all its features' vertices (a ring may
      * be drawn as several ways); rings none of whose features were
      * written are left out */

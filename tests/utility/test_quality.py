@@ -179,7 +179,7 @@ def test_the_demo_town_with_the_paper_model(tmp_path):
     assert 500300 <= min(xs) and max(xs) <= 500800
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"] == {"polygons": 36, "valid_before": 36, "count": 0,
-                                          "closer_than_tolerance": 0}
+                                          "closer_than_tolerance": 0, "first": []}
     bands = r["shape"]["displacement_by_distance"]
     assert [b["from"] for b in bands] == [0, 40, 80, 200, 400]
     # the distortion fades with the distance from the route
@@ -219,6 +219,14 @@ def test_munich_with_the_paper_model_has_the_known_weaknesses(tmp_path):
     assert r["new_crossings"]["closer_than_tolerance"] == 9
     assert r["polygons_made_invalid"]["count"] == 2
     assert r["polygons_made_invalid"]["closer_than_tolerance"] == 0
+    # each listed with where GEOS finds it invalid (working CRS) and why:
+    # two multipolygons whose rings the fold turns over, 6 m apart
+    made_invalid = r["polygons_made_invalid"]["first"]
+    assert [p[:2] for p in made_invalid] == [["multipolygons", 3881758],
+                                             ["multipolygons", 4777187]]
+    assert [p[4] for p in made_invalid] == ["Self-intersection"] * 2
+    (x1, y1), (x2, y2) = (p[2:4] for p in made_invalid)
+    assert math.hypot(x1 - x2, y1 - y2) < 10.0
     ja = r["shape"]["junction_angles"]
     assert ja["junctions"] == 236 and ja["max_change_deg"] < 5
 

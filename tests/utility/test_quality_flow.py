@@ -242,6 +242,8 @@ def test_helsinki_with_the_flow_model(tmp_path):
     assert r["new_crossings"]["closer_than_tolerance"] == 4
     assert r["polygons_made_invalid"]["count"] == 1
     assert r["polygons_made_invalid"]["closer_than_tolerance"] == 1
+    (layer, fid, x, y, why), = r["polygons_made_invalid"]["first"]
+    assert (layer, fid, why) == ("multipolygons", 22466181, "Self-intersection")
     assert r["features_geos_cannot_read"] == 11
 
 
