@@ -15,7 +15,12 @@
  * flow_legs.c) are left where they are and the model is built again with
  * the others, until nothing folds near the moved legs or no piece is left
  * to move (at most one build more than there are pieces): where a run
- * folds at one end, the rest of it can still move apart. FL_LEGS_SEPARATE
+ * folds at one end, the rest of it can still move apart. Only the folds
+ * that the move adds count: when the first build folds, the model is
+ * built once more with every leg in place, and the cells that fold in it
+ * too (a designer's focus points that fold by themselves, a crease of the
+ * route's flow next to legs that stay) keep no piece in place and are
+ * left out of the repair rounds here. FL_LEGS_SEPARATE
  * moves every run and takes the same repair rounds, but keeps what they
  * leave.
  */
@@ -26,6 +31,7 @@
 
 #include <math.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -42,7 +48,23 @@ typedef struct fold_job {
     atomic_long folds;
     double *at;            /* centres of the first max_at folded cells */
     size_t max_at;
+    const uint64_t *skip;  /* cells not counted (sorted keys, cell_key) */
+    size_t n_skip;
+    uint64_t *keys;        /* keys of the first max_keys folded cells */
+    size_t max_keys;
 } fold_job;
+
+/* A cell's key: its column and row in the report's fold grid. */
+static uint64_t cell_key(size_t i, size_t j)
+{
+    return ((uint64_t)j << 32) | (uint64_t)i;
+}
+
+static int compare_keys(const void *a, const void *b)
+{
+    const uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return (x > y) - (x < y);
+}
 
 /* Twice the signed area of triangle a, b, c. */
 static double orientation(const double *a, const double *b, const double *c)
@@ -85,7 +107,13 @@ static void fold_rows(void *ctx, size_t k)
             const double *p01 = up + 2 * i, *p11 = up + 2 * i + 2;
             if (orientation(p00, p10, p11) > 0.0 && orientation(p00, p11, p01) > 0.0)
                 continue;
+            const uint64_t key = cell_key(job->i0 + i, j);
+            if (job->n_skip &&
+                bsearch(&key, job->skip, job->n_skip, sizeof key, compare_keys))
+                continue;
             const long k_at = atomic_fetch_add(&job->folds, 1);
+            if (job->keys && (size_t)k_at < job->max_keys)
+                job->keys[k_at] = key;
             if (job->at && (size_t)k_at < job->max_at) {
                 job->at[2 * k_at] = job->x0 + job->gx * ((double)(job->i0 + i) + 0.5);
                 job->at[2 * k_at + 1] = job->y0 + job->gy * ((double)j + 0.5);
@@ -105,27 +133,38 @@ static void cell_range(double o, double g, size_t n, double a, double b, size_t 
     *hi = v <= 0.0 ? 0 : (v >= (double)n ? n : (size_t)v);
 }
 
+/* Cells of the report's fold grid, by key (cell_key), sorted. */
+typedef struct fold_cells {
+    uint64_t *keys;
+    size_t n;
+} fold_cells;
+
 /* The cells of the quality report's fold grid (W0/2 over the frame) that
- * fold within the reach of the legs' flow (and within box, xmin ymin xmax
- * ymax, when not NULL); 0 without one. The centres of the first max_at go
- * to at (x, y pairs). */
-static long folds_near_legs(const fl_flow *f, int n_threads, const double *box,
-                            double *at, size_t max_at)
+ * fold under warp's map within the reach of legs' legs flow (and within
+ * box, xmin ymin xmax ymax, when not NULL), the cells of skip left out; 0
+ * without a legs' flow. The job's at, max_at, keys and max_keys say where
+ * the first folded cells go (centres as x, y pairs; keys). */
+static long count_folds(const fl_flow *warp, const fl_flow *legs_of, int n_threads,
+                        const double *box, const fold_cells *skip, fold_job *job)
 {
-    const fl_flow *legs = f->legs_flow;
+    const fl_flow *legs = legs_of->legs_flow;
     if (!legs || !legs->tiles)
         return 0;
     /* the report's grid: cells of about W0/2 that fit the frame */
-    const fl_frame *fr = &f->frame;
+    const fl_frame *fr = &warp->frame;
     const double w = fr->xmax - fr->xmin, h = fr->ymax - fr->ymin;
-    double step = f->p.w0;
+    double step = warp->p.w0;
     while ((w / step + 1.0) * (h / step + 1.0) > FL_FOLD_GRID_POINTS)
         step *= 2.0;
     const size_t nx = (size_t)ceil(w / step), ny = (size_t)ceil(h / step);
-    fold_job job = {.flow = f, .x0 = fr->xmin, .y0 = fr->ymin,
-                    .gx = w / (double)nx, .gy = h / (double)ny, .at = at,
-                    .max_at = max_at};
-    atomic_init(&job.folds, 0);
+    job->flow = warp;
+    job->x0 = fr->xmin;
+    job->y0 = fr->ymin;
+    job->gx = w / (double)nx;
+    job->gy = h / (double)ny;
+    job->skip = skip ? skip->keys : NULL;
+    job->n_skip = skip ? skip->n : 0;
+    atomic_init(&job->folds, 0);
     /* within the legs' flow's grid: nothing moves apart beyond it */
     double lx0 = legs->x0, ly0 = legs->y0;
     double lx1 = legs->x0 + (double)(legs->ni - 1) * legs->p.h;
@@ -136,13 +175,46 @@ static long folds_near_legs(const fl_flow *f, int n_threads, const double *box,
         lx1 = fmin(lx1, box[2]);
         ly1 = fmin(ly1, box[3]);
     }
-    cell_range(job.x0, job.gx, nx, lx0, lx1, &job.i0, &job.i1);
-    cell_range(job.y0, job.gy, ny, ly0, ly1, &job.j0, &job.j1);
-    if (job.i1 <= job.i0 || job.j1 <= job.j0)
+    cell_range(job->x0, job->gx, nx, lx0, lx1, &job->i0, &job->i1);
+    cell_range(job->y0, job->gy, ny, ly0, ly1, &job->j0, &job->j1);
+    if (job->i1 <= job->i0 || job->j1 <= job->j0)
         return 0;
-    const size_t bands = (job.j1 - job.j0 + FL_FOLD_ROWS - 1) / FL_FOLD_ROWS;
-    fl_parallel_for(bands, n_threads, fold_rows, &job);
-    return atomic_load(&job.folds);
+    const size_t bands = (job->j1 - job->j0 + FL_FOLD_ROWS - 1) / FL_FOLD_ROWS;
+    fl_parallel_for(bands, n_threads, fold_rows, job);
+    return atomic_load(&job->folds);
+}
+
+/* The cells that fold near f's moved legs, those of skip left out; the
+ * centres of the first max_at go to at. */
+static long folds_near_legs(const fl_flow *f, int n_threads, const double *box,
+                            const fold_cells *skip, double *at, size_t max_at)
+{
+    fold_job job = {.at = at, .max_at = max_at};
+    return count_folds(f, f, n_threads, box, skip, &job);
+}
+
+/* Into *cells: the cells that fold under the map of kept (every leg where
+ * it is) within the reach of moved's legs' flow. Those folds are not the
+ * legs': no piece is left in place for them. 0 or -1 when out of memory. */
+static int folds_kept(const fl_flow *kept, const fl_flow *moved, int n_threads,
+                      fold_cells *cells)
+{
+    size_t cap = 1024;
+    for (;;) {
+        uint64_t *keys = malloc(cap * sizeof *keys);
+        if (!keys)
+            return -1;
+        fold_job job = {.keys = keys, .max_keys = cap};
+        const long n = count_folds(kept, moved, n_threads, NULL, NULL, &job);
+        if ((size_t)n <= cap) {
+            qsort(keys, (size_t)n, sizeof *keys, compare_keys);
+            cells->keys = keys;
+            cells->n = (size_t)n;
+            return 0;
+        }
+        free(keys);
+        cap = (size_t)n;
+    }
 }
 
 /* Repair rounds (fl_flow_repair_around) around what folds near the moved
@@ -185,8 +257,9 @@ static size_t drop_folding_pieces(const fl_flow *f, const double *at, size_t n,
  * checked again there (the listed cells' box, grown by the radius and
  * twice how far the maps before the route's moved them), and everywhere
  * once none is left there. */
-static long repair_near_legs(fl_flow *f, double *at, size_t max_at, long folds,
-                             int rounds, int n_threads, fl_status *st, fl_error *err)
+static long repair_near_legs(fl_flow *f, const fold_cells *skip, double *at,
+                             size_t max_at, long folds, int rounds, int n_threads,
+                             fl_status *st, fl_error *err)
 {
     double r = f->p.r_win;
     for (int k = 0; k < rounds && folds > 0; k++) {
@@ -210,10 +283,10 @@ static long repair_near_legs(fl_flow *f, double *at, size_t max_at, long folds,
         box[2] += grow;
         box[3] += grow;
         r *= 1.5;
-        folds = folds_near_legs(f, n_threads, (size_t)folds <= max_at ? box : NULL, at,
-                                max_at);
+        folds = folds_near_legs(f, n_threads, (size_t)folds <= max_at ? box : NULL, skip,
+                                at, max_at);
         if (folds == 0)
-            folds = folds_near_legs(f, n_threads, NULL, at, max_at);
+            folds = folds_near_legs(f, n_threads, NULL, skip, at, max_at);
     }
     return folds;
 }
@@ -231,9 +304,9 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
              * the rounds go */
             double at[2 * FL_FOLDS_LOOKED_AT];
             const long folds =
-                folds_near_legs(*out, n_threads, NULL, at, FL_FOLDS_LOOKED_AT);
-            repair_near_legs(*out, at, FL_FOLDS_LOOKED_AT, folds, FL_LEGS_REPAIR_ROUNDS,
-                             n_threads, &st, err);
+                folds_near_legs(*out, n_threads, NULL, NULL, at, FL_FOLDS_LOOKED_AT);
+            repair_near_legs(*out, NULL, at, FL_FOLDS_LOOKED_AT, folds,
+                             FL_LEGS_REPAIR_ROUNDS, n_threads, &st, err);
         }
         if (st != FL_OK) {
             fl_flow_free(*out);
@@ -244,6 +317,8 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
     unsigned char *use = NULL; /* NULL: every piece of every run */
     size_t pieces = 0;
     double at[2 * FL_FOLDS_LOOKED_AT];
+    fold_cells kept = {NULL, 0}; /* what folds with every leg in place */
+    int kept_known = 0;
     fl_status st = FL_OK;
     for (int attempt = 0;; attempt++) {
         const fl_legs_choice choice = {1, use, pieces, attempt};
@@ -252,11 +327,30 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
         if (st != FL_OK)
             break;
         pieces = f->leg_pieces;
-        long folds =
-            f->legs_flow ? folds_near_legs(f, n_threads, NULL, at, FL_FOLDS_LOOKED_AT) : 0;
+        long folds = f->legs_flow ? folds_near_legs(f, n_threads, NULL, &kept, at,
+                                                    FL_FOLDS_LOOKED_AT)
+                                  : 0;
+        if (folds > 0 && !kept_known) {
+            /* once: the cells that fold with every leg in place (where
+             * they lay before the move, within the first try's reach,
+             * which holds every later one's) are not the moved legs' */
+            const fl_legs_choice none = {0, NULL, 0, -1};
+            fl_flow *k = NULL;
+            st = fl_flow_build_with(model, &none, n_threads, &k, err);
+            if (st == FL_OK && folds_kept(k, f, n_threads, &kept) != 0)
+                st = fl_set_error(err, FL_ERR_NO_MEMORY,
+                                  "out of memory for the route's legs");
+            fl_flow_free(k);
+            if (st != FL_OK) {
+                fl_flow_free(f);
+                break;
+            }
+            kept_known = 1;
+            folds = folds_near_legs(f, n_threads, NULL, &kept, at, FL_FOLDS_LOOKED_AT);
+        }
         if (folds > 0)
-            folds = repair_near_legs(f, at, FL_FOLDS_LOOKED_AT, folds, FL_LEGS_REPAIR_ROUNDS,
-                                     n_threads, &st, err);
+            folds = repair_near_legs(f, &kept, at, FL_FOLDS_LOOKED_AT, folds,
+                                     FL_LEGS_REPAIR_ROUNDS, n_threads, &st, err);
         if (st != FL_OK) {
             fl_flow_free(f);
             break;
@@ -282,6 +376,7 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
         fl_flow_free(f);
     }
     free(use);
+    free(kept.keys);
     return st;
 }
 

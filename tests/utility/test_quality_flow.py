@@ -450,6 +450,33 @@ def test_auto_moves_the_pieces_of_a_run_that_fold_nothing(tmp_path):
             "folds the map, -legs separate moves them all") in err
 
 
+def test_auto_moves_legs_near_folds_that_are_not_theirs(tmp_path):
+    """The narrow V-shaped U-turn below with two focus points 20 m apart
+    next to its open end: the paper's blend between the two folds 16
+    cells whether the legs move or not. Those folds are not the legs', so
+    auto moves them apart, as -legs separate does (before, it kept both
+    pieces for the points' folds: 19 intrusions, as -legs keep)."""
+    route = route_file(tmp_path / "v_u.gpkg", (
+        "LINESTRING (500400 5800320, 500700 5800392, 500700 5800408, 500400 5800480)"))
+    points = ["-focus_point", "500450", "5800400", "5", "40",
+              "-focus_point", "500470", "5800400", "5", "40"]
+    reports = {}
+    for value in ("auto", "keep", "separate"):
+        (tmp_path / value).mkdir()
+        reports[value] = report(tmp_path / value, "-route", route, "-legs", value,
+                                *points, TOWN)
+    a, k, s = reports["auto"], reports["keep"], reports["separate"]
+    assert k["folds"]["count"] == 16 and k["corridor_intrusions"]["count"] == 19
+    assert k["close_legs"]["runs"] == 0
+    assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 2,
+                               "pieces_moved_apart": 2}
+    assert a["corridor_intrusions"]["count"] == 2
+    # the same cells fold, the points' own
+    assert a["folds"]["count"] == 16 and a["folds"]["first"] == k["folds"]["first"]
+    assert (a["folds"]["first"], a["corridor_intrusions"]["count"]) == \
+        (s["folds"]["first"], s["corridor_intrusions"]["count"])
+
+
 def test_the_legs_of_a_narrow_v_shaped_u_turn_are_moved_apart(tmp_path):
     """A U-turn whose legs diverge by 30 degrees from a 16 m connecting leg
     (the sides of a narrow V): within 40 degrees of running the opposite
