@@ -66,6 +66,19 @@ void fl_quality_intrusion(const fl_quality *q, size_t i, double *x, double *y,
                           const char **layer, long long *fid);
 size_t fl_quality_fold_count(const fl_quality *q);
 void fl_quality_fold(const fl_quality *q, size_t i, double *x, double *y);
+/* The new crossings recorded: a point where the pair meets after the warp
+ * (NaN when GEOS gives none), the two lines' layers (q's strings) and fids,
+ * and their distance before (-1 when unknown). */
+size_t fl_quality_crossing_count(const fl_quality *q);
+void fl_quality_crossing(const fl_quality *q, size_t i, double *x, double *y,
+                         const char **layer_a, long long *fid_a, const char **layer_b,
+                         long long *fid_b, double *d_before);
+/* The polygons made invalid recorded: where GEOS finds the warped polygon
+ * invalid (NaN when it gives no location), its layer and fid, and GEOS's
+ * reason (q's strings). */
+size_t fl_quality_invalid_count(const fl_quality *q);
+void fl_quality_invalid(const fl_quality *q, size_t i, double *x, double *y,
+                        const char **layer, long long *fid, const char **reason);
 
 /* The widened route symbol: the route buffered by w1, as an OGR polygon
  * (the caller's, release with OGR_G_DestroyGeometry), or NULL. */

@@ -41,6 +41,14 @@ typedef struct located {
     long long fid;
 } located;
 
+/* A new crossing: the two lines (indices into lines), their distance
+ * before the warp, and a point where they meet after it. */
+typedef struct crossing_rec {
+    size_t a, b;
+    double gap;
+    double x, y;
+} crossing_rec;
+
 /* A polygon made invalid: which, where and why (GEOS's reason). */
 typedef struct invalid_rec {
     int layer;
@@ -102,10 +110,11 @@ struct fl_quality {
     size_t n_lines, lines_cap;
     double tolerance;          /* densify tolerance (0: none) */
     long long n_new_crossings, n_crossings_close;
-    long long crossings_listed[MAX_LISTED][2];
-    double crossings_gap[MAX_LISTED]; /* their distance before */
+    crossing_rec *crossings;   /* the first MAX_RECORDED new crossings */
+    size_t n_crossings_kept, crossings_cap;
     long long n_polygons, n_valid_before, n_made_invalid, n_invalid_close;
-    invalid_rec invalid_listed[MAX_LISTED]; /* the first polygons made invalid */
+    invalid_rec *invalid;      /* the first MAX_RECORDED polygons made invalid */
+    size_t n_invalid_kept, invalid_cap;
     long long n_not_measured;  /* features GEOS could not read */
     /* junctions */
     street_end *ends;
@@ -238,6 +247,8 @@ void fl_quality_free(fl_quality *q)
     CPLFree(q->intrusions);
     CPLFree(q->folds);
     CPLFree(q->fine_folds);
+    CPLFree(q->crossings);
+    CPLFree(q->invalid);
     for (size_t i = 0; i < q->n_rings; i++) {
         struct ring_rec *rr = &q->rings[i];
         CPLFree(rr->bx);
@@ -631,8 +642,11 @@ int fl_quality_add(fl_quality *q, OGRGeometryH before, OGRGeometryH after, int r
         if (GEOSisValid_r(q->ctx, b) == 1) {
             q->n_valid_before++;
             if (GEOSisValid_r(q->ctx, a) != 1) {
-                if (q->n_made_invalid < MAX_LISTED)
-                    list_invalid(q, a, li, fid, &q->invalid_listed[q->n_made_invalid]);
+                if (q->n_invalid_kept < MAX_RECORDED) {
+                    q->invalid = grow(q->invalid, &q->invalid_cap, q->n_invalid_kept + 1,
+                                      sizeof *q->invalid);
+                    list_invalid(q, a, li, fid, &q->invalid[q->n_invalid_kept++]);
+                }
                 q->n_made_invalid++;
                 /* a ring that came closer to itself (or to another ring)
                  * than the densify tolerance: the output's accuracy */
@@ -880,6 +894,30 @@ static void collect_hit(void *item, void *user)
     c->hits[c->n_hits++] = j;
 }
 
+/* A point where lines a and b meet (NaN when GEOS finds none). */
+static void meeting_point(fl_quality *q, const GEOSGeometry *a, const GEOSGeometry *b,
+                          double *x, double *y)
+{
+    *x = *y = NAN;
+    GEOSGeometry *meet = GEOSIntersection_r(q->ctx, a, b);
+    if (!meet)
+        return;
+    if (GEOSisEmpty_r(q->ctx, meet) == 0) {
+        const GEOSGeometry *part =
+            GEOSGetNumGeometries_r(q->ctx, meet) > 1 ? GEOSGetGeometryN_r(q->ctx, meet, 0) : meet;
+        GEOSGeometry *pt = GEOSPointOnSurface_r(q->ctx, part);
+        if (pt) {
+            double px, py;
+            if (GEOSGeomGetX_r(q->ctx, pt, &px) == 1 && GEOSGeomGetY_r(q->ctx, pt, &py) == 1) {
+                *x = px;
+                *y = py;
+            }
+            GEOSGeom_destroy_r(q->ctx, pt);
+        }
+    }
+    GEOSGeom_destroy_r(q->ctx, meet);
+}
+
 /* Pairs of lines that intersect after the warp and did not before. */
 static void measure_crossings(fl_quality *q)
 {
@@ -911,10 +949,14 @@ static void measure_crossings(fl_quality *q)
                 double gap = -1.0;
                 if (GEOSDistance_r(q->ctx, q->lines[i].before, o->before, &gap) != 1)
                     gap = -1.0;
-                if (q->n_new_crossings < MAX_LISTED) {
-                    q->crossings_listed[q->n_new_crossings][0] = (long long)i;
-                    q->crossings_listed[q->n_new_crossings][1] = (long long)c.hits[k];
-                    q->crossings_gap[q->n_new_crossings] = gap;
+                if (q->n_crossings_kept < MAX_RECORDED) {
+                    q->crossings = grow(q->crossings, &q->crossings_cap,
+                                        q->n_crossings_kept + 1, sizeof *q->crossings);
+                    crossing_rec *rec = &q->crossings[q->n_crossings_kept++];
+                    rec->a = i;
+                    rec->b = c.hits[k];
+                    rec->gap = gap;
+                    meeting_point(q, q->lines[i].after, o->after, &rec->x, &rec->y);
                 }
                 q->n_new_crossings++;
                 if (gap >= 0.0 && gap < q->tolerance)
@@ -1047,6 +1089,42 @@ void fl_quality_fold(const fl_quality *q, size_t i, double *x, double *y)
     *y = q->folds[i].y;
 }
 
+size_t fl_quality_crossing_count(const fl_quality *q)
+{
+    return q->n_crossings_kept;
+}
+
+void fl_quality_crossing(const fl_quality *q, size_t i, double *x, double *y,
+                         const char **layer_a, long long *fid_a, const char **layer_b,
+                         long long *fid_b, double *d_before)
+{
+    const crossing_rec *c = &q->crossings[i];
+    const line_rec *a = &q->lines[c->a], *b = &q->lines[c->b];
+    *x = c->x;
+    *y = c->y;
+    *layer_a = q->layers[a->layer];
+    *fid_a = a->fid;
+    *layer_b = q->layers[b->layer];
+    *fid_b = b->fid;
+    *d_before = c->gap;
+}
+
+size_t fl_quality_invalid_count(const fl_quality *q)
+{
+    return q->n_invalid_kept;
+}
+
+void fl_quality_invalid(const fl_quality *q, size_t i, double *x, double *y,
+                        const char **layer, long long *fid, const char **reason)
+{
+    const invalid_rec *r = &q->invalid[i];
+    *x = r->x;
+    *y = r->y;
+    *layer = q->layers[r->layer];
+    *fid = r->fid;
+    *reason = r->reason;
+}
+
 OGRGeometryH fl_quality_corridor(const fl_quality *q)
 {
     if (!q->route_after_all)
@@ -1161,22 +1239,22 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const char *sho
                     "    \"count\": %lld,\n    \"tolerance\": %.17g,\n"
                     "    \"closer_than_tolerance\": %lld,\n    \"first\": [",
                 q->n_lines, q->n_new_crossings, q->tolerance, q->n_crossings_close);
-    for (long long i = 0; i < q->n_new_crossings && i < MAX_LISTED; i++) {
-        const line_rec *a = &q->lines[q->crossings_listed[i][0]];
-        const line_rec *b = &q->lines[q->crossings_listed[i][1]];
+    for (size_t i = 0; i < q->n_crossings_kept && i < MAX_LISTED; i++) {
+        const line_rec *a = &q->lines[q->crossings[i].a];
+        const line_rec *b = &q->lines[q->crossings[i].b];
         VSIFPrintfL(fp, "%s\n      [", i ? "," : "");
         json_string(fp, q->layers[a->layer]);
         VSIFPrintfL(fp, ", %lld, ", a->fid);
         json_string(fp, q->layers[b->layer]);
-        VSIFPrintfL(fp, ", %lld, %.6g]", b->fid, q->crossings_gap[i]);
+        VSIFPrintfL(fp, ", %lld, %.6g]", b->fid, q->crossings[i].gap);
     }
     VSIFPrintfL(fp, "]\n  },\n");
     VSIFPrintfL(fp, "  \"polygons_made_invalid\": {\n    \"polygons\": %lld,\n"
                     "    \"valid_before\": %lld,\n    \"count\": %lld,\n"
                     "    \"closer_than_tolerance\": %lld,\n    \"first\": [",
                 q->n_polygons, q->n_valid_before, q->n_made_invalid, q->n_invalid_close);
-    for (long long i = 0; i < q->n_made_invalid && i < MAX_LISTED; i++) {
-        const invalid_rec *r = &q->invalid_listed[i];
+    for (size_t i = 0; i < q->n_invalid_kept && i < MAX_LISTED; i++) {
+        const invalid_rec *r = &q->invalid[i];
         VSIFPrintfL(fp, "%s\n      [", i ? "," : "");
         json_string(fp, q->layers[r->layer]);
         if (isfinite(r->x))

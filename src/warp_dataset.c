@@ -940,9 +940,74 @@ int fl_run_model_ready(run *r)
     return 1;
 }
 
-/* Points as a layer with the given fields (conflicts, folds). */
+/* The quality layers of points (-conflicts). */
+typedef enum { POINTS_CONFLICTS, POINTS_FOLDS, POINTS_CROSSINGS, POINTS_INVALID } points_kind;
+
+/* The kind's fields (at most 5), their number. */
+static int points_fields(points_kind kind, const char **names, OGRFieldType *types)
+{
+    static const char *const conflicts[] = {"source_layer", "source_fid", "d_before",
+                                            "d_after", "moved"};
+    static const OGRFieldType conflict_types[] = {OFTString, OFTInteger64, OFTReal, OFTReal,
+                                                  OFTReal};
+    static const char *const crossings[] = {"layer_a", "fid_a", "layer_b", "fid_b",
+                                            "d_before"};
+    static const OGRFieldType crossing_types[] = {OFTString, OFTInteger64, OFTString,
+                                                  OFTInteger64, OFTReal};
+    static const char *const invalid[] = {"source_layer", "source_fid", "reason"};
+    static const OGRFieldType invalid_types[] = {OFTString, OFTInteger64, OFTString};
+    const char *const *n = kind == POINTS_CONFLICTS ? conflicts
+                           : kind == POINTS_CROSSINGS ? crossings
+                                                      : invalid;
+    const OGRFieldType *t = kind == POINTS_CONFLICTS ? conflict_types
+                            : kind == POINTS_CROSSINGS ? crossing_types
+                                                       : invalid_types;
+    const int count = kind == POINTS_FOLDS ? 0 : kind == POINTS_INVALID ? 3 : 5;
+    for (int i = 0; i < count; i++) {
+        names[i] = n[i];
+        types[i] = t[i];
+    }
+    return count;
+}
+
+/* A source feature's layer and fid into fields at and at + 1. */
+static void set_source(OGRFeatureH f, int at, const char *layer, long long fid)
+{
+    OGR_F_SetFieldString(f, at, layer);
+    OGR_F_SetFieldInteger64(f, at + 1, fid);
+}
+
+/* Feature i of the kind: its point (working CRS; NaN: none) and fields. */
+static void points_feature(const fl_quality *q, points_kind kind, size_t i, OGRFeatureH f,
+                           double *x, double *y)
+{
+    const char *la = NULL, *lb = NULL, *reason = NULL;
+    long long fa = 0, fb = 0;
+    double db = 0.0, da = 0.0, moved = 0.0;
+    if (kind == POINTS_FOLDS) {
+        fl_quality_fold(q, i, x, y);
+    } else if (kind == POINTS_CONFLICTS) {
+        fl_quality_intrusion(q, i, x, y, &db, &da, &moved, &la, &fa);
+        set_source(f, 0, la, fa);
+        OGR_F_SetFieldDouble(f, 2, db);
+        OGR_F_SetFieldDouble(f, 3, da);
+        OGR_F_SetFieldDouble(f, 4, moved);
+    } else if (kind == POINTS_CROSSINGS) {
+        fl_quality_crossing(q, i, x, y, &la, &fa, &lb, &fb, &db);
+        set_source(f, 0, la, fa);
+        set_source(f, 2, lb, fb);
+        if (db >= 0.0)
+            OGR_F_SetFieldDouble(f, 4, db);
+    } else {
+        fl_quality_invalid(q, i, x, y, &la, &fa, &reason);
+        set_source(f, 0, la, fa);
+        OGR_F_SetFieldString(f, 2, reason);
+    }
+}
+
+/* The quality report's places of one kind as a layer of points. */
 static int write_points_layer(run *r, const char *want, OGRSpatialReferenceH srs,
-                              OGRCoordinateTransformationH ct, int conflicts)
+                              OGRCoordinateTransformationH ct, points_kind kind)
 {
     const char *name = fl_output_layer_name(&r->out, want);
     OGRLayerH l = GDALDatasetCreateLayer(r->out.ds, name, srs, wkbPoint, r->o->lco);
@@ -951,39 +1016,29 @@ static int write_points_layer(run *r, const char *want, OGRSpatialReferenceH srs
                  fl_last_error());
         return 0;
     }
-    if (conflicts) {
-        const char *names[5] = {"source_layer", "source_fid", "d_before", "d_after",
-                                "moved"};
-        const OGRFieldType types[5] = {OFTString, OFTInteger64, OFTReal, OFTReal, OFTReal};
-        for (int i = 0; i < 5; i++) {
-            OGRFieldDefnH fd = OGR_Fld_Create(names[i], types[i]);
-            OGR_L_CreateField(l, fd, TRUE);
-            OGR_Fld_Destroy(fd);
-        }
+    const char *names[5];
+    OGRFieldType types[5];
+    const int n_fields = points_fields(kind, names, types);
+    for (int i = 0; i < n_fields; i++) {
+        OGRFieldDefnH fd = OGR_Fld_Create(names[i], types[i]);
+        OGR_L_CreateField(l, fd, TRUE);
+        OGR_Fld_Destroy(fd);
     }
-    const size_t n = conflicts ? fl_quality_intrusion_count(r->quality)
-                               : fl_quality_fold_count(r->quality);
+    const size_t n = kind == POINTS_CONFLICTS   ? fl_quality_intrusion_count(r->quality)
+                     : kind == POINTS_FOLDS     ? fl_quality_fold_count(r->quality)
+                     : kind == POINTS_CROSSINGS ? fl_quality_crossing_count(r->quality)
+                                                : fl_quality_invalid_count(r->quality);
     int ok = 1;
     for (size_t i = 0; ok && i < n; i++) {
-        double x, y, db = 0.0, da = 0.0, moved = 0.0;
-        const char *layer = NULL;
-        long long fid = 0;
-        if (conflicts)
-            fl_quality_intrusion(r->quality, i, &x, &y, &db, &da, &moved, &layer, &fid);
-        else
-            fl_quality_fold(r->quality, i, &x, &y);
         OGRFeatureH f = OGR_F_Create(OGR_L_GetLayerDefn(l));
-        OGRGeometryH g = OGR_G_CreateGeometry(wkbPoint);
-        OGR_G_SetPoint_2D(g, 0, x, y);
-        if (ct)
-            OGR_G_Transform(g, ct);
-        OGR_F_SetGeometryDirectly(f, g);
-        if (conflicts) {
-            OGR_F_SetFieldString(f, 0, layer);
-            OGR_F_SetFieldInteger64(f, 1, fid);
-            OGR_F_SetFieldDouble(f, 2, db);
-            OGR_F_SetFieldDouble(f, 3, da);
-            OGR_F_SetFieldDouble(f, 4, moved);
+        double x, y;
+        points_feature(r->quality, kind, i, f, &x, &y);
+        if (isfinite(x) && isfinite(y)) {
+            OGRGeometryH g = OGR_G_CreateGeometry(wkbPoint);
+            OGR_G_SetPoint_2D(g, 0, x, y);
+            if (ct)
+                OGR_G_Transform(g, ct);
+            OGR_F_SetGeometryDirectly(f, g);
         }
         ok = OGR_L_CreateFeature(l, f) == OGRERR_NONE;
         OGR_F_Destroy(f);
@@ -1038,8 +1093,10 @@ static int finish_quality(run *r)
         OGRCoordinateTransformationH ct = NULL;
         int ok = srs && fl_srs_transform(r->work, srs, &ct);
         if (ok && o->conflicts)
-            ok = write_points_layer(r, "conflicts", srs, ct, 1) &&
-                 write_points_layer(r, "folds", srs, ct, 0);
+            ok = write_points_layer(r, "conflicts", srs, ct, POINTS_CONFLICTS) &&
+                 write_points_layer(r, "folds", srs, ct, POINTS_FOLDS) &&
+                 write_points_layer(r, "crossings", srs, ct, POINTS_CROSSINGS) &&
+                 write_points_layer(r, "invalid_polygons", srs, ct, POINTS_INVALID);
         if (ok && o->corridor)
             ok = write_corridor_layer(r, srs, ct);
         OCTDestroyCoordinateTransformation(ct);

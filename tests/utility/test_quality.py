@@ -205,7 +205,7 @@ def test_munich_with_the_paper_model_has_the_known_weaknesses(tmp_path):
         pytest.skip("no shared Munich data")
     out, rep = tmp_path / "munich.gpkg", tmp_path / "munich.json"
     run_ok("-route", pbf, "-route_layer", "multilinestrings", "-route_where", TRAUMPFAD,
-           "-report", rep, *PAPER, out, pbf, timeout=180)
+           "-report", rep, "-conflicts", *PAPER, out, pbf, timeout=180)
     with open(rep, encoding="utf-8") as fh:
         r = json.load(fh)
     c = r["corridor_intrusions"]
@@ -227,6 +227,14 @@ def test_munich_with_the_paper_model_has_the_known_weaknesses(tmp_path):
     assert [p[4] for p in made_invalid] == ["Self-intersection"] * 2
     (x1, y1), (x2, y2) = (p[2:4] for p in made_invalid)
     assert math.hypot(x1 - x2, y1 - y2) < 10.0
+    # the same places as layers (-conflicts), in the output's CRS
+    ds = ogr.Open(str(out))
+    invalid = [(f["source_layer"], f["source_fid"], f["reason"])
+               for f in ds.GetLayerByName("invalid_polygons")]
+    assert invalid == [(p[0], p[1], p[4]) for p in made_invalid]
+    crossings = ds.GetLayerByName("crossings")
+    assert crossings.GetFeatureCount() == 10
+    assert all(f.GetGeometryRef() is not None for f in crossings)
     ja = r["shape"]["junction_angles"]
     assert ja["junctions"] == 236 and ja["max_change_deg"] < 5
 

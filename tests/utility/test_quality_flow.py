@@ -685,3 +685,33 @@ def test_munich_gaertnerplatz_enlarged(tmp_path):
     assert r["polygons_made_invalid"]["count"] == 0
     rb = r["roundabouts"]["kept"][0]
     assert rb["spread_after"] < rb["spread_before"]
+
+
+def test_the_crossings_layer_locates_each_new_crossing(tmp_path):
+    """-conflicts writes each new crossing as a point where the warped lines
+    meet (layer crossings: both lines and their distance before), and each
+    polygon made invalid where GEOS finds it so (layer invalid_polygons)."""
+    src = nearly_touching_paths(tmp_path / "near.gpkg", 0.005)
+    out, rep = tmp_path / "out.gpkg", tmp_path / "report.json"
+    run_ok("-route", src, "-route_layer", "route", "-report", rep, "-conflicts", out, src)
+    with open(rep, encoding="utf-8") as fh:
+        x = json.load(fh)["new_crossings"]
+    ds = ogr.Open(str(out))
+    crossings = ds.GetLayerByName("crossings")
+    assert crossings.GetFeatureCount() == x["count"] == 16
+    paths = ds.GetLayerByName("paths")
+    warped = {f.GetFID(): f.GetGeometryRef().Clone() for f in paths}
+    listed = []
+    for f in crossings:
+        assert (f["layer_a"], f["fid_a"], f["layer_b"]) == ("paths", 1, "paths")
+        assert f["d_before"] == pytest.approx(0.005)
+        listed.append([f["layer_a"], f["fid_a"], f["layer_b"], f["fid_b"], f["d_before"]])
+        point = f.GetGeometryRef()
+        # on both warped lines, as written
+        assert warped[f["fid_a"]].Distance(point) < 1e-6
+        assert warped[f["fid_b"]].Distance(point) < 1e-6
+    # the report lists the same pairs (its distances to 6 digits)
+    assert [p[:4] for p in listed] == [p[:4] for p in x["first"]]
+    assert [p[4] for p in listed] == pytest.approx([p[4] for p in x["first"]], rel=1e-5)
+    # nothing was made invalid: the layer is there, empty
+    assert ds.GetLayerByName("invalid_polygons").GetFeatureCount() == 0

@@ -47,7 +47,7 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
             self.INPUTS, "Layers to warp", QgsProcessing.TypeVectorAnyGeometry))
         self.add_common_parameters()
         self.addParameter(QgsProcessingParameterBoolean(
-            self.CONFLICTS, "Add the layers conflicts and folds (quality report)", False))
+            self.CONFLICTS, "Add the layers conflicts, folds, crossings and invalid_polygons (quality report)", False))
         self.addParameter(QgsProcessingParameterBoolean(
             self.CORRIDOR, "Add the layer corridor (the widened route symbol)", False))
         self.addParameter(QgsProcessingParameterFileDestination(
