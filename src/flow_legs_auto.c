@@ -319,6 +319,7 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
     double at[2 * FL_FOLDS_LOOKED_AT];
     fold_cells kept = {NULL, 0}; /* what folds with every leg in place */
     int kept_known = 0;
+    fl_flow *in_place = NULL; /* the model with every leg in place, once built */
     fl_status st = FL_OK;
     for (int attempt = 0;; attempt++) {
         const fl_legs_choice choice = {1, use, pieces, attempt};
@@ -335,12 +336,10 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
              * they lay before the move, within the first try's reach,
              * which holds every later one's) are not the moved legs' */
             const fl_legs_choice none = {0, NULL, 0, -1};
-            fl_flow *k = NULL;
-            st = fl_flow_build_with(model, &none, n_threads, &k, err);
-            if (st == FL_OK && folds_kept(k, f, n_threads, &kept) != 0)
+            st = fl_flow_build_with(model, &none, n_threads, &in_place, err);
+            if (st == FL_OK && folds_kept(in_place, f, n_threads, &kept) != 0)
                 st = fl_set_error(err, FL_ERR_NO_MEMORY,
                                   "out of memory for the route's legs");
-            fl_flow_free(k);
             if (st != FL_OK) {
                 fl_flow_free(f);
                 break;
@@ -373,8 +372,19 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
                                 folds < FL_FOLDS_LOOKED_AT ? (size_t)folds : FL_FOLDS_LOOKED_AT,
                                 use) == 0)
             memset(use, 0, pieces); /* cannot happen: every fold has a nearest piece */
+        if (in_place && memchr(use, 1, pieces) == NULL) {
+            /* no piece left to move: the model with every leg in place is
+             * the one that try would build, but for the legs found */
+            in_place->leg_runs = f->leg_runs;
+            in_place->leg_pieces = f->leg_pieces;
+            *out = in_place;
+            in_place = NULL;
+            fl_flow_free(f);
+            break;
+        }
         fl_flow_free(f);
     }
+    fl_flow_free(in_place);
     free(use);
     free(kept.keys);
     return st;
