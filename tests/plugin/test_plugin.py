@@ -380,6 +380,9 @@ def test_warp_map_writes_the_quality_report_and_layers(qgis_app, town_layer, tmp
                  % (r["folds"]["fine"]["confirmed"], r["folds"]["fine"]["count"]))
     assert any(confirmed in line for line in log.lines)
     assert len(features(out, "conflicts")) == 69
+    # nothing crosses anew or turns invalid on the demo town: the layers
+    # are there, empty
+    assert features(out, "crossings") == {} and features(out, "invalid_polygons") == {}
     assert len(features(out, "corridor")) == 1
     assert not any("Close legs" in line for line in log.lines)
 
