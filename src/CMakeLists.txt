@@ -13,6 +13,7 @@ add_library(focusline SHARED
   flow.c
   flow_repair.c
   flow_legs.c
+  flow_shear.c
   flow_legs_auto.c
   flow_graph.c
   flow_mouths.c

@@ -204,6 +204,10 @@ typedef struct fl_flow {
     size_t *ridge_piece;   /* the piece of each of them (the unit that
                             * -legs auto moves or keeps) */
     size_t n_ridges;
+    fl_focus *shear;       /* pieces moved apart by a shear across them
+                            * (flow_shear.c), after the legs' flow */
+    size_t *shear_piece;   /* the piece of each of them */
+    size_t n_shear;
     size_t leg_runs;       /* runs of close legs found (flow_legs.c) */
     size_t leg_runs_moved; /* of them, moved apart in whole or in part */
     size_t leg_pieces;     /* the runs' pieces (one ridge segment each) */
@@ -449,17 +453,35 @@ fl_status fl_flow_repair(fl_flow *flow, int n_threads, fl_error *err);
  * the route's map is applied: after fl_flow_pre_map), out to radius. */
 fl_status fl_flow_repair_around(fl_flow *flow, const double *xy, size_t n,
                                 double radius, int n_threads, fl_error *err);
-/* What comes before the route's map: the focus points, the legs' flow,
- * the turns' zooms and the roundabouts' enlargements. */
+/* flow_shear.c: (x, y) moved by the shears of flow's sheared pieces of
+ * close legs (flow->shear). */
+void fl_flow_shear_point(const fl_flow *flow, double *x, double *y);
+
+/* What comes before the route's map: the focus points, the legs' flow
+ * and shears, the turns' zooms and the roundabouts' enlargements. */
 void fl_flow_pre_map(const fl_flow *flow, double *x, double *y);
+
+/* 3 t^2 - 2 t^3 of t clamped to [0, 1]: the smooth step of the flow's
+ * fades. */
+static inline double fl_smoothstep(double t)
+{
+    t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+    return t * t * (3.0 - 2.0 * t);
+}
+
+/* How far the shear of close legs (flow_shear.c) fades out, in its push D:
+ * along a piece beyond its ends and across it beyond the legs. */
+#define FL_SHEAR_FADE 6.0
 
 /* Which close legs the flow moves apart: none (separate 0), or the runs
  * of ridge segments (fl_flow_leg_foci; a run: segments that share their
  * ends) that use marks, all of them when use is NULL. */
 typedef struct fl_legs_choice {
     int separate;
-    const unsigned char *use; /* n_use flags, one per piece of a run (a
-                               * ridge segment); NULL: all */
+    const unsigned char *use; /* n_use values, one per piece of a run (a
+                               * ridge segment): 0 in place, 1 moved by the
+                               * legs' flow, 2 sheared apart
+                               * (flow_shear.c); NULL: all by the flow */
     size_t n_use;
     int attempt;              /* FL_LEGS_AUTO's try, from 0 (with close
                                * legs, try k takes [1 - 2^-k, 1 - 2^-k-1]

@@ -32,12 +32,6 @@
  * (c0 = 0.84 w0): a sample just outside w0 ends clearly outside w1. */
 #define FL_FLOW_C0_SHARE 0.84
 
-static double smoothstep(double t)
-{
-    t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
-    return t * t * (3.0 - 2.0 * t);
-}
-
 /* Psi_F(y) - y = F (D(y/F) - y/F) and Psi_F'(y) = D'(y/F), y in [0, F]
  * (y beyond F: 0 and 1). */
 static void psi_shift_slope(const fl_flow_params *p, double c0, double y,
@@ -73,7 +67,7 @@ static void fade_at(const fl_flow *f, double x, double y, double c, double c0,
     const double floor_fade = p->c1 * 1.0001;
     double r = 0.0;
     if (F > floor_fade) {
-        r = smoothstep((F - p->room0 * p->c1) /
+        r = fl_smoothstep((F - p->room0 * p->c1) /
                        ((p->room1 - p->room0) * p->c1));
         /* the level map's slope at the fade end, 1 - r + r / hh, stays
          * at least kappa */
@@ -229,7 +223,7 @@ void fl_flow_base(const fl_flow *f, double x, double y, double *dx,
         if (f->memo)
             fl_flow_memo_put(f->memo, x, y, ex, ey);
     }
-    const double w = smoothstep((c - near) / (far - near));
+    const double w = fl_smoothstep((c - near) / (far - near));
     *dx = border * ((1.0 - w) * ex + w * ix);
     *dy = border * ((1.0 - w) * ey + w * iy);
 }
@@ -239,7 +233,7 @@ double fl_flow_border(const fl_flow *f, double x, double y)
     const fl_frame *fr = &f->frame;
     const double b = fmin(fmin(x - fr->xmin, fr->xmax - x),
                           fmin(y - fr->ymin, fr->ymax - y));
-    return b > 0.0 ? smoothstep(b / f->p.keep_level) : 0.0;
+    return b > 0.0 ? fl_smoothstep(b / f->p.keep_level) : 0.0;
 }
 
 double fl_flow_keep(const fl_flow *f, double x, double y)
@@ -250,7 +244,7 @@ double fl_flow_keep(const fl_flow *f, double x, double y)
         return 0.0; /* a closed pocket stays, as the route does */
     if (keep > 0.0 && fl_flow_sample(f, x, y, &c, &gx, &gy) &&
         c < 3.0 * f->p.h && fl_flow_sample_exact(f, x, y, &c, &gx, &gy))
-        keep *= smoothstep(c / f->p.keep_level);
+        keep *= fl_smoothstep(c / f->p.keep_level);
     return keep;
 }
 
@@ -305,15 +299,24 @@ static void rings_map(const fl_flow *f, double *x, double *y)
         fl_flow_ring_map(&f->rings[k], x, y);
 }
 
+/* The legs moved apart: by the legs' flow, then by the shear. */
+static void legs_map(const fl_flow *f, double *x, double *y)
+{
+    if (f->legs_flow)
+        fl_flow_warp_point(f->legs_flow, x, y);
+    if (f->n_shear)
+        fl_flow_shear_point(f, x, y);
+}
+
 /* What comes before the route's map: the focus points (the paper's
- * blend), then the legs' flow, then the turns' zooms and the roundabouts'
- * enlargements. */
+ * blend), then the legs' flow and shears, then the turns' zooms and the
+ * roundabouts' enlargements. */
 void fl_flow_pre_map(const fl_flow *f, double *x, double *y)
 {
     if (f->n_points)
         fl_blend_foci(&f->frame, f->points, f->n_points, x, y);
-    if (f->legs_flow)
-        fl_flow_warp_point(f->legs_flow, x, y);
+    if (f->legs_flow || f->n_shear)
+        legs_map(f, x, y);
     turns_map(f, x, y);
     rings_map(f, x, y);
 }
@@ -442,6 +445,8 @@ void fl_flow_free(fl_flow *f)
     free(f->rings);
     free(f->ridges);
     free(f->ridge_piece);
+    free(f->shear);
+    free(f->shear_piece);
     free(f->own);
     fl_flow_box_index_free(&f->turn_index);
     fl_flow_box_index_free(&f->pocket_index);
@@ -563,7 +568,7 @@ static void map_by_foci(const fl_flow *f, const void *arg, double *x, double *y)
 static void map_by_legs(const fl_flow *f, const void *arg, double *x, double *y)
 {
     (void)arg;
-    fl_flow_warp_point(f->legs_flow, x, y);
+    legs_map(f, x, y);
 }
 
 static void map_by_rings(const fl_flow *f, const void *arg, double *x, double *y)
@@ -651,7 +656,7 @@ static fl_status add_kept(const fl_flow *f, const fl_model *model,
     fl_status st = FL_OK;
     if (f->n_points)
         st = move_route(f, &kept, &n, f->points, f->n_points, err);
-    if (st == FL_OK && f->legs_flow)
+    if (st == FL_OK && (f->legs_flow || f->n_shear))
         st = move_route_by(f, &kept, &n, map_by_legs, NULL, err);
     if (st == FL_OK && f->n_turns)
         st = move_route_by(f, &kept, &n, map_by_turns, NULL, err);
@@ -716,8 +721,8 @@ static fl_status make_rings(fl_flow *f, const fl_model *model,
         double cx = g->cx, cy = g->cy;
         if (f->n_points)
             fl_blend_foci(&f->frame, f->points, f->n_points, &cx, &cy);
-        if (f->legs_flow)
-            fl_flow_warp_point(f->legs_flow, &cx, &cy);
+        if (f->legs_flow || f->n_shear)
+            legs_map(f, &cx, &cy);
         f->n_rings += (size_t)(fl_flow_ring_make(&f->frame, cx, cy, g->r_lo,
                                                  g->r_hi, w0, w1,
                                                  &f->rings[f->n_rings]) &&
@@ -803,9 +808,15 @@ static size_t chosen_ridges(fl_flow *f, fl_focus *r, size_t *piece_of, size_t n,
             run++;
             run_moved = 0;
         }
-        if (!choice->use || (k < choice->n_use && choice->use[k])) {
+        if (!choice->use || (k < choice->n_use && choice->use[k] == 1)) {
             piece_of[kept] = k;
             r[kept++] = r[k];
+            f->leg_pieces_moved++;
+            f->leg_runs_moved += !run_moved;
+            run_moved = 1;
+        } else if (f->shear && k < choice->n_use && choice->use[k] == 2) {
+            f->shear_piece[f->n_shear] = k;
+            f->shear[f->n_shear++] = r[k];
             f->leg_pieces_moved++;
             f->leg_runs_moved += !run_moved;
             run_moved = 1;
@@ -871,6 +882,13 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
                               &ridges, &n_ridges, err);
         if (st == FL_OK && n_ridges) {
             f->ridge_piece = malloc(n_ridges * sizeof *f->ridge_piece);
+            if (legs->use && memchr(legs->use, 2, legs->n_use)) {
+                f->shear = malloc(n_ridges * sizeof *f->shear);
+                f->shear_piece = malloc(n_ridges * sizeof *f->shear_piece);
+                if (!f->shear || !f->shear_piece)
+                    st = fl_set_error(err, FL_ERR_NO_MEMORY,
+                                      "out of memory for the route's legs");
+            }
             if (!f->ridge_piece)
                 st = fl_set_error(err, FL_ERR_NO_MEMORY,
                                   "out of memory for the route's legs");
@@ -886,11 +904,11 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
             f->ridges = ridges; /* kept: which legs moved where */
             f->n_ridges = n_ridges;
             ridges = NULL;
-        } else {
+        } else if (!f->n_shear) {
             f->leg_runs_moved = f->leg_pieces_moved = 0;
         }
         free(ridges);
-        if (st == FL_OK && f->legs_flow)
+        if (st == FL_OK && (f->legs_flow || f->n_shear))
             st = move_route_by(f, &route, &n_route, map_by_legs, NULL, err);
     }
     /* the roundabouts to enlarge (centres as the points and legs moved

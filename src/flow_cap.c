@@ -21,15 +21,9 @@
 #include <math.h>
 #include <stdlib.h>
 
-static double smoothstep(double t)
-{
-    t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
-    return t * t * (3.0 - 2.0 * t);
-}
-
 static double beta(const fl_flow_params *p, double g2)
 {
-    return smoothstep((p->g_hi - sqrt(g2)) / (p->g_hi - p->g_lo));
+    return fl_smoothstep((p->g_hi - sqrt(g2)) / (p->g_hi - p->g_lo));
 }
 
 static double border_distance(const fl_frame *fr, double x, double y)
@@ -146,8 +140,8 @@ static void smooth_cap_node(fl_flow *f, fl_flow_node *n, long i, long j, double 
          * cap_top on: next to the fade's end a cap raised a little moves
          * what stood still before, up to the grid's edge */
         const double c = sqrt(n->q);
-        const double weight = smoothstep((c - p->cap_lo) / (p->cap_hi - p->cap_lo)) *
-                              smoothstep((p->cap_top - c) / p->cap_fade);
+        const double weight = fl_smoothstep((c - p->cap_lo) / (p->cap_hi - p->cap_lo)) *
+                              fl_smoothstep((p->cap_top - c) / p->cap_fade);
         double smooth = n->ty;
         if (n->rx != 0.0 && smooth > n->ell)
             smooth = n->ell; /* a line that leaves the frame ends there */

@@ -20,9 +20,16 @@
  * built once more with every leg in place, and the cells that fold in it
  * too (a designer's focus points that fold by themselves, a crease of the
  * route's flow next to legs that stay) keep no piece in place and are
- * left out of the repair rounds here. FL_LEGS_SEPARATE
- * moves every run and takes the same repair rounds, but keeps what they
- * leave.
+ * left out of the repair rounds here. The pieces left in place are then
+ * tried with a shear across them instead of the legs' flow
+ * (flow_shear.c: each point keeps its coordinate along the piece, so the
+ * legs' ends are not pushed out round a cap, and where the flow's move
+ * folded the turn at a run's end, the shear often folds nothing), built
+ * and checked the same way on the report's grid within the shears'
+ * reach, against the model without them: the pieces nearest to the cells
+ * it folds stay in place, until none folds or none is left.
+ * FL_LEGS_SEPARATE moves every run by the legs' flow and takes the same
+ * repair rounds, but keeps what they leave.
  */
 #include "fl_flow.h"
 
@@ -139,23 +146,26 @@ typedef struct fold_cells {
     size_t n;
 } fold_cells;
 
-/* The cells of the quality report's fold grid (W0/2 over the frame) that
- * fold under warp's map within the reach of legs' legs flow (and within
- * box, xmin ymin xmax ymax, when not NULL), the cells of skip left out; 0
- * without a legs' flow. The job's at, max_at, keys and max_keys say where
- * the first folded cells go (centres as x, y pairs; keys). */
-static long count_folds(const fl_flow *warp, const fl_flow *legs_of, int n_threads,
-                        const double *box, const fold_cells *skip, fold_job *job)
+/* The step of the quality report's fold grid: W0/2, coarser where the
+ * frame would hold more than FL_FOLD_GRID_POINTS points. */
+static double report_step(const fl_flow *warp)
 {
-    const fl_flow *legs = legs_of->legs_flow;
-    if (!legs || !legs->tiles)
-        return 0;
-    /* the report's grid: cells of about W0/2 that fit the frame */
     const fl_frame *fr = &warp->frame;
     const double w = fr->xmax - fr->xmin, h = fr->ymax - fr->ymin;
     double step = warp->p.w0;
     while ((w / step + 1.0) * (h / step + 1.0) > FL_FOLD_GRID_POINTS)
         step *= 2.0;
+    return step;
+}
+
+/* The cells of the grid of cells of about step over the frame that fold
+ * under warp within box, those of skip left out (keys and centres as the
+ * job asks). */
+static long box_folds(const fl_flow *warp, double step, const double *box,
+                      int n_threads, const fold_cells *skip, fold_job *job)
+{
+    const fl_frame *fr = &warp->frame;
+    const double w = fr->xmax - fr->xmin, h = fr->ymax - fr->ymin;
     const size_t nx = (size_t)ceil(w / step), ny = (size_t)ceil(h / step);
     job->flow = warp;
     job->x0 = fr->xmin;
@@ -165,23 +175,70 @@ static long count_folds(const fl_flow *warp, const fl_flow *legs_of, int n_threa
     job->skip = skip ? skip->keys : NULL;
     job->n_skip = skip ? skip->n : 0;
     atomic_init(&job->folds, 0);
-    /* within the legs' flow's grid: nothing moves apart beyond it */
-    double lx0 = legs->x0, ly0 = legs->y0;
-    double lx1 = legs->x0 + (double)(legs->ni - 1) * legs->p.h;
-    double ly1 = legs->y0 + (double)(legs->nj - 1) * legs->p.h;
-    if (box) {
-        lx0 = fmax(lx0, box[0]);
-        ly0 = fmax(ly0, box[1]);
-        lx1 = fmin(lx1, box[2]);
-        ly1 = fmin(ly1, box[3]);
-    }
-    cell_range(job->x0, job->gx, nx, lx0, lx1, &job->i0, &job->i1);
-    cell_range(job->y0, job->gy, ny, ly0, ly1, &job->j0, &job->j1);
+    cell_range(job->x0, job->gx, nx, box[0], box[2], &job->i0, &job->i1);
+    cell_range(job->y0, job->gy, ny, box[1], box[3], &job->j0, &job->j1);
     if (job->i1 <= job->i0 || job->j1 <= job->j0)
         return 0;
     const size_t bands = (job->j1 - job->j0 + FL_FOLD_ROWS - 1) / FL_FOLD_ROWS;
     fl_parallel_for(bands, n_threads, fold_rows, job);
     return atomic_load(&job->folds);
+}
+
+/* Into *cells (sorted keys): the cells of box_folds. 0, or -1 when out of
+ * memory. */
+static int box_fold_cells(const fl_flow *warp, double step, const double *box,
+                          int n_threads, fold_cells *cells)
+{
+    size_t cap = 1024;
+    for (;;) {
+        uint64_t *keys = malloc(cap * sizeof *keys);
+        if (!keys)
+            return -1;
+        fold_job job = {.keys = keys, .max_keys = cap};
+        const long n = box_folds(warp, step, box, n_threads, NULL, &job);
+        if ((size_t)n <= cap) {
+            qsort(keys, (size_t)n, sizeof *keys, compare_keys);
+            cells->keys = keys;
+            cells->n = (size_t)n;
+            return 0;
+        }
+        free(keys);
+        cap = (size_t)n;
+    }
+}
+
+/* The box of legs_of's legs' flow's grid (nothing moves apart beyond
+ * it), within box when not NULL, into b; 0 without a legs' flow. */
+static int legs_box(const fl_flow *legs_of, const double *box, double *b)
+{
+    const fl_flow *legs = legs_of->legs_flow;
+    if (!legs || !legs->tiles)
+        return 0;
+    b[0] = legs->x0;
+    b[1] = legs->y0;
+    b[2] = legs->x0 + (double)(legs->ni - 1) * legs->p.h;
+    b[3] = legs->y0 + (double)(legs->nj - 1) * legs->p.h;
+    if (box) {
+        b[0] = fmax(b[0], box[0]);
+        b[1] = fmax(b[1], box[1]);
+        b[2] = fmin(b[2], box[2]);
+        b[3] = fmin(b[3], box[3]);
+    }
+    return 1;
+}
+
+/* The cells of the quality report's fold grid (W0/2 over the frame) that
+ * fold under warp's map within the reach of legs' legs flow (and within
+ * box, xmin ymin xmax ymax, when not NULL), the cells of skip left out; 0
+ * without a legs' flow. The job's at, max_at, keys and max_keys say where
+ * the first folded cells go (centres as x, y pairs; keys). */
+static long count_folds(const fl_flow *warp, const fl_flow *legs_of, int n_threads,
+                        const double *box, const fold_cells *skip, fold_job *job)
+{
+    double b[4];
+    if (!legs_box(legs_of, box, b))
+        return 0;
+    return box_folds(warp, report_step(warp), b, n_threads, skip, job);
 }
 
 /* The cells that fold near f's moved legs, those of skip left out; the
@@ -199,22 +256,13 @@ static long folds_near_legs(const fl_flow *f, int n_threads, const double *box,
 static int folds_kept(const fl_flow *kept, const fl_flow *moved, int n_threads,
                       fold_cells *cells)
 {
-    size_t cap = 1024;
-    for (;;) {
-        uint64_t *keys = malloc(cap * sizeof *keys);
-        if (!keys)
-            return -1;
-        fold_job job = {.keys = keys, .max_keys = cap};
-        const long n = count_folds(kept, moved, n_threads, NULL, NULL, &job);
-        if ((size_t)n <= cap) {
-            qsort(keys, (size_t)n, sizeof *keys, compare_keys);
-            cells->keys = keys;
-            cells->n = (size_t)n;
-            return 0;
-        }
-        free(keys);
-        cap = (size_t)n;
+    double b[4];
+    if (!legs_box(moved, NULL, b)) {
+        cells->keys = NULL;
+        cells->n = 0;
+        return 0;
     }
+    return box_fold_cells(kept, report_step(kept), b, n_threads, cells);
 }
 
 /* Repair rounds (fl_flow_repair_around) around what folds near the moved
@@ -225,25 +273,27 @@ static int folds_kept(const fl_flow *kept, const fl_flow *moved, int n_threads,
  * pieces that fold. */
 #define FL_FOLDS_LOOKED_AT 256
 
-/* Leaves in place (use[p] = 0) the piece of a run (ridge segment) nearest
- * to each of the n folded cells at; returns how many pieces it left. */
-static size_t drop_folding_pieces(const fl_flow *f, const double *at, size_t n,
-                                  unsigned char *use)
+/* Leaves in place (use[p] = 0) the piece of ridges[0..n_ridges) (their
+ * pieces in piece_of) nearest to each of the n folded cells at, where
+ * use[p] is moving; returns how many pieces it left. */
+static size_t drop_nearest_pieces(const fl_focus *ridges, const size_t *piece_of,
+                                  size_t n_ridges, unsigned char moving,
+                                  const double *at, size_t n, unsigned char *use)
 {
     size_t dropped = 0;
     for (size_t k = 0; k < n; k++) {
         double best = INFINITY;
         size_t piece = 0;
-        for (size_t i = 0; i < f->n_ridges; i++) {
-            const fl_focus *g = &f->ridges[i];
+        for (size_t i = 0; i < n_ridges; i++) {
+            const fl_focus *g = &ridges[i];
             const double d = fl_segment_distance(at[2 * k], at[2 * k + 1], g->ax, g->ay,
                                                  g->bx, g->by);
             if (d < best) {
                 best = d;
-                piece = f->ridge_piece[i];
+                piece = piece_of[i];
             }
         }
-        if (isfinite(best) && use[piece]) {
+        if (isfinite(best) && use[piece] == moving) {
             use[piece] = 0;
             dropped++;
         }
@@ -289,6 +339,86 @@ static long repair_near_legs(fl_flow *f, const fold_cells *skip, double *at,
             folds = folds_near_legs(f, n_threads, NULL, skip, at, max_at);
     }
     return folds;
+}
+
+/* The box that the sheared pieces of f reach. */
+static void shear_box(const fl_flow *f, double *box)
+{
+    box[0] = box[1] = INFINITY;
+    box[2] = box[3] = -INFINITY;
+    for (size_t k = 0; k < f->n_shear; k++) {
+        const fl_focus *r = &f->shear[k];
+        const double grow = r->w0 + FL_SHEAR_FADE * (r->w1 - r->w0) + r->w1;
+        box[0] = fmin(box[0], fmin(r->ax, r->bx) - grow);
+        box[1] = fmin(box[1], fmin(r->ay, r->by) - grow);
+        box[2] = fmax(box[2], fmax(r->ax, r->bx) + grow);
+        box[3] = fmax(box[3], fmax(r->ay, r->by) + grow);
+    }
+}
+
+/* The cells of the report's fold grid that shearing f's sheared pieces
+ * folds and base does not, within the shears' reach; the centres of the
+ * first max_at go to at (*n_at of them). */
+static long shear_folds(const fl_flow *f, const fl_flow *base, int n_threads,
+                        double *at, size_t max_at, size_t *n_at, fl_status *st,
+                        fl_error *err)
+{
+    double box[4];
+    shear_box(f, box);
+    const double step = report_step(f);
+    fold_cells before = {NULL, 0};
+    *n_at = 0;
+    if (box_fold_cells(base, step, box, n_threads, &before) != 0) {
+        *st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the route's legs");
+        return 0;
+    }
+    fold_job job = {.at = at, .max_at = max_at};
+    const long n = box_folds(f, step, box, n_threads, &before, &job);
+    free(before.keys);
+    *n_at = (size_t)n < max_at ? (size_t)n : max_at;
+    return n;
+}
+
+/* The pieces that the legs' flow leaves in place (use[p] = 0) sheared
+ * apart instead (use[p] = 2) where that adds no folded cell of the
+ * report's grid (W0/2) within the shears' reach to *out, the model
+ * without them: built with all of them sheared, then again without those
+ * nearest to the cells that fold, until none folds (that build replaces
+ * *out) or none is left (*out stays). */
+static fl_status shear_the_rest(const fl_model *model, int n_threads, unsigned char *use,
+                                size_t pieces, fl_flow **out, fl_error *err)
+{
+    fl_status st = FL_OK;
+    int any = 0;
+    for (size_t k = 0; k < pieces; k++)
+        if (!use[k]) {
+            use[k] = 2;
+            any = 1;
+        }
+    double at[2 * FL_FOLDS_LOOKED_AT];
+    while (any && st == FL_OK) {
+        const fl_legs_choice choice = {1, use, pieces, -1};
+        fl_flow *f = NULL;
+        st = fl_flow_build_with(model, &choice, n_threads, &f, err);
+        if (st != FL_OK)
+            break;
+        size_t n_at = 0;
+        const long folds = f->n_shear ? shear_folds(f, *out, n_threads, at, FL_FOLDS_LOOKED_AT,
+                                                    &n_at, &st, err)
+                                      : 0;
+        if (st == FL_OK && folds == 0) {
+            fl_flow_free(*out);
+            *out = f;
+            break;
+        }
+        if (st == FL_OK && drop_nearest_pieces(f->shear, f->shear_piece, f->n_shear, 2, at,
+                                               n_at, use) == 0)
+            for (size_t k = 0; k < pieces; k++)
+                use[k] = use[k] == 2 ? 0 : use[k];
+        any = memchr(use, 2, pieces) != NULL;
+        fl_flow_free(f);
+    }
+    return st;
 }
 
 /* The flow as the model asks (the legs chosen, repaired near them). */
@@ -368,7 +498,7 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
             }
             memset(use, 1, pieces);
         }
-        if (drop_folding_pieces(f, at,
+        if (drop_nearest_pieces(f->ridges, f->ridge_piece, f->n_ridges, 1, at,
                                 folds < FL_FOLDS_LOOKED_AT ? (size_t)folds : FL_FOLDS_LOOKED_AT,
                                 use) == 0)
             memset(use, 0, pieces); /* cannot happen: every fold has a nearest piece */
@@ -384,6 +514,8 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
         }
         fl_flow_free(f);
     }
+    if (st == FL_OK && *out && use)
+        st = shear_the_rest(model, n_threads, use, pieces, out, err);
     fl_flow_free(in_place);
     free(use);
     free(kept.keys);

@@ -64,15 +64,6 @@
 #include <math.h>
 #include <stdlib.h>
 
-static double ease(double t)
-{
-    if (t <= 0.0)
-        return 0.0;
-    if (t >= 1.0)
-        return 1.0;
-    return t * t * (3.0 - 2.0 * t);
-}
-
 /* The radial shift psi(r) and its slope. */
 static double turn_psi(const fl_flow_turn *t, double r, double *slope)
 {
@@ -106,7 +97,7 @@ static double turn_weight(const fl_flow_turn *t, double dx, double dy)
     while (a < -FL_PI)
         a += 2.0 * FL_PI;
     const double beyond = fabs(a) - t->half;
-    return beyond <= 0.0 ? 1.0 : 1.0 - ease(beyond / t->fade_angle);
+    return beyond <= 0.0 ? 1.0 : 1.0 - fl_smoothstep(beyond / t->fade_angle);
 }
 
 void fl_flow_turn_map(const fl_flow_turn *t, double *x, double *y)

@@ -670,11 +670,13 @@ static void test_legs_of_one_piece_move_apart_when_asked(void **state)
     fl_model_free(m);
 }
 
-/* Where moving the legs apart folds the map, FL_LEGS_AUTO keeps them: a
- * U-turn whose second leg turns north at its end folds 6 cells of the
- * report's grid (4 m from the frame's corner) where the moved leg meets
- * the turn; auto gives the map of FL_LEGS_KEEP, which folds none. */
-static void test_auto_keeps_legs_whose_moving_folds(void **state)
+/* Where moving the legs apart by the legs' flow folds the map, FL_LEGS_AUTO
+ * shears them apart instead: a U-turn whose second leg turns north at its
+ * end folds 6 cells of the report's grid where the moved leg meets the
+ * turn; sheared, each point keeps its place along the ridge (y = 7.5) and
+ * the legs go to 1.8 w1 = 36 m from it, and no cell of 4 m or 1 m folds
+ * (before the shear, auto kept the legs: the map of FL_LEGS_KEEP). */
+static void test_auto_shears_legs_whose_moving_folds(void **state)
 {
     (void)state;
     fl_error err;
@@ -691,17 +693,11 @@ static void test_auto_keeps_legs_whose_moving_folds(void **state)
     assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
     size_t runs = 0, moved = 9;
     fl_model_legs_stats(m, &runs, &moved);
-    assert_true(runs == 1 && moved == 0);
+    assert_true(runs == 1 && moved == 1);
     assert_int_equal(folded_triangles(m, -200.0, -200.0, 500.0, 400.0, 4.0), 0);
-    fl_model *keep = flow_model(x, y, 5, 1000.0, 1);
-    for (double px = -100.0; px <= 400.0; px += 12.5)
-        for (double py = -100.0; py <= 300.0; py += 12.5) {
-            double ax = px, ay = py, bx = px, by = py;
-            fl_warp_xy(m, &ax, sizeof ax, &ay, sizeof ay, 1, NULL, NULL);
-            fl_warp_xy(keep, &bx, sizeof bx, &by, sizeof by, 1, NULL, NULL);
-            assert_true(ax == bx && ay == by);
-        }
-    fl_model_free(keep);
+    assert_int_equal(folded_triangles(m, -100.0, -100.0, 400.0, 300.0, 1.0), 0);
+    FL_ASSERT_WARP(m, 150.0, 15.0, 150.0, 7.5 + 1.8 * 0.5 * W_NEW, 1e-9);
+    FL_ASSERT_WARP(m, 150.0, 0.0, 150.0, 7.5 - 1.8 * 0.5 * W_NEW, 1e-9);
     fl_model_free(m);
 }
 
@@ -1551,7 +1547,7 @@ int main(void)
         cmocka_unit_test(test_separate_legs_move_apart),
         cmocka_unit_test(test_each_pair_of_legs_moves_by_its_own_gap),
         cmocka_unit_test(test_legs_of_one_piece_move_apart_when_asked),
-        cmocka_unit_test(test_auto_keeps_legs_whose_moving_folds),
+        cmocka_unit_test(test_auto_shears_legs_whose_moving_folds),
         cmocka_unit_test(test_auto_moves_legs_whose_fold_the_repair_undoes),
         cmocka_unit_test(test_kept_line_stays_like_the_route),
         cmocka_unit_test(test_roundabout_is_enlarged),

@@ -411,20 +411,38 @@ def legs_reports(tmp_path, route, *legs):
     return out
 
 
-def test_auto_keeps_legs_whose_moving_folds_the_map(tmp_path):
+def test_auto_shears_legs_apart_where_the_legs_flow_folds_the_map(tmp_path):
+    """u_turn_route's legs, 15 m apart: the legs' flow folds the map where
+    the first leg meets the turn, so auto leaves that piece to the shear,
+    which keeps each point's place along the ridge and moves the legs
+    across it to 1.8 w1 = 36 m from the ridge: nothing between them is
+    left and nothing folds, on either grid (before the shear, auto kept
+    the legs: 28 intrusions, as -legs keep)."""
+    from osgeo import ogr
     route = u_turn_route(tmp_path / "u_turn.gpkg")
-    a, b = legs_reports(tmp_path, route, "", "separate")
-    assert a["close_legs"] == {"runs": 1, "moved_apart": 0, "pieces": 1,
-                               "pieces_moved_apart": 0}
-    assert a["folds"]["count"] == 0 and a["corridor_intrusions"]["count"] == 28
-    # moved anyway: fewer intrusions, but the map folds
+    a, b, c = legs_reports(tmp_path, route, "", "separate", "keep")
+    assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
+                               "pieces_moved_apart": 1}
+    assert a["corridor_intrusions"]["count"] == 0
+    assert a["folds"]["count"] == 0 and a["folds"]["fine"]["count"] == 0
+    assert a["new_crossings"]["count"] == 0
+    # moved by the legs' flow: fewer intrusions than in place, but the map folds
     assert b["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
                                "pieces_moved_apart": 1}
     assert b["folds"]["count"] == 2 and b["corridor_intrusions"]["count"] == 1
-    rc, _, err = run("-route", route, tmp_path / "c.gpkg", TOWN)
+    assert c["folds"]["count"] == 0 and c["corridor_intrusions"]["count"] == 28
+    # half way along, the warped legs are 72 m apart, the ridge where it was
+    out = tmp_path / "c.gpkg"
+    rc, _, err = run("-route", route, out, TOWN)
     assert rc == 0, err
-    assert ("close legs: 0 of 1 runs moved apart (0 of 1 pieces); moving the others "
-            "folds the map, -legs separate moves them all") in err
+    assert "close legs: 1 of 1 runs moved apart (1 of 1 pieces)\n" in err
+    ds = ogr.Open(str(out))
+    layer = ds.GetLayerByName("route_2")  # the demo town has a layer "route"
+    feature = layer.GetNextFeature()
+    across = ogr.CreateGeometryFromWkt("LINESTRING (500550 5800300, 500550 5800500)")
+    meets = feature.GetGeometryRef().Intersection(across)
+    ys = sorted(meets.GetGeometryRef(k).GetY() for k in range(meets.GetGeometryCount()))
+    assert ys == pytest.approx([5800407.5 - 36.0, 5800407.5 + 36.0], abs=1e-6)
 
 
 def test_auto_moves_the_pieces_of_a_run_that_fold_nothing(tmp_path):
