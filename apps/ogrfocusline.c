@@ -68,8 +68,11 @@ static void print_summary(const fl_warp_stats *s, const char *dest)
             s->n_route_segments, s->w_old, s->w_new, s->damping, s->n_free_lines,
             s->n_focus_points, s->densify > 0.0 ? CPLSPrintf("%g", s->densify) : "NONE");
     if (s->n_leg_runs)
-        fprintf(stderr, "  close legs: %zu of %zu runs moved apart (%zu of %zu pieces)%s\n",
+        fprintf(stderr, "  close legs: %zu of %zu runs moved apart (%zu of %zu pieces%s)%s\n",
                 s->n_leg_runs_moved, s->n_leg_runs, s->n_leg_pieces_moved, s->n_leg_pieces,
+                s->n_leg_pieces_sheared
+                    ? CPLSPrintf(", %zu of them sheared", s->n_leg_pieces_sheared)
+                    : "",
                 s->n_leg_pieces_moved < s->n_leg_pieces
                     ? "; moving the others folds the map, -legs separate moves them all"
                     : "");

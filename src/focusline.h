@@ -234,7 +234,10 @@ typedef enum fl_legs {
  * frame) within the reach of the legs' move after those repair rounds:
  * all pieces when nothing folds, else it leaves the pieces nearest to the
  * folded cells and tries the others, until nothing folds or no piece is
- * left. Each try
+ * left; the pieces left are then sheared apart instead (each point keeps
+ * its place along the ridge and moves across it, fl_model_legs_sheared)
+ * where that folds no cell of the same grid within the shears' reach, in
+ * the same way. Each try
  * builds the model once more (fl_model_prepare takes that much longer on
  * routes with close legs). Any other non-zero value is FL_LEGS_SEPARATE.
  * Drops what fl_model_prepare built. Fails with FL_ERR_INVALID_ARGUMENT
@@ -393,6 +396,15 @@ FL_API void fl_model_legs_stats(const fl_model *model, size_t *runs,
  */
 FL_API void fl_model_legs_pieces(const fl_model *model, size_t *pieces,
                                  size_t *moved);
+
+/**
+ * Of the pieces that fl_model_legs_pieces counts as moved, those that
+ * FL_LEGS_AUTO sheared apart across their ridge (where moving them by the
+ * legs' flow folds the map), into *sheared (the caller's); 0 before
+ * fl_model_prepare, with the paper's blend and with FL_LEGS_SEPARATE or
+ * FL_LEGS_KEEP. A NULL model gives 0.
+ */
+FL_API void fl_model_legs_sheared(const fl_model *model, size_t *sheared);
 
 /**
  * The acute turns of the prepared model's route (sharper than 80 degrees,

@@ -108,6 +108,8 @@ typedef struct fl_warp_stats {
                                  * (fl_model_turns_stats) */
     size_t n_turns_zoomed;      /* of them, zoomed about their apex */
     size_t n_turns_zoomed_half; /* of those, by the half zoom */
+    size_t n_leg_pieces_sheared; /* of the pieces moved apart, those
+                                 * sheared (fl_model_legs_sheared) */
 } fl_warp_stats;
 
 /**

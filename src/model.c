@@ -176,6 +176,12 @@ void fl_model_legs_pieces(const fl_model *model, size_t *pieces, size_t *moved)
         *moved = f ? f->leg_pieces_moved : 0;
 }
 
+void fl_model_legs_sheared(const fl_model *model, size_t *sheared)
+{
+    const fl_flow *f = model ? model->flow : NULL;
+    *sheared = f ? f->n_shear : 0;
+}
+
 /* Makes room for `extra` more segments in *array (n used, *capacity
  * allocated); `what` names them in the message. */
 static fl_status grow_segments(fl_focus **array, size_t *capacity, size_t n,

@@ -1193,8 +1193,9 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const char *sho
                 s->n_route_segments, s->n_free_lines, s->n_focus_points);
     VSIFPrintfL(fp,
                 "  \"close_legs\": {\"runs\": %zu, \"moved_apart\": %zu, \"pieces\": %zu, "
-                "\"pieces_moved_apart\": %zu},\n",
-                s->n_leg_runs, s->n_leg_runs_moved, s->n_leg_pieces, s->n_leg_pieces_moved);
+                "\"pieces_moved_apart\": %zu, \"pieces_sheared\": %zu},\n",
+                s->n_leg_runs, s->n_leg_runs_moved, s->n_leg_pieces, s->n_leg_pieces_moved,
+                s->n_leg_pieces_sheared);
     VSIFPrintfL(fp,
                 "  \"acute_turns\": {\"found\": %zu, \"zoomed\": %zu, "
                 "\"zoomed_by_half\": %zu},\n",

@@ -879,6 +879,7 @@ static void fill_stats(run *r)
     s->blend = (int)fl_model_get_blend(r->model);
     fl_model_legs_stats(r->model, &s->n_leg_runs, &s->n_leg_runs_moved);
     fl_model_legs_pieces(r->model, &s->n_leg_pieces, &s->n_leg_pieces_moved);
+    fl_model_legs_sheared(r->model, &s->n_leg_pieces_sheared);
     fl_model_turns_stats(r->model, &s->n_acute_turns, &s->n_turns_zoomed,
                          &s->n_turns_zoomed_half);
     s->damping = r->damping;

@@ -694,6 +694,9 @@ static void test_auto_shears_legs_whose_moving_folds(void **state)
     size_t runs = 0, moved = 9;
     fl_model_legs_stats(m, &runs, &moved);
     assert_true(runs == 1 && moved == 1);
+    size_t sheared = 9;
+    fl_model_legs_sheared(m, &sheared);
+    assert_int_equal(sheared, 1);
     assert_int_equal(folded_triangles(m, -200.0, -200.0, 500.0, 400.0, 4.0), 0);
     assert_int_equal(folded_triangles(m, -100.0, -100.0, 400.0, 300.0, 1.0), 0);
     FL_ASSERT_WARP(m, 150.0, 15.0, 150.0, 7.5 + 1.8 * 0.5 * W_NEW, 1e-9);

@@ -145,7 +145,7 @@ def test_parallel_legs_with_the_flow_model_kept_in_place(tmp_path, option):
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
     assert r["close_legs"] == {"runs": 0, "moved_apart": 0, "pieces": 0,
-                               "pieces_moved_apart": 0}
+                               "pieces_moved_apart": 0, "pieces_sheared": 0}
 
 
 def test_an_acute_turn_is_not_a_pair_of_legs(tmp_path):
@@ -310,7 +310,7 @@ def test_separate_legs_moves_close_legs_apart(tmp_path, option):
     assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
     assert r["folds"]["fine"]["count"] == 0
     assert r["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
-                               "pieces_moved_apart": 1}
+                               "pieces_moved_apart": 1, "pieces_sheared": 0}
     ds = ogr.Open(str(tmp_path / "out.gpkg"))
     feature = ds.GetLayerByName("route_parallel").GetNextFeature()
     pts = feature.GetGeometryRef().GetPoints()
@@ -422,20 +422,20 @@ def test_auto_shears_legs_apart_where_the_legs_flow_folds_the_map(tmp_path):
     route = u_turn_route(tmp_path / "u_turn.gpkg")
     a, b, c = legs_reports(tmp_path, route, "", "separate", "keep")
     assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
-                               "pieces_moved_apart": 1}
+                               "pieces_moved_apart": 1, "pieces_sheared": 1}
     assert a["corridor_intrusions"]["count"] == 0
     assert a["folds"]["count"] == 0 and a["folds"]["fine"]["count"] == 0
     assert a["new_crossings"]["count"] == 0
     # moved by the legs' flow: fewer intrusions than in place, but the map folds
     assert b["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
-                               "pieces_moved_apart": 1}
+                               "pieces_moved_apart": 1, "pieces_sheared": 0}
     assert b["folds"]["count"] == 2 and b["corridor_intrusions"]["count"] == 1
     assert c["folds"]["count"] == 0 and c["corridor_intrusions"]["count"] == 28
     # half way along, the warped legs are 72 m apart, the ridge where it was
     out = tmp_path / "c.gpkg"
     rc, _, err = run("-route", route, out, TOWN)
     assert rc == 0, err
-    assert "close legs: 1 of 1 runs moved apart (1 of 1 pieces)\n" in err
+    assert "close legs: 1 of 1 runs moved apart (1 of 1 pieces, 1 of them sheared)\n" in err
     ds = ogr.Open(str(out))
     layer = ds.GetLayerByName("route_2")  # the demo town has a layer "route"
     feature = layer.GetNextFeature()
@@ -456,7 +456,7 @@ def test_auto_moves_the_pieces_of_a_run_that_fold_nothing(tmp_path):
         "500550 5800415, 500400 5800415, 500400 5800600)"))
     a, b, c = legs_reports(tmp_path, route, "", "separate", "keep")
     assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 2,
-                               "pieces_moved_apart": 1}
+                               "pieces_moved_apart": 1, "pieces_sheared": 0}
     assert a["folds"]["count"] == 0 and a["corridor_intrusions"]["count"] == 18
     assert b["close_legs"]["pieces_moved_apart"] == 2
     assert b["folds"]["count"] == 2 and b["corridor_intrusions"]["count"] == 0
@@ -487,7 +487,7 @@ def test_auto_moves_legs_near_folds_that_are_not_theirs(tmp_path):
     assert k["folds"]["count"] == 16 and k["corridor_intrusions"]["count"] == 19
     assert k["close_legs"]["runs"] == 0
     assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 2,
-                               "pieces_moved_apart": 2}
+                               "pieces_moved_apart": 2, "pieces_sheared": 0}
     assert a["corridor_intrusions"]["count"] == 2
     # the same cells fold, the points' own
     assert a["folds"]["count"] == 16 and a["folds"]["first"] == k["folds"]["first"]
@@ -504,7 +504,7 @@ def test_the_legs_of_a_narrow_v_shaped_u_turn_are_moved_apart(tmp_path):
         "LINESTRING (500400 5800320, 500700 5800392, 500700 5800408, 500400 5800480)"))
     a, b = legs_reports(tmp_path, route, "", "keep")
     assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
-                               "pieces_moved_apart": 1}
+                               "pieces_moved_apart": 1, "pieces_sheared": 0}
     assert a["corridor_intrusions"]["count"] == 4 and a["folds"]["count"] == 0
     assert b["corridor_intrusions"]["count"] == 37 and b["folds"]["count"] == 0
     # the same V closed at one vertex is an acute turn of 30 degrees: its

@@ -122,9 +122,11 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
         if legs.get("runs"):
             # as ogrfocusline's summary (-legs, docs/ogrfocusline.rst)
             feedback.pushInfo(
-                "Close legs: %d of %d runs moved apart (%d of %d pieces)%s"
+                "Close legs: %d of %d runs moved apart (%d of %d pieces%s)%s"
                 % (legs["moved_apart"], legs["runs"], legs["pieces_moved_apart"],
                    legs["pieces"],
+                   ", %d of them sheared" % legs["pieces_sheared"]
+                   if legs.get("pieces_sheared") else "",
                    "; moving the others folds the map, legs \"separate\" moves them all"
                    if legs["pieces_moved_apart"] < legs["pieces"] else ""))
         turns = r.get("acute_turns", {})
