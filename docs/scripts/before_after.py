@@ -39,8 +39,10 @@ def draw(ax, path, title, grid):
         "streets": dict(color="#404040", lw=0.9),
         "route": dict(color="#d62728", lw=2.5),
         "route_parallel": dict(color="#ff7f0e", lw=2.5),
+        "route_u_turn": dict(color="#d62728", lw=2.5),
     }
-    for name in ["grid", "buildings", "streets", "route", "route_parallel", "pois"]:
+    for name in ["grid", "buildings", "streets", "route", "route_parallel", "route_u_turn",
+                 "pois"]:
         layer = ds.GetLayerByName(name)
         if layer is None or (name == "grid" and not grid):
             continue

@@ -3,9 +3,14 @@
 with the paper's model and with the flow model (and the flow with
 -legs keep for the parallel legs, with -turns none for the acute turn),
 zoomed on a route end, on the acute turn, on the roundabout (also with a
-fountain on its island, kept and enlarged) and on the parallel legs. Runs ogrfocusline from a build tree.
+fountain on its island, kept and enlarged), on the parallel legs and on a
+U-turn whose legs 15 m apart are sheared apart (with -legs keep and
+-legs separate too). Runs ogrfocusline from a build tree.
 
-    quality_pictures.py <ogrfocusline> <town.gpkg> <work folder> <images folder>
+    quality_pictures.py <ogrfocusline> <town.gpkg> <work folder> <images folder> [name ...]
+
+With names (turn, acute_turn, roundabout, parallel_legs,
+roundabout_island, sheared_legs), only those pictures.
 
 Needs Debian's python3-gdal and python3-matplotlib (/usr/bin/python3).
 """
@@ -30,6 +35,8 @@ VIEWS = [
      "parallel legs 35 m apart"),
     ("roundabout_island", "route", (500590, 5800390, 500810, 5800610),
      "the roundabout with a fountain on its island"),
+    ("sheared_legs", "route_u_turn", (500330, 5800300, 500780, 5800560),
+     "a U-turn with legs 15 m apart"),
 ]
 
 
@@ -40,6 +47,12 @@ LEGS_PANEL = ("-blend flow -legs keep", ["-blend", "flow", "-legs", "keep"])
 LEGS_DEFAULT = ("-blend flow (default: legs moved apart)", ["-blend", "flow"])
 TURNS_PANEL = ("-blend flow -turns none", ["-blend", "flow", "-turns", "none"])
 EXTRA = {"parallel_legs": LEGS_PANEL, "acute_turn": TURNS_PANEL}
+SHEAR_PANELS = [("-legs keep", ["-legs", "keep"]),
+                ("-legs separate (the legs' flow)", ["-legs", "separate"]),
+                ("-legs auto (default: sheared)", [])]
+# the U-turn of tests/utility/test_quality_flow.py (u_turn_route)
+U_TURN = ("LINESTRING (500400 5800400, 500700 5800400, 500700 5800415, "
+          "500400 5800415, 500400 5800600)")
 ISLAND_PANELS = [("-roundabouts keep", ["-roundabouts", "keep"]),
                  ("-roundabouts enlarge (default)", ["-roundabouts", "enlarge"])]
 
@@ -58,28 +71,54 @@ def town_with_fountain(town, path):
     ds = None
 
 
+def town_with_u_turn(town, path):
+    """A copy of the town whose only route is U_TURN, in a layer
+    route_u_turn (the town's own routes left out)."""
+    from osgeo import gdal, ogr
+    gdal.VectorTranslate(path, town, format="GPKG")
+    ds = ogr.Open(path, 1)
+    srs = ds.GetLayerByName("route").GetSpatialRef().Clone()
+    for name in ("route", "route_parallel"):
+        for k in range(ds.GetLayerCount()):
+            if ds.GetLayer(k).GetName() == name:
+                ds.DeleteLayer(k)
+                break
+    layer = ds.CreateLayer("route_u_turn", srs, ogr.wkbLineString)
+    f = ogr.Feature(layer.GetLayerDefn())
+    f.SetGeometry(ogr.CreateGeometryFromWkt(U_TURN))
+    layer.CreateFeature(f)
+    ds = None
+
+
 def warp(exe, town, out, route_layer, options):
     subprocess.run([exe, "-q", "-overwrite", "-route_layer", route_layer, *options,
                     "-grid", "10", out, town], check=True)
 
 
 def main(argv):
-    if len(argv) != 5:
+    if len(argv) < 5:
         print(__doc__, file=sys.stderr)
         return 1
-    exe, town, work, images = argv[1:]
+    exe, town, work, images = argv[1:5]
+    only = set(argv[5:])
     os.makedirs(work, exist_ok=True)
     island = os.path.join(work, "town_island.gpkg")
-    if os.path.exists(island):
-        os.remove(island)
-    town_with_fountain(town, island)
+    u_turn = os.path.join(work, "town_u_turn.gpkg")
+    for path, make in ((island, town_with_fountain), (u_turn, town_with_u_turn)):
+        if os.path.exists(path):
+            os.remove(path)
+        make(town, path)
     for name, layer, box, what in VIEWS:
+        if only and name not in only:
+            continue
         panels = PANELS if name not in EXTRA else (
             [PANELS[0], EXTRA[name], LEGS_DEFAULT] if name == "parallel_legs"
             else [PANELS[0], EXTRA[name], PANELS[1]])
         source = town
         if name == "roundabout_island":
             panels, source = ISLAND_PANELS, island
+        if name == "sheared_legs":
+            panels, source = SHEAR_PANELS, u_turn
         fig, axes = plt.subplots(1, 1 + len(panels), figsize=(4.5 * (1 + len(panels)), 4.8))
         draw(axes[0], source, "before", False)
         for k, (label, options) in enumerate(panels):
