@@ -315,8 +315,7 @@ void fl_flow_pre_map(const fl_flow *f, double *x, double *y)
 {
     if (f->n_points)
         fl_blend_foci(&f->frame, f->points, f->n_points, x, y);
-    if (f->legs_flow || f->n_shear)
-        legs_map(f, x, y);
+    legs_map(f, x, y);
     turns_map(f, x, y);
     rings_map(f, x, y);
 }
@@ -721,8 +720,7 @@ static fl_status make_rings(fl_flow *f, const fl_model *model,
         double cx = g->cx, cy = g->cy;
         if (f->n_points)
             fl_blend_foci(&f->frame, f->points, f->n_points, &cx, &cy);
-        if (f->legs_flow || f->n_shear)
-            legs_map(f, &cx, &cy);
+        legs_map(f, &cx, &cy);
         f->n_rings += (size_t)(fl_flow_ring_make(&f->frame, cx, cy, g->r_lo,
                                                  g->r_hi, w0, w1,
                                                  &f->rings[f->n_rings]) &&
@@ -808,19 +806,19 @@ static size_t chosen_ridges(fl_flow *f, fl_focus *r, size_t *piece_of, size_t n,
             run++;
             run_moved = 0;
         }
-        if (!choice->use || (k < choice->n_use && choice->use[k] == 1)) {
+        const unsigned char use = !choice->use ? 1 : k < choice->n_use ? choice->use[k] : 0;
+        if (use == 1) {
             piece_of[kept] = k;
             r[kept++] = r[k];
-            f->leg_pieces_moved++;
-            f->leg_runs_moved += !run_moved;
-            run_moved = 1;
-        } else if (f->shear && k < choice->n_use && choice->use[k] == 2) {
+        } else if (use == 2 && f->shear) {
             f->shear_piece[f->n_shear] = k;
             f->shear[f->n_shear++] = r[k];
-            f->leg_pieces_moved++;
-            f->leg_runs_moved += !run_moved;
-            run_moved = 1;
+        } else {
+            continue;
         }
+        f->leg_pieces_moved++;
+        f->leg_runs_moved += !run_moved;
+        run_moved = 1;
     }
     f->leg_runs = n ? run + 1 : 0;
     f->leg_pieces = n;

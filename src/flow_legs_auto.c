@@ -356,25 +356,16 @@ static void shear_box(const fl_flow *f, double *box)
     }
 }
 
-/* The cells of the report's fold grid that shearing f's sheared pieces
- * folds and base does not, within the shears' reach; the centres of the
- * first max_at go to at (*n_at of them). */
-static long shear_folds(const fl_flow *f, const fl_flow *base, int n_threads,
-                        double *at, size_t max_at, size_t *n_at, fl_status *st,
-                        fl_error *err)
+/* The cells of the report's fold grid within the reach of f's shears
+ * that fold under f, those of before (what folds without the shears)
+ * left out; the centres of the first max_at go to at (*n_at of them). */
+static long shear_folds(const fl_flow *f, const fold_cells *before, int n_threads,
+                        double *at, size_t max_at, size_t *n_at)
 {
     double box[4];
     shear_box(f, box);
-    const double step = report_step(f);
-    fold_cells before = {NULL, 0};
-    *n_at = 0;
-    if (box_fold_cells(base, step, box, n_threads, &before) != 0) {
-        *st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the route's legs");
-        return 0;
-    }
     fold_job job = {.at = at, .max_at = max_at};
-    const long n = box_folds(f, step, box, n_threads, &before, &job);
-    free(before.keys);
+    const long n = box_folds(f, report_step(f), box, n_threads, before, &job);
     *n_at = (size_t)n < max_at ? (size_t)n : max_at;
     return n;
 }
@@ -384,7 +375,8 @@ static long shear_folds(const fl_flow *f, const fl_flow *base, int n_threads,
  * report's grid (W0/2) within the shears' reach to *out, the model
  * without them: built with all of them sheared, then again without those
  * nearest to the cells that fold, until none folds (that build replaces
- * *out) or none is left (*out stays). */
+ * *out) or none is left (*out stays). What folds in *out is found once,
+ * within the first (the widest) try's reach. */
 static fl_status shear_the_rest(const fl_model *model, int n_threads, unsigned char *use,
                                 size_t pieces, fl_flow **out, fl_error *err)
 {
@@ -396,28 +388,39 @@ static fl_status shear_the_rest(const fl_model *model, int n_threads, unsigned c
             any = 1;
         }
     double at[2 * FL_FOLDS_LOOKED_AT];
+    fold_cells before = {NULL, 0};
+    int before_known = 0;
     while (any && st == FL_OK) {
         const fl_legs_choice choice = {1, use, pieces, -1};
         fl_flow *f = NULL;
         st = fl_flow_build_with(model, &choice, n_threads, &f, err);
         if (st != FL_OK)
             break;
+        if (f->n_shear && !before_known) {
+            double box[4];
+            shear_box(f, box);
+            if (box_fold_cells(*out, report_step(*out), box, n_threads, &before) != 0) {
+                st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the route's legs");
+                fl_flow_free(f);
+                break;
+            }
+            before_known = 1;
+        }
         size_t n_at = 0;
-        const long folds = f->n_shear ? shear_folds(f, *out, n_threads, at, FL_FOLDS_LOOKED_AT,
-                                                    &n_at, &st, err)
-                                      : 0;
-        if (st == FL_OK && folds == 0) {
+        const long folds =
+            f->n_shear ? shear_folds(f, &before, n_threads, at, FL_FOLDS_LOOKED_AT, &n_at) : 0;
+        if (folds == 0) {
             fl_flow_free(*out);
             *out = f;
             break;
         }
-        if (st == FL_OK && drop_nearest_pieces(f->shear, f->shear_piece, f->n_shear, 2, at,
-                                               n_at, use) == 0)
+        if (drop_nearest_pieces(f->shear, f->shear_piece, f->n_shear, 2, at, n_at, use) == 0)
             for (size_t k = 0; k < pieces; k++)
                 use[k] = use[k] == 2 ? 0 : use[k];
         any = memchr(use, 2, pieces) != NULL;
         fl_flow_free(f);
     }
+    free(before.keys);
     return st;
 }
 

@@ -58,6 +58,8 @@ void fl_flow_shear_point(const fl_flow *f, double *x, double *y)
         sy += a * D * psi * r->ux;
         sa += a;
     }
+    if (sa == 0.0)
+        return; /* no piece reaches (x, y) */
     if (sa > 1.0) {
         sx /= sa;
         sy /= sa;

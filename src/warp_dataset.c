@@ -957,18 +957,19 @@ static int points_fields(points_kind kind, const char **names, OGRFieldType *typ
                                                   OFTInteger64, OFTReal};
     static const char *const invalid[] = {"source_layer", "source_fid", "reason"};
     static const OGRFieldType invalid_types[] = {OFTString, OFTInteger64, OFTString};
-    const char *const *n = kind == POINTS_CONFLICTS ? conflicts
-                           : kind == POINTS_CROSSINGS ? crossings
-                                                      : invalid;
-    const OGRFieldType *t = kind == POINTS_CONFLICTS ? conflict_types
-                            : kind == POINTS_CROSSINGS ? crossing_types
-                                                       : invalid_types;
-    const int count = kind == POINTS_FOLDS ? 0 : kind == POINTS_INVALID ? 3 : 5;
-    for (int i = 0; i < count; i++) {
-        names[i] = n[i];
-        types[i] = t[i];
+    static const struct {
+        const char *const *names;
+        const OGRFieldType *types;
+        int count;
+    } fields[] = {[POINTS_CONFLICTS] = {conflicts, conflict_types, 5},
+                  [POINTS_FOLDS] = {NULL, NULL, 0},
+                  [POINTS_CROSSINGS] = {crossings, crossing_types, 5},
+                  [POINTS_INVALID] = {invalid, invalid_types, 3}};
+    for (int i = 0; i < fields[kind].count; i++) {
+        names[i] = fields[kind].names[i];
+        types[i] = fields[kind].types[i];
     }
-    return count;
+    return fields[kind].count;
 }
 
 /* A source feature's layer and fid into fields at and at + 1. */
