@@ -406,6 +406,33 @@ def test_warp_map_says_which_close_legs_moved(qgis_app, town_layer, tmp_path):
     assert not any("Acute turns" in line for line in lines)
 
 
+def test_warp_map_says_which_close_legs_were_sheared(qgis_app, town_layer, tmp_path):
+    """A U-turn in the demo town whose legs, 15 m apart, the legs' flow
+    would fold the map for: the default shears them apart, and says so."""
+    from osgeo import ogr, osr
+    from qgis.core import QgsProject, QgsVectorLayer
+    path = str(tmp_path / "u_turn.gpkg")
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(25833)
+    ds = ogr.GetDriverByName("GPKG").CreateDataSource(path)
+    layer = ds.CreateLayer("u_turn", srs, ogr.wkbLineString)
+    f = ogr.Feature(layer.GetLayerDefn())
+    f.SetGeometry(ogr.CreateGeometryFromWkt(
+        "LINESTRING (500400 5800400, 500700 5800400, 500700 5800415, "
+        "500400 5800415, 500400 5800600)"))
+    layer.CreateFeature(f)
+    ds = None
+    route = QgsVectorLayer(path + "|layername=u_turn", "u_turn", "ogr")
+    assert route.isValid()
+    QgsProject.instance().addMapLayer(route, False)
+    log = info_log()
+    run("focusline:warpmap", {
+        "INPUTS": [town_layer(n) for n in ("streets", "pois")], "ROUTE": route,
+        "REPORT": str(tmp_path / "q.json"), "OUTPUT": str(tmp_path / "q.gpkg")},
+        feedback=log)
+    assert "Close legs: 1 of 1 runs moved apart (1 of 1 pieces, 1 of them sheared)" in log.lines
+
+
 def test_warp_map_says_which_acute_turns_were_zoomed(qgis_app, town_layer, tmp_path):
     lines = flow_run_log(town_layer, tmp_path, "route")
     # the demo route's 45-degree turn, zoomed in full (its arms are straight)
