@@ -101,6 +101,9 @@ typedef struct fl_flow_params {
                           * side by side of the route, then across it
                           * too */
     double r_win, r_in;  /* repair window radius (grows) and full core */
+    int repair_sub;      /* where the repair blends beyond 4 h, its rounds
+                          * also check the map applied on sub-cells of
+                          * h / repair_sub (at most 8; 0: not) */
     int repair_iterations;
     double exact_level;  /* below it d_s is evaluated exactly (not gridded) */
     double near_r1, near_r2; /* window of the exact d_s's terms */
@@ -434,6 +437,12 @@ void fl_flow_displace(const fl_flow *flow, double x, double y, int exact,
  * value times the node's border factor at every node. */
 void fl_flow_base(const fl_flow *flow, double x, double y, double *dx,
                   double *dy);
+
+/* The route's map's displacement at (x, y), after fl_flow_pre_map: the
+ * base map blended with the repair's reference by the repair's weight k
+ * (flow_repair.c), as the warp applies it. */
+void fl_flow_route_disp(const fl_flow *flow, double x, double y, double *dx,
+                        double *dy);
 
 /* 0 on and outside the frame's border, rising smoothly to 1 at keep_level
  * inside it: the base map's displacement is multiplied by it, so that the

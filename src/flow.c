@@ -248,22 +248,27 @@ double fl_flow_keep(const fl_flow *f, double x, double y)
     return keep;
 }
 
+void fl_flow_route_disp(const fl_flow *f, double x, double y, double *dx,
+                        double *dy)
+{
+    fl_flow_base(f, x, y, dx, dy);
+    const double k = fl_flow_bilinear(f, x, y, offsetof(fl_flow_node, k), 0.0);
+    if (k > 0.0) {
+        /* the reference from this side of the route (flow_repair.c) */
+        double sx, sy;
+        fl_flow_bilinear_near_pair(f, x, y, offsetof(fl_flow_node, sx),
+                                   offsetof(fl_flow_node, sy), 0.0, &sx, &sy);
+        const double keep = fl_flow_keep(f, x, y);
+        *dx = (1.0 - k) * *dx + k * keep * sx;
+        *dy = (1.0 - k) * *dy + k * keep * sy;
+    }
+}
+
 /* The route's map (flow plus repair), without the free foci. */
 static void route_map(const fl_flow *f, double *x, double *y)
 {
     double dx, dy;
-    fl_flow_base(f, *x, *y, &dx, &dy);
-    const double k =
-        fl_flow_bilinear(f, *x, *y, offsetof(fl_flow_node, k), 0.0);
-    if (k > 0.0) {
-        /* the reference from this side of the route (flow_repair.c) */
-        double sx, sy;
-        fl_flow_bilinear_near_pair(f, *x, *y, offsetof(fl_flow_node, sx),
-                                   offsetof(fl_flow_node, sy), 0.0, &sx, &sy);
-        const double keep = fl_flow_keep(f, *x, *y);
-        dx = (1.0 - k) * dx + k * keep * sx;
-        dy = (1.0 - k) * dy + k * keep * sy;
-    }
+    fl_flow_route_disp(f, *x, *y, &dx, &dy);
     *x += dx;
     *y += dy;
 }
@@ -369,8 +374,12 @@ static fl_flow_params params_for(double w0, double w1)
     p.sigma_strong = 1.5 * h;
     p.gentle_rounds = 4;
     p.sided_rounds = 10;
-    p.r_win = 3.0 * h;
+    /* a window of 4 h (3 h before): its weight changes more slowly, so
+     * blending in the reference folds less (docs/quality.md, "The
+     * repair's own folds") */
+    p.r_win = 4.0 * h;
     p.r_in = 1.5 * h;
+    p.repair_sub = 4;
     p.repair_iterations = 12;
     p.exact_level = 6.0 * h;
     p.near_r1 = 2.0 * w1;

@@ -28,6 +28,13 @@
  * border, which never move.
  * k and S live on the nodes and are read bilinearly (S from the point's
  * side near the route), so the map checked here is the map applied.
+ * Between the nodes the blend can still fold where it changes fastest:
+ * its Jacobian holds (S - Delta) grad k, and S and Delta differ by metres
+ * where the map bends strongly. So where k > 0 and the map is the nodes'
+ * interpolation (every node of the cell beyond 4 h, where the applied map
+ * costs no integration), a cell also counts as folded when one of its
+ * sub-cells of h / repair_sub flips under the map applied
+ * (fl_flow_route_disp): the next round widens the window around it.
  */
 #include "fl_flow.h"
 
@@ -195,10 +202,54 @@ static int push(centres *c, double x, double y)
     return 1;
 }
 
+/* The largest sub-cell count of sub_folded. */
+#define SUB_MAX 8
+
+/* Whether the map applied flips one of the sub x sub sub-cells of the
+ * node grid's cell (i, j), whose corner is (x, y): only where the repair
+ * blends (k > 0 at one of its nodes) and every node lies beyond 4 h, where
+ * the map is the nodes' interpolation. */
+static int sub_folded(const fl_flow *f, long i, long j, double x, double y,
+                      int sub)
+{
+    const double h = f->p.h;
+    double k = 0.0;
+    for (int q = 0; q < 4; q++) {
+        const fl_flow_node *n = fl_flow_node_at(f, i + (q & 1), j + (q >> 1));
+        if (!n || n->q < 16.0 * h * h)
+            return 0;
+        k = fmax(k, n->k);
+    }
+    if (k == 0.0)
+        return 0;
+    double p[SUB_MAX + 1][SUB_MAX + 1][2];
+    for (int b = 0; b <= sub; b++)
+        for (int a = 0; a <= sub; a++) {
+            const double px = x + h * a / sub, py = y + h * b / sub;
+            double dx, dy;
+            fl_flow_route_disp(f, px, py, &dx, &dy);
+            p[b][a][0] = px + dx;
+            p[b][a][1] = py + dy;
+        }
+    for (int b = 0; b < sub; b++)
+        for (int a = 0; a < sub; a++) {
+            double quad[4][2];
+            static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+            for (int q = 0; q < 4; q++) {
+                quad[q][0] = p[b + corner[q][1]][a + corner[q][0]][0];
+                quad[q][1] = p[b + corner[q][1]][a + corner[q][0]][1];
+            }
+            if (quad_folded(quad))
+                return 1;
+        }
+    return 0;
+}
+
 /* Collects the centres of the folded cells of both grids. */
 static int find_folds(const fl_flow *f, centres *out)
 {
     const double h = f->p.h;
+    const int sub = f->p.repair_sub < SUB_MAX ? f->p.repair_sub : SUB_MAX;
     static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     out->n = out->n_coarse = 0;
     for (long t = 0; t < f->ti * f->tj; t++) {
@@ -224,8 +275,10 @@ static int find_folds(const fl_flow *f, centres *out)
                     p[q][0] = x + corner[q][0] * h + dx;
                     p[q][1] = y + corner[q][1] * h + dy;
                 }
-                if (all && moved > 0.0 && quad_folded(p) &&
-                    !push(out, x + 0.5 * h, y + 0.5 * h))
+                const int folded =
+                    all && ((moved > 0.0 && quad_folded(p)) ||
+                            (sub > 0 && sub_folded(f, i, j, x, y, sub)));
+                if (folded && !push(out, x + 0.5 * h, y + 0.5 * h))
                     return 0;
                 /* the dual cell around node (i, j): centres of the cells
                  * (i-1, j-1), (i, j-1), (i, j), (i-1, j) */

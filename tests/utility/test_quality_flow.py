@@ -184,11 +184,12 @@ def test_munich_with_the_flow_model(tmp_path):
     assert c["count"] == 29 and c["moved_out"] == 14446
     # every one moved, but not far enough (docs/quality.md): the 19 inside
     # a right-angled turn by 0.7 to 2.3 m, the 10 at a junction of five
-    # short route pieces by 16.7 to 16.9 m
+    # short route pieces by 16.3 to 16.8 m (16.7 to 16.9 m before the
+    # repair's window grew from 3 h to 4 h)
     assert c["not_moved"] == 0
     moved = sorted(p["moved"] for p in c["first"])
     assert moved[0] == pytest.approx(0.699, abs=0.002) and moved[18] < 2.3
-    assert 16.6 < moved[19] and moved[-1] < 17.0
+    assert 16.3 < moved[19] and moved[-1] < 16.8
     assert r["folds"]["count"] == 0
     # all 3 lie within W0/2 of the route, under its own symbol (4 and 3
     # before the caps were smoothed across the gradient lines; 13 and 12
@@ -207,6 +208,39 @@ def test_munich_with_the_flow_model(tmp_path):
     assert x["count"] == 8 and x["closer_than_tolerance"] == 8
     assert x["tolerance"] == 0.1
     assert max(pair[4] for pair in x["first"]) == pytest.approx(0.0244442, abs=1e-6)
+    assert r["polygons_made_invalid"]["count"] == 0
+
+
+# A stretch of a walking route through Munich's old town, derived from the
+# street graph (tools/quality_research/routes.py, route munich_23) and cut
+# to its 19 vertices within 150 m of a 60-degree turn drawn with three
+# short segments, rounded to 0.1 m (EPSG:25832).
+MUNICH_TURN = (
+    "LINESTRING (691733.9 5334559.6, 691734.2 5334554.6, 691715.5 5334548.9, "
+    "691712.8 5334548.0, 691712.0 5334515.8, 691690.0 5334517.4, 691686.7 5334514.1, "
+    "691649.4 5334521.5, 691645.0 5334519.3, 691639.3 5334512.0, 691624.1 5334483.3, "
+    "691621.9 5334479.1, 691615.5 5334478.9, 691610.8 5334476.7, 691607.5 5334474.4, "
+    "691576.7 5334443.7, 691565.4 5334432.3, 691552.0 5334418.3, 691533.5 5334398.8)")
+
+
+def test_the_repair_leaves_no_fold_of_its_own_inside_a_turn(tmp_path):
+    """The flow folds a few centimetres right at the vertex inside the
+    60-degree turn; the repair blends the map with a smoothed copy around
+    it, and with a window of 3 h that blend folded two cells of the fine
+    grid (1 m) within W0/2 of the route itself, a fold 2 m across. With the
+    window of 4 h, and the rounds checking sub-cells of h/4 where the
+    blend reaches beyond 4 h, no cell of either grid folds (docs/quality.md,
+    "The repair's own folds")."""
+    if not MUNICH.exists():
+        pytest.skip("no shared Munich data")
+    route = route_file(tmp_path / "turn.gpkg", MUNICH_TURN, epsg=25832)
+    r = report(tmp_path, "-route", route, MUNICH, timeout=120)
+    assert r["working_crs"] == "EPSG:25832" and r["route_segments"] == 18
+    assert r["folds"]["count"] == 0
+    assert r["folds"]["fine"]["count"] == 0 and r["folds"]["fine"]["within_w_old"] == 0
+    assert r["corridor_intrusions"]["count"] == 22
+    # one pair of lines that were closer than the densify tolerance before
+    assert r["new_crossings"]["count"] == 1 and r["new_crossings"]["closer_than_tolerance"] == 1
     assert r["polygons_made_invalid"]["count"] == 0
 
 
@@ -352,12 +386,12 @@ def test_legs_takes_auto_separate_or_keep(tmp_path):
     assert not (tmp_path / "out.gpkg").exists()
 
 
-def route_file(path, wkt):
-    """A GeoPackage at path with one route line (EPSG:25833, the demo
-    town's CRS)."""
+def route_file(path, wkt, epsg=25833):
+    """A GeoPackage at path with one route line (by default in EPSG:25833,
+    the demo town's CRS)."""
     from osgeo import ogr, osr
     srs = osr.SpatialReference()
-    srs.ImportFromEPSG(25833)
+    srs.ImportFromEPSG(epsg)
     ds = ogr.GetDriverByName("GPKG").CreateDataSource(str(path))
     layer = ds.CreateLayer("route", srs, ogr.wkbLineString)
     f = ogr.Feature(layer.GetLayerDefn())
@@ -662,15 +696,17 @@ def test_a_roundabout_with_something_on_its_island_is_enlarged(tmp_path):
     folded in the wedge of the 45-degree turn 180 m away before the caps
     were smoothed across the gradient lines (docs/quality.md,
     "Roundabouts"); one cell of the fine grid still does, 70 m from the
-    ring."""
+    ring, and since the repair's window grew from 3 h to 4 h
+    (docs/quality.md, "The repair's own folds") one more, 27 m from the
+    centre, between the kept island and the moved ring."""
     town = tmp_path / "island.gpkg"
     fountain = town_with_island(TOWN, town)
     r = report(tmp_path, "-route_layer", "route", town)
     assert r["corridor_intrusions"]["count"] == 0
     assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
-    assert r["folds"]["fine"]["count"] == 1
-    x, y = r["folds"]["fine"]["first"][0]
-    assert 60.0 < math.hypot(x - 500700.0, y - 5800500.0) < 80.0
+    assert r["folds"]["fine"]["count"] == 2
+    near = sorted(math.hypot(x - 500700.0, y - 5800500.0) for x, y in r["folds"]["fine"]["first"])
+    assert 26.0 < near[0] < 29.0 and 60.0 < near[1] < 80.0
     assert r["roundabouts"]["count"] == 1
     assert r["roundabouts"]["max_spread_after"] < 0.02  # 0.015: round within 1.5 %
     radii = ring_radii(tmp_path / "out.gpkg", "streets", [68], (500700.0, 5800500.0))
