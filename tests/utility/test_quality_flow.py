@@ -244,6 +244,52 @@ def test_the_repair_leaves_no_fold_of_its_own_inside_a_turn(tmp_path):
     assert r["polygons_made_invalid"]["count"] == 0
 
 
+# The derived walking route munich_29 (tools/quality_research/routes.py),
+# its 64 vertices rounded to 0.1 m (EPSG:25832).
+MUNICH_WALK = (
+    "LINESTRING (691590.8 5334675.9, 691625.1 5334659.8, 691662.9 5334649.1, "
+    "691673.3 5334624.6, 691676.0 5334619.0, 691661.4 5334609.9, "
+    "691663.5 5334606.7, 691680.9 5334580.6, 691649.4 5334521.5, "
+    "691645.0 5334519.3, 691639.3 5334512.0, 691624.1 5334483.3, "
+    "691621.9 5334479.1, 691615.5 5334478.9, 691610.8 5334476.7, "
+    "691607.5 5334474.4, 691576.7 5334443.7, 691565.4 5334432.3, "
+    "691552.0 5334418.3, 691533.5 5334398.8, 691552.2 5334380.3, "
+    "691573.0 5334335.1, 691573.8 5334330.1, 691574.1 5334327.3, "
+    "691574.1 5334325.8, 691569.3 5334325.1, 691564.6 5334322.7, "
+    "691560.2 5334319.2, 691540.0 5334295.2, 691537.0 5334291.6, "
+    "691535.6 5334292.9, 691532.6 5334295.8, 691531.2 5334296.0, "
+    "691528.5 5334297.2, 691522.3 5334303.4, 691510.6 5334315.2, "
+    "691507.5 5334318.3, 691497.5 5334328.3, 691487.3 5334338.7, "
+    "691489.9 5334341.4, 691482.7 5334348.1, 691487.0 5334352.4, "
+    "691509.0 5334374.9, 691499.8 5334383.6, 691480.2 5334402.6, "
+    "691487.5 5334410.3, 691518.0 5334441.8, 691522.5 5334446.4, "
+    "691538.2 5334462.7, 691556.7 5334488.1, 691565.0 5334504.2, "
+    "691567.3 5334511.4, 691570.1 5334521.3, 691571.4 5334525.9, "
+    "691571.9 5334529.0, 691572.0 5334530.7, 691573.4 5334545.0, "
+    "691590.1 5334544.5, 691601.3 5334548.0, 691611.5 5334556.6, "
+    "691618.6 5334567.0, 691620.7 5334570.1, 691623.4 5334574.0, "
+    "691628.0 5334580.9)")
+
+
+def test_the_repairs_rounds_look_between_the_nodes(tmp_path):
+    """Beyond 4 h of the route the map applied is the nodes' interpolation
+    blended with the repair's reference; the rounds also warp each cell's
+    sub-cells of h/4 there, and a flipped sub-cell widens the window
+    around it. Without that, one cell of the fine grid folds at
+    (691630.7, 5334624.1), 11 in all; with it, 10, all in one patch 260 m
+    away."""
+    if not MUNICH.exists():
+        pytest.skip("no shared Munich data")
+    route = route_file(tmp_path / "walk.gpkg", MUNICH_WALK, epsg=25832)
+    r = report(tmp_path, "-route", route, MUNICH, timeout=120)
+    assert r["route_segments"] == 63 and r["folds"]["count"] == 0
+    fine = r["folds"]["fine"]
+    assert fine["count"] == 10 and fine["within_w_old"] == 0
+    assert all(math.hypot(x - 691630.7, y - 5334624.1) > 250.0 for x, y in fine["first"])
+    assert r["corridor_intrusions"]["count"] == 982
+    assert r["new_crossings"]["count"] == r["new_crossings"]["closer_than_tolerance"] == 10
+
+
 def test_helsinki_with_the_flow_model(tmp_path):
     if not HELSINKI.exists():
         pytest.skip("no shared Helsinki data")
