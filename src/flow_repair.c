@@ -202,6 +202,10 @@ static int push(centres *c, double x, double y)
     return 1;
 }
 
+/* A cell's corners, counter-clockwise from its lower left: the order of
+ * quad_folded. */
+static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+
 /* The largest sub-cell count of sub_folded. */
 #define SUB_MAX 8
 
@@ -234,7 +238,6 @@ static int sub_folded(const fl_flow *f, long i, long j, double x, double y,
     for (int b = 0; b < sub; b++)
         for (int a = 0; a < sub; a++) {
             double quad[4][2];
-            static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
             for (int q = 0; q < 4; q++) {
                 quad[q][0] = p[b + corner[q][1]][a + corner[q][0]][0];
                 quad[q][1] = p[b + corner[q][1]][a + corner[q][0]][1];
@@ -250,7 +253,6 @@ static int find_folds(const fl_flow *f, centres *out)
 {
     const double h = f->p.h;
     const int sub = f->p.repair_sub < SUB_MAX ? f->p.repair_sub : SUB_MAX;
-    static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     out->n = out->n_coarse = 0;
     for (long t = 0; t < f->ti * f->tj; t++) {
         if (!f->tiles[t])
