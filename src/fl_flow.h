@@ -324,11 +324,12 @@ fl_status fl_flow_smooth_caps(fl_flow *flow, int n_threads, fl_error *err);
 
 /* flow_legs.c: the segments of the ridges between route legs closer than
  * 2 w1 (kind FL_FOCUS_ROUTE, w0 half the narrowest gap along the segment,
- * w1 the half width 1.8 w1 to move the legs to). *out is the caller's
- * (free); NULL, 0 when there are none. */
+ * w1 the half width 1.8 w1 to move the legs to), but for legs along the
+ * rings[0..n_rings) (roundabouts that stay round; borrowed, may be NULL
+ * for none). *out is the caller's (free); NULL, 0 when there are none. */
 fl_status fl_flow_leg_foci(const fl_focus *route, size_t n, double w0,
-                           double w1, fl_focus **out, size_t *n_out,
-                           fl_error *err);
+                           double w1, const fl_ring *rings, size_t n_rings,
+                           fl_focus **out, size_t *n_out, fl_error *err);
 
 /* flow_graph.c: the route's segment ends as a graph. An end e is segment
  * e / 2's A (e even) or B (e odd); vertices are ends with exactly the same

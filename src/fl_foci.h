@@ -28,6 +28,9 @@ typedef struct fl_foci {
     size_t n_kept;
     fl_foci_line *rings; /* roundabouts' whole rings, to be enlarged */
     size_t n_rings;
+    fl_foci_line *round; /* every roundabout's whole ring (the flow blend):
+                          * no close legs along it move apart */
+    size_t n_round;
     fl_foci_point *points;
     size_t n_points;
 } fl_foci;
@@ -54,6 +57,9 @@ void fl_foci_add_kept(fl_foci *foci, const double *x, const double *y, size_t n)
 
 /* Adds a roundabout's ring to enlarge (copies x, y[0..n)). */
 void fl_foci_add_ring(fl_foci *foci, const double *x, const double *y, size_t n);
+
+/* Adds a roundabout's ring to keep round (copies x, y[0..n)). */
+void fl_foci_add_round(fl_foci *foci, const double *x, const double *y, size_t n);
 
 /* The bounding box of the foci (of the route lines only when route_only).
  * Returns 0 when there is nothing of that kind. */

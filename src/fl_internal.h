@@ -69,6 +69,10 @@ struct fl_model {
     fl_ring *rings;       /* FL_BLEND_FLOW: roundabouts to enlarge
                            * (fl_model_add_roundabout) */
     size_t n_rings;
+    fl_ring *round;       /* FL_BLEND_FLOW: roundabouts that stay round:
+                           * no close legs along them are moved apart
+                           * (fl_model_add_round_ring) */
+    size_t n_round;
     struct fl_flow *flow; /* FL_BLEND_FLOW: built by fl_model_prepare,
                            * dropped by every change of the model */
     fl_watch *watch;      /* during fl_model_prepare_watched only: the

@@ -885,8 +885,25 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
         route[0].w1 > route[0].w0) {
         fl_focus *ridges = NULL;
         size_t n_ridges = 0;
-        st = fl_flow_leg_foci(route, n_route, route[0].w0, route[0].w1,
-                              &ridges, &n_ridges, err);
+        /* the roundabouts that stay round, as the points moved them */
+        fl_ring *round = NULL;
+        if (model->n_round) {
+            round = malloc(model->n_round * sizeof *round);
+            if (!round)
+                st = fl_set_error(err, FL_ERR_NO_MEMORY,
+                                  "out of memory for the roundabouts");
+            for (size_t k = 0; round && k < model->n_round; k++) {
+                round[k] = model->round[k];
+                if (f->n_points)
+                    fl_blend_foci(&f->frame, f->points, f->n_points,
+                                  &round[k].cx, &round[k].cy);
+            }
+        }
+        if (st == FL_OK)
+            st = fl_flow_leg_foci(route, n_route, route[0].w0, route[0].w1,
+                                  round, round ? model->n_round : 0, &ridges,
+                                  &n_ridges, err);
+        free(round);
         if (st == FL_OK && n_ridges) {
             f->ridge_piece = malloc(n_ridges * sizeof *f->ridge_piece);
             if (legs->use && memchr(legs->use, 2, legs->n_use)) {

@@ -17,7 +17,11 @@
  * by side (the two carriageways of one street, drawn as two ways) and the
  * arms of an acute turn at one vertex keep their places, unless they run
  * within 20 degrees of each other (the zoom opens such a turn instead,
- * flow_turns.c). The midpoints of a run of pairs form the ridge between
+ * flow_turns.c). A sample on a roundabout that must stay round (its ring
+ * within w0/4 of the circle fitted to it), or whose partner lies on one,
+ * pairs with nothing: moved apart, the legs along two rings of one
+ * roundabout (the paths inside and outside its road) would bend both
+ * rings. The midpoints of a run of pairs form the ridge between
  * the two legs, simplified (Douglas-Peucker, w0/2) so that straight legs
  * give one line:
  * the ridge's segments are the pieces of the run that -legs auto moves or
@@ -72,10 +76,27 @@ static int beyond_route_end(const fl_focus *route, size_t n, size_t j, double x,
     return 0;
 }
 
+/* Whether (x, y) lies on one of the rings, within tol of the ring
+ * (between its chords and its vertices). */
+static int on_ring(const fl_ring *rings, size_t n_rings, double x, double y,
+                   double tol)
+{
+    for (size_t k = 0; k < n_rings; k++) {
+        const double r = hypot(x - rings[k].cx, y - rings[k].cy);
+        if (r >= rings[k].r_lo - tol && r <= rings[k].r_hi + tol)
+            return 1;
+    }
+    return 0;
+}
+
 /* Pairs sample a with the nearest route point of another leg. */
 static void pair(sample *a, const fl_focus *route, const double *start,
-                 size_t n, double w0, double w1)
+                 size_t n, double w0, double w1, const fl_ring *rings,
+                 size_t n_rings)
 {
+    a->gap = 0.0;
+    if (on_ring(rings, n_rings, a->x, a->y, 0.25 * w0))
+        return;
     double best = INFINITY, bx = 0.0, by = 0.0;
     const fl_focus *own = &route[a->seg];
     for (size_t j = 0; j < n; j++) {
@@ -103,8 +124,8 @@ static void pair(sample *a, const fl_focus *route, const double *start,
         bx = route[j].ax + t * route[j].ux;
         by = route[j].ay + t * route[j].uy;
     }
-    a->gap = 0.0;
-    if (best < 2.0 * w1 && best >= 2.0 * w0) {
+    if (best < 2.0 * w1 && best >= 2.0 * w0 &&
+        !on_ring(rings, n_rings, bx, by, 0.25 * w0)) {
         a->gap = best;
         a->mx = 0.5 * (a->x + bx);
         a->my = 0.5 * (a->y + by);
@@ -186,8 +207,8 @@ static fl_status ridge_lines(const sample *sm, size_t i, size_t end, double w0,
 }
 
 fl_status fl_flow_leg_foci(const fl_focus *route, size_t n, double w0,
-                           double w1, fl_focus **out, size_t *n_out,
-                           fl_error *err)
+                           double w1, const fl_ring *rings, size_t n_rings,
+                           fl_focus **out, size_t *n_out, fl_error *err)
 {
     *out = NULL;
     *n_out = 0;
@@ -223,7 +244,7 @@ fl_status fl_flow_leg_foci(const fl_focus *route, size_t n, double w0,
         s += route[k].length;
     }
     for (size_t i = 0; i < m; i++)
-        pair(&sm[i], route, start, n, w0, w1);
+        pair(&sm[i], route, start, n, w0, w1, rings, n_rings);
 
     /* runs of paired samples give ridge lines */
     size_t cap = 0;

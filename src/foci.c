@@ -26,6 +26,11 @@ void fl_foci_clear(fl_foci *foci)
         CPLFree(foci->rings[i].y);
     }
     CPLFree(foci->rings);
+    for (size_t i = 0; i < foci->n_round; i++) {
+        CPLFree(foci->round[i].x);
+        CPLFree(foci->round[i].y);
+    }
+    CPLFree(foci->round);
     CPLFree(foci->points);
     memset(foci, 0, sizeof *foci);
 }
@@ -64,6 +69,11 @@ void fl_foci_add_kept(fl_foci *foci, const double *x, const double *y, size_t n)
 void fl_foci_add_ring(fl_foci *foci, const double *x, const double *y, size_t n)
 {
     append_copy(&foci->rings, &foci->n_rings, x, y, n);
+}
+
+void fl_foci_add_round(fl_foci *foci, const double *x, const double *y, size_t n)
+{
+    append_copy(&foci->round, &foci->n_round, x, y, n);
 }
 
 size_t fl_foci_add_lines(fl_foci *foci, OGRGeometryH g, fl_focus_kind kind,
@@ -149,6 +159,22 @@ int fl_foci_extent(const fl_foci *foci, int route_only, OGREnvelope *env)
     return any;
 }
 
+/* The lines[0..n) added to m by add (kept lines, roundabouts); 0, with
+ * a CPLError, when one fails. */
+typedef fl_status (*add_line_fn)(fl_model *, const double *, size_t, const double *,
+                                 size_t, size_t, fl_error *);
+static int add_all(fl_model *m, const fl_foci_line *lines, size_t n, add_line_fn add)
+{
+    fl_error err;
+    for (size_t i = 0; i < n; i++)
+        if (add(m, lines[i].x, sizeof(double), lines[i].y, sizeof(double), lines[i].n,
+                &err) != FL_OK) {
+            CPLError(CE_Failure, CPLE_IllegalArg, "%s", err.message);
+            return 0;
+        }
+    return 1;
+}
+
 fl_model *fl_foci_build_model(const fl_foci *foci, const double frame[4])
 {
     fl_error err;
@@ -176,23 +202,11 @@ fl_model *fl_foci_build_model(const fl_foci *foci, const double frame[4])
             return NULL;
         }
     }
-    for (size_t i = 0; i < foci->n_kept; i++) {
-        const fl_foci_line *l = &foci->kept[i];
-        if (fl_model_add_kept_line(m, l->x, sizeof(double), l->y, sizeof(double), l->n,
-                                   &err) != FL_OK) {
-            CPLError(CE_Failure, CPLE_IllegalArg, "%s", err.message);
-            fl_model_free(m);
-            return NULL;
-        }
-    }
-    for (size_t i = 0; i < foci->n_rings; i++) {
-        const fl_foci_line *l = &foci->rings[i];
-        if (fl_model_add_roundabout(m, l->x, sizeof(double), l->y, sizeof(double), l->n,
-                                    &err) != FL_OK) {
-            CPLError(CE_Failure, CPLE_IllegalArg, "%s", err.message);
-            fl_model_free(m);
-            return NULL;
-        }
+    if (!add_all(m, foci->kept, foci->n_kept, fl_model_add_kept_line) ||
+        !add_all(m, foci->rings, foci->n_rings, fl_model_add_roundabout) ||
+        !add_all(m, foci->round, foci->n_round, fl_model_add_round_ring)) {
+        fl_model_free(m);
+        return NULL;
     }
     return m;
 }

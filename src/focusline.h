@@ -311,6 +311,28 @@ FL_API fl_status fl_model_add_roundabout(fl_model *model, const double *x,
 /** Roundabouts added by fl_model_add_roundabout (0 for NULL). */
 FL_API size_t fl_model_roundabout_count(const fl_model *model);
 
+/**
+ * For FL_BLEND_FLOW: a roundabout that the route runs along, to stay
+ * round, whether or not it is enlarged (fl_model_add_roundabout): given its
+ * ring as n >= 3 vertices (strided as in fl_model_add_polyline; closed or
+ * not), the flow fits a circle to it, and route legs that run within
+ * W0/8 of that circle are never paired as close legs to move apart
+ * (fl_model_set_separate_legs): moved apart, the legs along two rings of one
+ * roundabout (a path inside its road and one outside) would bend both
+ * rings (docs/quality.md, "Roundabouts"). ogrfocusline adds every
+ * roundabout it finds (-roundabouts). The paper blend ignores it. Copies
+ * nothing but the fitted circle; drops what fl_model_prepare built.
+ * Fails, adding nothing, on a NULL model or array, fewer than 3 vertices,
+ * collinear ones or a non-finite vertex.
+ */
+FL_API fl_status fl_model_add_round_ring(fl_model *model, const double *x,
+                                         size_t x_stride, const double *y,
+                                         size_t y_stride, size_t n,
+                                         fl_error *err);
+
+/** Rings added by fl_model_add_round_ring (0 for NULL). */
+FL_API size_t fl_model_round_ring_count(const fl_model *model);
+
 /** Segments added by fl_model_add_kept_line (0 for NULL). */
 FL_API size_t fl_model_kept_count(const fl_model *model);
 

@@ -59,6 +59,7 @@ void fl_model_free(fl_model *model)
     free(model->foci);
     free(model->kept);
     free(model->rings);
+    free(model->round);
     free(model);
 }
 
@@ -434,13 +435,16 @@ fl_status fl_model_add_kept_line(fl_model *model, const double *x,
     return FL_OK;
 }
 
-fl_status fl_model_add_roundabout(fl_model *model, const double *x,
-                                  size_t x_stride, const double *y,
-                                  size_t y_stride, size_t n, fl_error *err)
+/* The circle fitted to a ring given by the API (who names the function
+ * in messages), appended to *rings. */
+static fl_status add_ring(fl_model *model, fl_ring **rings, size_t *n_rings,
+                          const char *who, const double *x, size_t x_stride,
+                          const double *y, size_t y_stride, size_t n,
+                          fl_error *err)
 {
     if (!model || !x || !y)
         return fl_set_error(err, FL_ERR_INVALID_ARGUMENT,
-                            "fl_model_add_roundabout: NULL model or array");
+                            "%s: NULL model or array", who);
     double *px = malloc((n ? n : 1) * sizeof *px);
     double *py = malloc((n ? n : 1) * sizeof *py);
     if (!px || !py) {
@@ -467,14 +471,37 @@ fl_status fl_model_add_roundabout(fl_model *model, const double *x,
     free(py);
     if (st != FL_OK)
         return st;
-    fl_ring *grown = realloc(model->rings, (model->n_rings + 1) * sizeof *grown);
+    fl_ring *grown = realloc(*rings, (*n_rings + 1) * sizeof *grown);
     if (!grown)
         return fl_set_error(err, FL_ERR_NO_MEMORY,
                             "out of memory for a roundabout");
     unprepare(model);
-    model->rings = grown;
-    model->rings[model->n_rings++] = ring;
+    *rings = grown;
+    grown[(*n_rings)++] = ring;
     return FL_OK;
+}
+
+fl_status fl_model_add_roundabout(fl_model *model, const double *x,
+                                  size_t x_stride, const double *y,
+                                  size_t y_stride, size_t n, fl_error *err)
+{
+    return add_ring(model, model ? &model->rings : NULL,
+                    model ? &model->n_rings : NULL, "fl_model_add_roundabout",
+                    x, x_stride, y, y_stride, n, err);
+}
+
+fl_status fl_model_add_round_ring(fl_model *model, const double *x,
+                                  size_t x_stride, const double *y,
+                                  size_t y_stride, size_t n, fl_error *err)
+{
+    return add_ring(model, model ? &model->round : NULL,
+                    model ? &model->n_round : NULL, "fl_model_add_round_ring",
+                    x, x_stride, y, y_stride, n, err);
+}
+
+size_t fl_model_round_ring_count(const fl_model *model)
+{
+    return model ? model->n_round : 0;
 }
 
 size_t fl_model_roundabout_count(const fl_model *model)

@@ -111,6 +111,8 @@ static void consider_ring(run *r, const double *x, const double *y, size_t n,
     if (ring < 0 && fl_roundabout_runs(x, y, n, &r->foci, r->w_old, r->w_new,
                                        add_kept_run, &r->foci)) {
         ring = r->n_ring_ids++;
+        if (r->o->blend == FL_BLEND_FLOW) /* the paper's blend has no legs */
+            fl_foci_add_round(&r->foci, x, y, n);
         if (r->o->roundabouts == 2 && r->o->blend == FL_BLEND_FLOW)
             fl_foci_add_ring(&r->foci, x, y, n); /* the paper's blend enlarges none */
     }

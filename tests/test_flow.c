@@ -868,6 +868,75 @@ static void test_roundabout_is_enlarged(void **state)
     fl_model_free(m);
 }
 
+/* A route along half of a roundabout's outer path (radius 33 m), across
+ * its road and back along the inner path (19 m): the two arcs, 14 m
+ * apart, are close legs, and -legs separate moves them apart, bending
+ * both rings. The outer ring added as one that stays round
+ * (fl_model_add_round_ring): no legs pair along it, and every vertex of
+ * both arcs stays where it is. */
+static void test_legs_along_a_round_ring_stay(void **state)
+{
+    (void)state;
+    fl_error err;
+    enum { ARC = 16, N = 2 * (ARC + 1) };
+    const double pi = 4.0 * atan(1.0);
+    double x[N], y[N], rx[2 * ARC], ry[2 * ARC];
+    for (int k = 0; k <= ARC; k++) {
+        x[k] = 33.0 * cos(pi * k / ARC);
+        y[k] = 33.0 * sin(pi * k / ARC);
+        x[N - 1 - k] = 19.0 * cos(pi * k / ARC);
+        y[N - 1 - k] = 19.0 * sin(pi * k / ARC);
+    }
+    for (int k = 0; k < 2 * ARC; k++) {
+        rx[k] = 33.0 * cos(pi * k / ARC);
+        ry[k] = 33.0 * sin(pi * k / ARC);
+    }
+    size_t runs = 0, moved = 0;
+    for (int round = 0; round <= 1; round++) {
+        fl_model *m = flow_model(x, y, N, 1000.0, 0);
+        assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_SEPARATE, &err), FL_OK);
+        if (round) {
+            assert_int_equal(fl_model_add_round_ring(m, rx, sizeof rx[0], ry,
+                                                     sizeof ry[0], 2 * ARC, &err),
+                             FL_OK);
+            assert_int_equal(fl_model_round_ring_count(m), 1);
+            assert_int_equal(fl_model_roundabout_count(m), 0);
+        }
+        assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+        fl_model_legs_stats(m, &runs, &moved);
+        if (!round) {
+            assert_true(runs >= 1 && moved == runs);
+            double px = 0.0, py = 33.0; /* the outer arc's top, pushed out */
+            fl_warp_xy(m, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
+            assert_true(py > 40.0);
+        } else {
+            assert_int_equal(runs, 0);
+            for (int k = 0; k < N; k++)
+                FL_ASSERT_WARP(m, x[k], y[k], x[k], y[k], 1e-6);
+        }
+        fl_model_free(m);
+    }
+
+    /* bad input: nothing added */
+    fl_model *m = flow_model(x, y, N, 1000.0, 0);
+    FL_ASSERT_ERROR(fl_model_add_round_ring(NULL, rx, sizeof rx[0], ry, sizeof ry[0], 3,
+                                            &err),
+                    err, FL_ERR_INVALID_ARGUMENT, "fl_model_add_round_ring: NULL model");
+    FL_ASSERT_ERROR(fl_model_add_round_ring(m, rx, sizeof rx[0], ry, sizeof ry[0], 2, &err),
+                    err, FL_ERR_INVALID_ARGUMENT, "at least 3 vertices");
+    const double line_x[3] = {0.0, 1.0, 2.0}, line_y[3] = {0.0, 1.0, 2.0};
+    FL_ASSERT_ERROR(fl_model_add_round_ring(m, line_x, sizeof line_x[0], line_y,
+                                            sizeof line_y[0], 3, &err),
+                    err, FL_ERR_INVALID_ARGUMENT, "not on one line");
+    const double bad[3] = {0.0, NAN, 1.0};
+    FL_ASSERT_ERROR(fl_model_add_round_ring(m, rx, sizeof rx[0], bad, sizeof bad[0], 3,
+                                            &err),
+                    err, FL_ERR_NON_FINITE, "vertex 1 is not finite");
+    assert_int_equal(fl_model_round_ring_count(m), 0);
+    assert_int_equal(fl_model_round_ring_count(NULL), 0);
+    fl_model_free(m);
+}
+
 /* A route that reaches the same ring radially, runs along a quarter of
  * it and then leaves it tangentially, northwards 2 m outside the ring
  * (a path past a round lawn, the route brushing its edge): enlarging the
@@ -1554,6 +1623,7 @@ int main(void)
         cmocka_unit_test(test_auto_moves_legs_whose_fold_the_repair_undoes),
         cmocka_unit_test(test_kept_line_stays_like_the_route),
         cmocka_unit_test(test_roundabout_is_enlarged),
+        cmocka_unit_test(test_legs_along_a_round_ring_stay),
         cmocka_unit_test(test_roundabout_passed_alongside_is_not_enlarged),
         cmocka_unit_test(test_curved_route_stays_put),
         cmocka_unit_test(test_route_vertices_in_awkward_coordinates_stay),

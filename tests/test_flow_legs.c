@@ -7,6 +7,7 @@
 
 #include "fl_flow.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 /* W0 8, W1 40: half-widths 4 and 20. */
@@ -27,17 +28,24 @@ static fl_focus *polyline(const double *x, const double *y, size_t n)
     return r;
 }
 
-/* The ridges of the route along x, y (n vertices); the caller frees them. */
-static fl_focus *ridges_of(const double *x, const double *y, size_t n, size_t *n_out)
+/* The ridges of the route along x, y (n vertices), but for legs along
+ * the rings; the caller frees them. */
+static fl_focus *ridges_beside(const double *x, const double *y, size_t n,
+                               const fl_ring *rings, size_t n_rings, size_t *n_out)
 {
     fl_focus *route = polyline(x, y, n);
     fl_focus *ridges = NULL;
     fl_error err;
-    assert_int_equal(fl_flow_leg_foci(route, n - 1, HALF_OLD, HALF_NEW, &ridges, n_out,
-                                      &err),
+    assert_int_equal(fl_flow_leg_foci(route, n - 1, HALF_OLD, HALF_NEW, rings, n_rings,
+                                      &ridges, n_out, &err),
                      FL_OK);
     free(route);
     return ridges;
+}
+
+static fl_focus *ridges_of(const double *x, const double *y, size_t n, size_t *n_out)
+{
+    return ridges_beside(x, y, n, NULL, 0, n_out);
 }
 
 static void ridge_box(const fl_focus *g, size_t n, double *xmin, double *xmax,
@@ -97,11 +105,47 @@ static void test_each_ridge_carries_its_own_gap(void **state)
     free(ridges);
 }
 
+/* A route along half of a roundabout's outer path (radius 33 m), across
+ * its road and back along the inner path (19 m), as a walk round
+ * Gärtnerplatz in Munich does: the two arcs, 14 m apart, pair as close
+ * legs, unless the route runs along rings that stay round (either of
+ * them is enough: the partner on a ring pairs with nothing either); a
+ * ring elsewhere changes nothing. */
+static void test_legs_along_a_roundabout_stay(void **state)
+{
+    (void)state;
+    enum { ARC = 16, N = 2 * (ARC + 1) };
+    double x[N], y[N];
+    for (int k = 0; k <= ARC; k++) {
+        const double a = 3.14159265358979323846 * k / ARC;
+        x[k] = 33.0 * cos(a);
+        y[k] = 33.0 * sin(a);
+        x[N - 1 - k] = 19.0 * cos(a);
+        y[N - 1 - k] = 19.0 * sin(a);
+    }
+    const double c = cos(3.14159265358979323846 / (2.0 * ARC));
+    const fl_ring rings[3] = {{0.0, 0.0, 33.0 * c, 33.0}, {0.0, 0.0, 19.0 * c, 19.0},
+                              {500.0, 0.0, 33.0 * c, 33.0}};
+    size_t n = 0;
+    fl_focus *ridges = ridges_of(x, y, N, &n);
+    assert_true(n >= 1);
+    free(ridges);
+    ridges = ridges_beside(x, y, N, rings, 2, &n);
+    assert_int_equal(n, 0);
+    assert_null(ridges);
+    ridges = ridges_beside(x, y, N, rings + 1, 1, &n);
+    assert_int_equal(n, 0);
+    ridges = ridges_beside(x, y, N, rings + 2, 1, &n);
+    assert_true(n >= 1);
+    free(ridges);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_a_ridge_ends_where_the_other_leg_ends),
         cmocka_unit_test(test_each_ridge_carries_its_own_gap),
+        cmocka_unit_test(test_legs_along_a_roundabout_stay),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -707,6 +707,50 @@ def test_munich_gaertnerplatz_drawn_as_two_ways(tmp_path, blend):
     assert r["new_crossings"]["count"] == 0
 
 
+# A derived walk across Gärtnerplatz (EPSG:25832, rounded to 0.1 m): south
+# along Klenzestraße, west round the outer path of the roundabout, across
+# its road and east round the inner path, then north-east.
+GAERTNERPLATZ_WALK = (
+    "LINESTRING (691674.4 5334347.1, 691673.3 5334321.5, 691673.0 5334317.9, "
+    "691673.0 5334316.2, 691672.8 5334314.4, 691672.8 5334312.7, 691672.6 5334308.4, "
+    "691672.3 5334302.7, 691666.2 5334175.7, 691663.1 5334175.9, 691660.1 5334175.7, "
+    "691657.1 5334175.3, 691654.2 5334174.5, 691651.3 5334173.4, 691648.6 5334171.9, "
+    "691646.1 5334170.2, 691643.8 5334168.3, 691652.9 5334158.7, 691656.6 5334161.4, "
+    "691661.0 5334162.7, 691665.5 5334162.7, 691669.8 5334161.2, 691673.5 5334158.4, "
+    "691682.4 5334168.0, 691727.8 5334212.8, 691777.0 5334261.7)")
+
+
+def test_close_legs_along_a_roundabout_keep_it_round(tmp_path):
+    """The walk runs along two rings of Gärtnerplatz 14 m apart, the path
+    outside its road and the one inside: close legs. Moved apart, they bent
+    both rings (spread 1.146 and 0.136 after, 0.003 before). Legs along a
+    roundabout's ring no longer pair: no run of close legs, both rings as
+    round as before (the inner one drawn as two ways), and what lies
+    between and beside the two arcs stays in the corridor (534 intrusions
+    instead of 444)."""
+    if not MUNICH.exists():
+        pytest.skip("no shared Munich data")
+    route = route_file(tmp_path / "walk.gpkg", GAERTNERPLATZ_WALK, epsg=25832)
+    r = report(tmp_path, "-route", route, MUNICH, timeout=300)
+    assert r["working_crs"] == "EPSG:25832" and r["route_segments"] == 25
+    assert r["close_legs"]["runs"] == 0 and r["close_legs"]["moved_apart"] == 0
+    rb = r["roundabouts"]
+    assert rb["count"] == 2
+    spreads = {tuple(sorted(f["fid"] for f in k["features"])): k for k in rb["kept"]}
+    assert sorted(spreads) == [(3810307, 160527471), (31795604,)]
+    assert abs(spreads[(31795604,)]["spread_after"] - 0.00343) < 1e-5
+    assert spreads[(3810307, 160527471)]["spread_after"] < 0.007
+    assert rb["max_spread_after"] < 0.007
+    assert r["corridor_intrusions"]["count"] == 534
+    # the flow's own folds beside the roundabout, none of the legs': 1 cell of
+    # the coarse grid at the turn north-east of it (unconfirmed), 2 fine cells
+    # 60 m away along the diagonal
+    assert r["folds"]["count"] == 1 and r["folds"]["confirmed"] == 0
+    assert r["folds"]["fine"]["count"] == 2
+    assert r["new_crossings"]["count"] == 0
+    assert r["polygons_made_invalid"]["count"] == 0
+
+
 def ring_radii(path, layer_name, fids, centre):
     ds = ogr.Open(str(path))
     layer = ds.GetLayerByName(layer_name)
