@@ -101,9 +101,14 @@ typedef struct fl_flow_params {
                           * side by side of the route, then across it
                           * too */
     double r_win, r_in;  /* repair window radius (grows) and full core */
-    int repair_sub;      /* where the repair blends beyond 4 h, its rounds
-                          * also check the map applied on sub-cells of
-                          * h / repair_sub (at most 8; 0: not) */
+    int repair_sub;      /* where the repair blends beyond 4 h, or the
+                          * flow bends within a cell (repair_bend), its
+                          * rounds also check the map applied on
+                          * sub-cells of h / repair_sub (at most 8; 0:
+                          * not) */
+    double repair_bend;  /* a cell's flow bends when its centre's
+                          * displacement is farther than repair_bend h
+                          * from the mean of its nodes' */
     int repair_iterations;
     double exact_level;  /* below it d_s is evaluated exactly (not gridded) */
     double near_r1, near_r2; /* window of the exact d_s's terms */

@@ -380,6 +380,10 @@ static fl_flow_params params_for(double w0, double w1)
     p.r_win = 4.0 * h;
     p.r_in = 1.5 * h;
     p.repair_sub = 4;
+    /* sub-cells also where the flow alone bends within a cell by 10 cm
+     * (for h = 2 m): it can fold between the nodes with no blend there
+     * (docs/quality.md, "Folds between the nodes") */
+    p.repair_bend = 0.05;
     p.repair_iterations = 12;
     p.exact_level = 6.0 * h;
     p.near_r1 = 2.0 * w1;

@@ -34,7 +34,11 @@
  * interpolation (every node of the cell beyond 4 h, where the applied map
  * costs no integration), a cell also counts as folded when one of its
  * sub-cells of h / repair_sub flips under the map applied
- * (fl_flow_route_disp): the next round widens the window around it.
+ * (fl_flow_route_disp): the next round widens the window around it. The
+ * flow itself can fold between the nodes too, where it bends within a
+ * cell (the displacement integrated at the cell's centre departs from the
+ * mean of its nodes' by repair_bend h or more): such cells are checked
+ * the same way, blended or not.
  */
 #include "fl_flow.h"
 
@@ -210,21 +214,27 @@ static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
 #define SUB_MAX 8
 
 /* Whether the map applied flips one of the sub x sub sub-cells of the
- * node grid's cell (i, j), whose corner is (x, y): only where the repair
- * blends (k > 0 at one of its nodes) and every node lies beyond 4 h, where
- * the map is the nodes' interpolation. */
+ * node grid's cell (i, j), whose corner is (x, y): only where every node
+ * lies beyond 4 h, where the map is the nodes' interpolation, and the
+ * repair blends (k > 0 at one of its nodes) or the flow bends within the
+ * cell (repair_bend). */
 static int sub_folded(const fl_flow *f, long i, long j, double x, double y,
                       int sub)
 {
     const double h = f->p.h;
-    double k = 0.0;
+    double k = 0.0, ax = 0.0, ay = 0.0;
+    const fl_flow_node *n0 = NULL;
     for (int q = 0; q < 4; q++) {
         const fl_flow_node *n = fl_flow_node_at(f, i + (q & 1), j + (q >> 1));
         if (!n || n->q < 16.0 * h * h)
             return 0;
+        if (q == 0)
+            n0 = n;
         k = fmax(k, n->k);
+        ax += 0.25 * n->dx;
+        ay += 0.25 * n->dy;
     }
-    if (k == 0.0)
+    if (k == 0.0 && hypot(n0->cx - ax, n0->cy - ay) < f->p.repair_bend * h)
         return 0;
     double p[SUB_MAX + 1][SUB_MAX + 1][2];
     for (int b = 0; b <= sub; b++)

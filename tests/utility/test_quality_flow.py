@@ -743,10 +743,13 @@ def test_close_legs_along_a_roundabout_keep_it_round(tmp_path):
     assert rb["max_spread_after"] < 0.007
     assert r["corridor_intrusions"]["count"] == 534
     # the flow's own folds beside the roundabout, none of the legs': 1 cell of
-    # the coarse grid at the turn north-east of it (unconfirmed), 2 fine cells
-    # 60 m away along the diagonal
+    # the coarse grid at the turn north-east of it (unconfirmed); 2 fine
+    # cells 29 m beside the diagonal north-east of it, where the flow
+    # folds between the repair's nodes with no repair there, until the
+    # repair looked at the sub-cells of the cells where the flow bends
+    # (docs/quality.md, "Folds between the nodes")
     assert r["folds"]["count"] == 1 and r["folds"]["confirmed"] == 0
-    assert r["folds"]["fine"]["count"] == 2
+    assert r["folds"]["fine"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"]["count"] == 0
 
@@ -785,18 +788,19 @@ def test_a_roundabout_with_something_on_its_island_is_enlarged(tmp_path):
     to 20 m). The moved ring changes the flow far from it: 2 grid cells
     folded in the wedge of the 45-degree turn 180 m away before the caps
     were smoothed across the gradient lines (docs/quality.md,
-    "Roundabouts"); one cell of the fine grid still does, 70 m from the
-    ring, and since the repair's window grew from 3 h to 4 h
-    (docs/quality.md, "The repair's own folds") one more, 27 m from the
-    centre, between the kept island and the moved ring."""
+    "Roundabouts"); one cell of the fine grid still did, 70 m from the
+    ring, until the repair looked at the sub-cells where the flow bends
+    (docs/quality.md, "Folds between the nodes"), and since the repair's
+    window grew from 3 h to 4 h ("The repair's own folds") one does, 27 m
+    from the centre, between the kept island and the moved ring."""
     town = tmp_path / "island.gpkg"
     fountain = town_with_island(TOWN, town)
     r = report(tmp_path, "-route_layer", "route", town)
     assert r["corridor_intrusions"]["count"] == 0
     assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
-    assert r["folds"]["fine"]["count"] == 2
-    near = sorted(math.hypot(x - 500700.0, y - 5800500.0) for x, y in r["folds"]["fine"]["first"])
-    assert 26.0 < near[0] < 29.0 and 60.0 < near[1] < 80.0
+    assert r["folds"]["fine"]["count"] == 1
+    (x, y), = r["folds"]["fine"]["first"]
+    assert 26.0 < math.hypot(x - 500700.0, y - 5800500.0) < 29.0
     assert r["roundabouts"]["count"] == 1
     assert r["roundabouts"]["max_spread_after"] < 0.02  # 0.015: round within 1.5 %
     radii = ring_radii(tmp_path / "out.gpkg", "streets", [68], (500700.0, 5800500.0))
