@@ -101,11 +101,10 @@ typedef struct fl_flow_params {
                           * side by side of the route, then across it
                           * too */
     double r_win, r_in;  /* repair window radius (grows) and full core */
-    int repair_sub;      /* where the repair blends beyond 4 h, or the
-                          * flow bends within a cell (repair_bend), its
-                          * rounds also check the map applied on
-                          * sub-cells of h / repair_sub (at most 8; 0:
-                          * not) */
+    int repair_sub;      /* where the flow bends within a cell beyond
+                          * 4 h (repair_bend), the repair's rounds also
+                          * check the map applied on sub-cells of
+                          * h / repair_sub (at most 8; 0: not) */
     double repair_bend;  /* a cell's flow bends when its centre's
                           * displacement is farther than repair_bend h
                           * from the mean of its nodes' */
@@ -364,14 +363,15 @@ typedef int (*fl_route_turn_fn)(const fl_route_graph *g, size_t a, size_t b,
 fl_status fl_route_visit_turns(const fl_focus *route, size_t n,
                                fl_route_turn_fn fn, void *arg, fl_error *err);
 
-/* flow_mouths.c: segments across the mouths of the route's turns sharper
- * than a right angle, where the arms are W0 (2 w0) apart, at most 4 w0
+/* flow_mouths.c: segments across the mouths of the route's turns opening
+ * by less than `opening` (radians; a right angle for the route), where
+ * the arms are W0 (2 w0) apart, at most 4 w0
  * from the vertex: the flow keeps them like the route; and the pockets
  * they close (the arms from the vertex to the mouth, sampled every w0/20,
  * and the mouth; their points in *xy), one per mouth. *out, *pockets and
  * *xy are the caller's (free); NULL, 0 when there are none. */
 fl_status fl_flow_pockets(const fl_focus *route, size_t n, double w0,
-                          fl_focus **out, size_t *n_out,
+                          double opening, fl_focus **out, size_t *n_out,
                           fl_flow_pocket **pockets, double **xy,
                           fl_error *err);
 /* An fl_flow_box_of for an array of pockets. */

@@ -687,8 +687,14 @@ static fl_status add_mouths(fl_flow *f, fl_focus **route, size_t *n_route,
 {
     fl_focus *mouths = NULL;
     size_t n = 0;
-    fl_status st = fl_flow_pockets(*route, *n_route, (*route)[0].w0, &mouths, &n,
-                                   &f->pockets, &f->pocket_xy, err);
+    /* the legs' flow (its route the ridges between close legs, drawn
+     * nowhere) closes its ridges' corners up to 100 degrees: its push
+     * magnifies the map at a ridge several times on both sides, so a
+     * corner of a right angle folds it (docs/quality.md, "Folds between
+     * the nodes") */
+    const double opening = (f->n_own ? 100.0 : 90.0) * FL_PI / 180.0;
+    fl_status st = fl_flow_pockets(*route, *n_route, (*route)[0].w0, opening,
+                                   &mouths, &n, &f->pockets, &f->pocket_xy, err);
     if (st == FL_OK)
         f->n_pockets = n;
     if (st == FL_OK)

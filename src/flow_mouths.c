@@ -21,6 +21,7 @@
 
 typedef struct mouths_ctx {
     double w0;
+    double opening;          /* turns opening by less get a mouth */
     fl_focus *out;
     size_t n, cap;
     fl_flow_pocket *pockets; /* one per mouth */
@@ -126,11 +127,12 @@ static int mouth_at_turn(const fl_route_graph *g, size_t a, size_t b,
                          double theta, size_t degree, void *arg)
 {
     (void)degree;
-    return theta >= 0.5 * FL_PI || mouth_of(g, a, b, arg);
+    const mouths_ctx *c = arg;
+    return theta >= c->opening || mouth_of(g, a, b, arg);
 }
 
 fl_status fl_flow_pockets(const fl_focus *route, size_t n, double w0,
-                          fl_focus **out, size_t *n_out,
+                          double opening, fl_focus **out, size_t *n_out,
                           fl_flow_pocket **pockets, double **xy,
                           fl_error *err)
 {
@@ -140,7 +142,7 @@ fl_status fl_flow_pockets(const fl_focus *route, size_t n, double w0,
     *xy = NULL;
     if (n < 2)
         return FL_OK;
-    mouths_ctx c = {.w0 = w0};
+    mouths_ctx c = {.w0 = w0, .opening = opening};
     const fl_status st = fl_route_visit_turns(route, n, mouth_at_turn, &c, err);
     if (st != FL_OK) {
         free(c.out);

@@ -30,15 +30,14 @@
  * side near the route), so the map checked here is the map applied.
  * Between the nodes the blend can still fold where it changes fastest:
  * its Jacobian holds (S - Delta) grad k, and S and Delta differ by metres
- * where the map bends strongly. So where k > 0 and the map is the nodes'
+ * where the map bends strongly; and the flow itself can fold between the
+ * nodes where it bends within a cell. So where the map is the nodes'
  * interpolation (every node of the cell beyond 4 h, where the applied map
- * costs no integration), a cell also counts as folded when one of its
- * sub-cells of h / repair_sub flips under the map applied
- * (fl_flow_route_disp): the next round widens the window around it. The
- * flow itself can fold between the nodes too, where it bends within a
- * cell (the displacement integrated at the cell's centre departs from the
- * mean of its nodes' by repair_bend h or more): such cells are checked
- * the same way, blended or not.
+ * costs no integration) and the flow bends within the cell (the
+ * displacement integrated at the cell's centre departs from the mean of
+ * its nodes' by repair_bend h or more), a cell also counts as folded when
+ * one of its sub-cells of h / repair_sub flips under the map applied
+ * (fl_flow_route_disp): the next round widens the window around it.
  */
 #include "fl_flow.h"
 
@@ -216,13 +215,13 @@ static const int corner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
 /* Whether the map applied flips one of the sub x sub sub-cells of the
  * node grid's cell (i, j), whose corner is (x, y): only where every node
  * lies beyond 4 h, where the map is the nodes' interpolation, and the
- * repair blends (k > 0 at one of its nodes) or the flow bends within the
- * cell (repair_bend). */
+ * flow bends within the cell (repair_bend), where the flow and the
+ * repair's blend can fold between the nodes. */
 static int sub_folded(const fl_flow *f, long i, long j, double x, double y,
                       int sub)
 {
     const double h = f->p.h;
-    double k = 0.0, ax = 0.0, ay = 0.0;
+    double ax = 0.0, ay = 0.0;
     const fl_flow_node *n0 = NULL;
     for (int q = 0; q < 4; q++) {
         const fl_flow_node *n = fl_flow_node_at(f, i + (q & 1), j + (q >> 1));
@@ -230,11 +229,10 @@ static int sub_folded(const fl_flow *f, long i, long j, double x, double y,
             return 0;
         if (q == 0)
             n0 = n;
-        k = fmax(k, n->k);
         ax += 0.25 * n->dx;
         ay += 0.25 * n->dy;
     }
-    if (k == 0.0 && hypot(n0->cx - ax, n0->cy - ay) < f->p.repair_bend * h)
+    if (hypot(n0->cx - ax, n0->cy - ay) < f->p.repair_bend * h)
         return 0;
     double p[SUB_MAX + 1][SUB_MAX + 1][2];
     for (int b = 0; b <= sub; b++)

@@ -272,21 +272,26 @@ MUNICH_WALK = (
 
 
 def test_the_repairs_rounds_look_between_the_nodes(tmp_path):
-    """Beyond 4 h of the route the map applied is the nodes' interpolation
-    blended with the repair's reference; the rounds also warp each cell's
-    sub-cells of h/4 there, and a flipped sub-cell widens the window
-    around it. Without that, one cell of the fine grid folds at
-    (691630.7, 5334624.1), 11 in all; with it, 10, all in one patch 260 m
-    away."""
+    """The whole munich_29 walk: its one run of close legs moves apart, and
+    the ridge between them has a corner of 91 degrees at (691521.3,
+    5334386.9), where two convex corners of the route face each other
+    across a waist of the loop 34 m wide. The legs' flow folded 10 cells of
+    the fine grid there (141 cells of 0.1 m turned over), off the route, in
+    the exact zone of the legs' own flow; it now closes its ridges' corners
+    up to 100 degrees with a mouth. Beyond 4 h of the route the repair's
+    rounds warp the sub-cells of h/4 of the cells where the flow bends
+    (docs/quality.md, "The repair's own folds", "Folds between the
+    nodes"). What is left: 2 fine cells, both within W0/2 of the route."""
     if not MUNICH.exists():
         pytest.skip("no shared Munich data")
     route = route_file(tmp_path / "walk.gpkg", MUNICH_WALK, epsg=25832)
     r = report(tmp_path, "-route", route, MUNICH, timeout=120)
     assert r["route_segments"] == 63 and r["folds"]["count"] == 0
+    assert r["close_legs"]["runs"] == 1 and r["close_legs"]["pieces_moved_apart"] == 2
     fine = r["folds"]["fine"]
-    assert fine["count"] == 10 and fine["within_w_old"] == 0
-    assert all(math.hypot(x - 691630.7, y - 5334624.1) > 250.0 for x, y in fine["first"])
-    assert r["corridor_intrusions"]["count"] == 982
+    assert fine["count"] == 2 and fine["within_w_old"] == 2
+    assert all(math.hypot(x - 691521.3, y - 5334386.9) > 50.0 for x, y in fine["first"])
+    assert r["corridor_intrusions"]["count"] == 1012
     assert r["new_crossings"]["count"] == r["new_crossings"]["closer_than_tolerance"] == 10
 
 
