@@ -55,6 +55,12 @@ static void early_config(int argc, char **argv)
     }
 }
 
+/* The plural ending of a count's noun: "" for 1. */
+static const char *plural(long long n)
+{
+    return n == 1 ? "" : "s";
+}
+
 static void print_summary(const fl_warp_stats *s, const char *dest)
 {
     fprintf(stderr,
@@ -85,11 +91,12 @@ static void print_summary(const fl_warp_stats *s, const char *dest)
                     : "");
     if (s->has_report) {
         fprintf(stderr,
-                "  quality: %lld corridor intrusions (%.1f %% of the samples between W0/2 "
-                "and W1/2 moved out), %lld folded grid cells (%lld of W0/8 near the route), "
-                "%lld new crossings, %lld polygons made invalid\n",
-                s->n_intrusions, 100.0 * s->moved_out_share, s->n_folds, s->n_fine_folds,
-                s->n_new_crossings, s->n_made_invalid);
+                "  quality: %lld corridor intrusion%s (%.1f %% of the samples between "
+                "W0/2 and W1/2 moved out), %lld folded grid cell%s (%lld of W0/8 near the "
+                "route), %lld new crossing%s, %lld polygon%s made invalid\n",
+                s->n_intrusions, plural(s->n_intrusions), 100.0 * s->moved_out_share,
+                s->n_folds, plural(s->n_folds), s->n_fine_folds, s->n_new_crossings,
+                plural(s->n_new_crossings), s->n_made_invalid, plural(s->n_made_invalid));
         if (s->n_intrusions)
             fprintf(stderr,
                     "  of the intrusions, %lld did not move (no room to push them, as between "

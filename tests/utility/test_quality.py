@@ -63,6 +63,19 @@ def test_a_street_continuing_the_route_is_an_intrusion_on_the_axis(tmp_path):
     assert "and 0 moved too little" in err
 
 
+def test_the_summary_counts_one_in_the_singular(tmp_path):
+    # one point on the route's axis, 6 m beyond its end: the one intrusion
+    src = write_layers(tmp_path / "src.gpkg", [
+        {"name": "route", "geom": ogr.wkbLineString,
+         "features": [{"wkt": "LINESTRING (50 100, 150 100)"}]},
+        {"name": "pois", "geom": ogr.wkbPoint, "features": [{"wkt": "POINT (156 100)"}]}])
+    r, err, _ = report(tmp_path, src, *PAPER)
+    assert r["corridor_intrusions"]["count"] == 1
+    assert "quality: 1 corridor intrusion (" in err
+    assert "0 folded grid cells (0 of W0/8 near the route), 0 new crossings, " \
+           "0 polygons made invalid" in err
+
+
 def test_a_line_of_two_equal_points_on_a_street_is_no_new_crossing(tmp_path):
     # a way of two equal points (OSM has them: a ferry way in the Helsinki
     # extract) at a vertex of another street touches it before the warp as

@@ -138,13 +138,17 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
                    "pass an arm's end, reach the frame's border or meet another zoom)"
                    if turns["zoomed"] < turns["found"] else ""))
         c = r["corridor_intrusions"]
+        def plural(n):
+            return "" if n == 1 else "s"
+        folds, crossings = r["folds"]["count"], r["new_crossings"]["count"]
+        invalid = r["polygons_made_invalid"]["count"]
         feedback.pushInfo(
-            "Quality: %d corridor intrusions (%.1f %% of the samples between W0/2 and W1/2 "
-            "moved out), %d folded grid cells (%d of W0/8 near the route), %d new crossings, "
-            "%d polygons made invalid"
-            % (c["count"], 100.0 * c["moved_out_share"], r["folds"]["count"],
-               r["folds"]["fine"]["count"], r["new_crossings"]["count"],
-               r["polygons_made_invalid"]["count"]))
+            "Quality: %d corridor intrusion%s (%.1f %% of the samples between W0/2 and W1/2 "
+            "moved out), %d folded grid cell%s (%d of W0/8 near the route), %d new crossing%s, "
+            "%d polygon%s made invalid"
+            % (c["count"], plural(c["count"]), 100.0 * c["moved_out_share"], folds,
+               plural(folds), r["folds"]["fine"]["count"], crossings, plural(crossings),
+               invalid, plural(invalid)))
         if c["count"]:
             feedback.pushInfo(
                 "Of the intrusions, %d did not move (no room to push them, as between route "
