@@ -9,28 +9,22 @@
 
 #include <string.h>
 
+/* Releases lines[0..n) and the array. */
+static void free_lines(fl_foci_line *lines, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        CPLFree(lines[i].x);
+        CPLFree(lines[i].y);
+    }
+    CPLFree(lines);
+}
+
 void fl_foci_clear(fl_foci *foci)
 {
-    for (size_t i = 0; i < foci->n_lines; i++) {
-        CPLFree(foci->lines[i].x);
-        CPLFree(foci->lines[i].y);
-    }
-    CPLFree(foci->lines);
-    for (size_t i = 0; i < foci->n_kept; i++) {
-        CPLFree(foci->kept[i].x);
-        CPLFree(foci->kept[i].y);
-    }
-    CPLFree(foci->kept);
-    for (size_t i = 0; i < foci->n_rings; i++) {
-        CPLFree(foci->rings[i].x);
-        CPLFree(foci->rings[i].y);
-    }
-    CPLFree(foci->rings);
-    for (size_t i = 0; i < foci->n_round; i++) {
-        CPLFree(foci->round[i].x);
-        CPLFree(foci->round[i].y);
-    }
-    CPLFree(foci->round);
+    free_lines(foci->lines, foci->n_lines);
+    free_lines(foci->kept, foci->n_kept);
+    free_lines(foci->rings, foci->n_rings);
+    free_lines(foci->round, foci->n_round);
     CPLFree(foci->points);
     memset(foci, 0, sizeof *foci);
 }
