@@ -113,12 +113,20 @@ typedef struct fl_flow_params {
     double near_r1, near_r2; /* window of the exact d_s's terms */
     double field_r1, field_r2; /* window of d_s's terms (the grid's) */
     double keep_level;   /* the repair's reference reaches full weight here */
+    int true_reach;      /* 1: the level map starts and ends at the levels
+                          * where the gradient line is c0 and
+                          * reach_margin c1 long (flow_cap.c), at most
+                          * c0 and c1; 0: at c0 and c1 */
+    double reach_margin; /* the target's length, in c1 */
+    double reach_sigma;  /* those levels' smoothing across the lines */
 } fl_flow_params;
 
 /* What the build stores at each node (x0 + i h, y0 + j h). */
 typedef struct fl_flow_node {
     double q;      /* min(d_s, 4 fmax)^2 */
     double ell;    /* blockage cap of the gradient line through the node */
+    double reach0, reach;  /* levels where that line is c0 and c1 long
+                            * from the route */
     double dx, dy; /* the flow's displacement of the node */
     double cx, cy; /* fl_flow_base at the cell centre (+h/2, +h/2) */
     double tx, ty; /* scratch of the separable smoothing (the caps' too) */
@@ -289,6 +297,11 @@ double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
 void fl_flow_bilinear_near_pair(const fl_flow *f, double x, double y,
                                 size_t field_a, size_t field_b, double missing,
                                 double *a, double *b);
+/* fields[0..k) (k at most 3) of the nodes at (x, y) into out[0..k), as
+ * fl_flow_bilinear_side (side != 0) or fl_flow_bilinear, each missing[m]
+ * where there is no cell: one look-up of the cell for all of them. */
+void fl_flow_bilinear_fields(const fl_flow *f, double x, double y, const size_t *fields,
+                             int k, const double *missing, int side, double *out);
 /* At most this many segments of d_s near one place are looked at (more
  * meet only where a route of very short pieces winds there). */
 #define FL_CELL_SEGMENTS 64
@@ -317,14 +330,21 @@ fl_status fl_flow_grid_build(fl_flow *flow, int n_threads, fl_error *err);
 
 /* flow_cap.c: the blockage cap of the gradient line through (x, y);
  * *by_frame set when the line leaves the frame or the grid below fmax,
- * unblocked. */
-double fl_flow_trace_cap(const fl_flow *flow, double x, double y, int *by_frame);
+ * unblocked. reach (the caller's 2 doubles) receives the levels at which
+ * the line is c0 and reach_margin c1 long from the route (a line that
+ * ends before: extrapolated at its mean slope), each at most c0, c1. */
+double fl_flow_trace_cap(const fl_flow *flow, double x, double y, int *by_frame,
+                         double *reach);
 /* Smooths the nodes' caps (ell) across the gradient lines away from the
  * route: a Gaussian of cap_sigma, taking over from level cap_lo to
  * cap_hi and fading out from cap_top - cap_fade to cap_top, that never
  * raises the cap of a line that leaves the frame or the grid (marked by
  * rx != 0, as cap_node leaves it). Uses the nodes' tx, ty as scratch. */
 fl_status fl_flow_smooth_caps(fl_flow *flow, int n_threads, fl_error *err);
+/* Smooths the nodes' reach0 and reach across the lines, at every level
+ * (a Gaussian of reach_sigma, leaving out the nodes below a quarter of
+ * the node's q). Uses the nodes' tx, ty, sx, sy as scratch. */
+fl_status fl_flow_smooth_reach(fl_flow *flow, int n_threads, fl_error *err);
 
 /* flow_legs.c: the segments of the ridges between route legs closer than
  * 2 w1 (kind FL_FOCUS_ROUTE, w0 half the narrowest gap along the segment,

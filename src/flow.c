@@ -32,9 +32,13 @@
  * (c0 = 0.84 w0): a sample just outside w0 ends clearly outside w1. */
 #define FL_FLOW_C0_SHARE 0.84
 
+/* The level map's start and target are never taken below this share of
+ * c0 and c1. */
+#define FL_FLOW_REACH_FLOOR 0.5
+
 /* Psi_F(y) - y = F (D(y/F) - y/F) and Psi_F'(y) = D'(y/F), y in [0, F]
  * (y beyond F: 0 and 1). */
-static void psi_shift_slope(const fl_flow_params *p, double c0, double y,
+static void psi_shift_slope(double c0, double c1, double y,
                             double fade, double *shift, double *slope)
 {
     if (y >= fade) {
@@ -43,20 +47,55 @@ static void psi_shift_slope(const fl_flow_params *p, double c0, double y,
         return;
     }
     fl_distortion_shift_slope(y < 0.0 ? 0.0 : y / fade, c0 / fade,
-                              p->c1 / fade, shift, slope);
+                              c1 / fade, shift, slope);
     *shift *= fade;
 }
 
-/* Fade length F and motion weight rho at (x, y), level c. */
-static void fade_at(const fl_flow *f, double x, double y, double c, double c0,
+/* The gradient line's cap at (x, y), level c, and the level map's start
+ * and target there: the levels at which the line is c0 long (field
+ * reach0), or reach_margin c1 (field reach), from the route, at most c0
+ * and c1 themselves. Where the route bends, or other legs are near, d_s
+ * is lower than the distance to the route (down to 0.6 of it inside a
+ * U-turn): the level c1 lies farther than c1 from the route there, and
+ * the map would push what lies next to the route farther than the
+ * corridor needs, into room it does not have (docs/quality.md, "The
+ * corridor measured along the lines"). */
+static void line_levels(const fl_flow *f, double x, double y, double c, double *ell,
+                        double *c0, double *c1)
+{
+    const fl_flow_params *p = &f->p;
+    const int side = c < 2.0 * p->h;
+    if (!p->true_reach) {
+        *ell = side ? fl_flow_bilinear_side(f, x, y, offsetof(fl_flow_node, ell), p->fmax)
+                    : fl_flow_bilinear(f, x, y, offsetof(fl_flow_node, ell), p->fmax);
+        *c0 = p->c0;
+        *c1 = p->c1;
+        return;
+    }
+    const size_t fields[3] = {offsetof(fl_flow_node, ell), offsetof(fl_flow_node, reach0),
+                              offsetof(fl_flow_node, reach)};
+    const double missing[3] = {p->fmax, p->c0, p->c1};
+    double v[3];
+    fl_flow_bilinear_fields(f, x, y, fields, 3, missing, side, v);
+    *ell = v[0];
+    for (int m = 1; m < 3; m++) {
+        if (v[m] > missing[m])
+            v[m] = missing[m];
+        if (v[m] < FL_FLOW_REACH_FLOOR * missing[m])
+            v[m] = FL_FLOW_REACH_FLOOR * missing[m];
+    }
+    *c0 = v[1];
+    *c1 = v[2];
+}
+
+/* Fade length F and motion weight rho at level c, for the line's cap ell
+ * and the level map from c0 to c1. */
+static void fade_at(const fl_flow *f, double ell, double c, double c0, double c1,
                     double *fade, double *rho)
 {
     const fl_flow_params *p = &f->p;
     const double a1 = p->fmax;
-    const double a2 =
-        c < 2.0 * p->h
-            ? fl_flow_bilinear_side(f, x, y, offsetof(fl_flow_node, ell), p->fmax)
-            : fl_flow_bilinear(f, x, y, offsetof(fl_flow_node, ell), p->fmax);
+    const double a2 = ell;
     /* the soft minimum m - T log(exp(-(a1 - m) / T) + exp(-(a2 - m) / T)),
      * whose term at the minimum is exp(-0) = 1 */
     const double m = a1 < a2 ? a1 : a2;
@@ -64,14 +103,14 @@ static void fade_at(const fl_flow *f, double x, double y, double c, double c0,
     double F = m - p->temper * log(1.0 + other);
     if (F < c)
         F = c;
-    const double floor_fade = p->c1 * 1.0001;
+    const double floor_fade = c1 * 1.0001;
     double r = 0.0;
     if (F > floor_fade) {
-        r = fl_smoothstep((F - p->room0 * p->c1) /
-                       ((p->room1 - p->room0) * p->c1));
+        r = fl_smoothstep((F - p->room0 * c1) /
+                       ((p->room1 - p->room0) * c1));
         /* the level map's slope at the fade end, 1 - r + r / hh, stays
          * at least kappa */
-        const double s0 = c0 / F, s1 = p->c1 / F;
+        const double s0 = c0 / F, s1 = c1 / F;
         const double hh = 2.0 * (1.0 - s0) / (1.0 - s1) - 1.0;
         double den = 1.0 - 1.0 / hh;
         if (den < 1e-12)
@@ -118,9 +157,12 @@ static void velocity(const fl_flow *f, double x, double y, double t,
     if (!(exact ? fl_flow_sample_exact(f, x, y, &c, &gx, &gy)
                 : fl_flow_sample(f, x, y, &c, &gx, &gy)))
         return;
+    double ell, c0, c1;
+    line_levels(f, x, y, c, &ell, &c0, &c1);
+    if (f->n_own)
+        c0 = own_c0(f, x, y);
     /* where a turn's zoom widened the map by m, the level c0 m is what
      * the route's information reaches: the level map starts there */
-    double c0 = f->n_own ? own_c0(f, x, y) : p->c0;
     size_t n_near;
     const size_t *near = fl_flow_box_index_query(&f->turn_index, x, y, &n_near);
     for (size_t k = 0; k < n_near; k++)
@@ -128,10 +170,10 @@ static void velocity(const fl_flow *f, double x, double y, double t,
     for (size_t k = 0; k < f->n_rings; k++)
         if (fl_flow_ring_inside(&f->rings[k], x, y))
             c0 = p->c1; /* an enlarged roundabout's inside stays */
-    if (c0 > p->c1)
-        c0 = p->c1;
+    if (c0 > c1)
+        c0 = c1;
     double F, rho;
-    fade_at(f, x, y, c, c0, &F, &rho);
+    fade_at(f, ell, c, c0, c1, &F, &rho);
     if (c >= F || rho == 0.0)
         return;
     double w = *z;
@@ -143,7 +185,7 @@ static void velocity(const fl_flow *f, double x, double y, double t,
      * rounding of 0 (at t = 0 the warm start c is exact) */
     double sh, sl;
     for (int it = 0;; it++) {
-        psi_shift_slope(p, c0, w, F, &sh, &sl);
+        psi_shift_slope(c0, c1, w, F, &sh, &sl);
         const double H = w + t * rho * sh - c;
         if (it == 3 || fabs(H) <= 1e-13 * (c + 1.0))
             break;
@@ -392,6 +434,11 @@ static fl_flow_params params_for(double w0, double w1)
     p.field_r1 = 3.0 * p.fmax;
     p.field_r2 = 4.0 * p.fmax;
     p.keep_level = 2.0 * h;
+    /* the route's flow sets it (not the legs' flow, which moves legs to
+     * levels of its own) */
+    p.true_reach = 0;
+    p.reach_margin = 1.25;
+    p.reach_sigma = 3.0 * h;
     return p;
 }
 
@@ -406,7 +453,10 @@ static void cap_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
      * a node above fmax + 2 h needs no trace. */
     const double reach = f->p.fmax + 2.0 * f->p.h;
     int by_frame = 0;
-    n->ell = n->q < reach * reach ? fl_flow_trace_cap(f, x, y, &by_frame) : f->p.fmax;
+    double r[2] = {f->p.c0, f->p.c1};
+    n->ell = n->q < reach * reach ? fl_flow_trace_cap(f, x, y, &by_frame, r) : f->p.fmax;
+    n->reach0 = r[0];
+    n->reach = r[1];
     n->rx = by_frame;
 }
 
@@ -985,6 +1035,7 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
     }
     if (first && first->w1 > first->w0) {
         f->p = params_for(first->w0, first->w1);
+        f->p.true_reach = !model->own_widths;
         st = fl_sdist_init(&f->field, route, n_route, first->w0, first->w1,
                            f->p.field_r1, f->p.field_r2, err);
         if (st != FL_OK)
@@ -1013,6 +1064,8 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
                                        err);
             if (st == FL_OK)
                 st = fl_flow_smooth_caps(f, n_threads, err);
+            if (st == FL_OK && f->p.true_reach)
+                st = fl_flow_smooth_reach(f, n_threads, err);
             fl_watch_stage(f->watch, 0.40, 0.89);
             if (st == FL_OK)
                 st = fl_flow_for_nodes(f, NULL, 0, n_threads, flow_node,

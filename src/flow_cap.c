@@ -8,7 +8,13 @@
  * fmax. B is the integral of a continuous function, so the cap changes
  * continuously from one line to the next.
  *
- * It can still change within a few metres across lines: the lines that
+ * The same traces give the levels at which the line is c0 and
+ * reach_margin c1 long from the route (its arc length, the integral of
+ * dc / |grad d_s|): the level map's start and target (flow.c), so that
+ * the corridor is measured as a distance, where d_s runs lower than the
+ * distance to the route (bends, vertices, other legs).
+ *
+ * The cap can still change within a few metres across lines: the lines that
  * pass through the blocked core inside a concave corner of the route, or
  * at the end of a ridge between legs, are capped low and carry that cap
  * out as a thin ray, 100 m and more, beside lines that run free, and the
@@ -19,6 +25,7 @@
 #include "fl_flow.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 
 static double beta(const fl_flow_params *p, double g2)
@@ -38,15 +45,39 @@ static double border_distance(const fl_frame *fr, double x, double y)
     return b;
 }
 
-double fl_flow_trace_cap(const fl_flow *f, double x, double y, int *by_frame)
+/* A line that ends before it is long enough: the level it would reach at
+ * the slope it had on average. */
+static void extrapolate_reach(double *reach, const int *reached, const double *target,
+                              double level, double arc, const fl_flow_params *p)
+{
+    const double full[2] = {p->c0, p->c1};
+    for (int q = 0; q < 2; q++) {
+        if (reached[q])
+            continue;
+        double r = arc > 0.0 ? level * target[q] / arc : full[q];
+        reach[q] = r < full[q] ? r : full[q];
+    }
+}
+
+double fl_flow_trace_cap(const fl_flow *f, double x, double y, int *by_frame,
+                         double *reach)
 {
     *by_frame = 0;
+    /* the levels where the line is c0 and c1 long from the route */
+    const double target[2] = {f->p.c0, f->p.reach_margin * f->p.c1};
+    reach[0] = f->p.c0;
+    reach[1] = f->p.c1;
     const fl_flow_params *p = &f->p;
     const double floor_level = 0.5 * p->h, gmin2 = p->gmin * p->gmin;
     double c, gx, gy;
     if (!fl_flow_sample(f, x, y, &c, &gx, &gy))
         return p->fmax;
     double blocked = 0.0;
+    /* levels and arc lengths from X down the line */
+    double lv[401], ar[401];
+    int n_lv = 1;
+    lv[0] = c;
+    ar[0] = 0.0;
 
     /* Backwards, down to the route: the blockage below X. */
     double bx = x, by = y, cc = c;
@@ -72,9 +103,35 @@ double fl_flow_trace_cap(const fl_flow *f, double x, double y, int *by_frame)
         bx -= dc * hx / h2;
         by -= dc * hy / h2;
         cc -= dc;
+        lv[n_lv] = cc;
+        ar[n_lv] = ar[n_lv - 1] + dc / sqrt(h2);
+        n_lv++;
     }
-    if (blocked >= p->b_star)
+    /* the line's length from the route up to X (the rest below the last
+     * level taken as straight) */
+    const double arc_x = ar[n_lv - 1] + (cc > 0.0 ? cc : 0.0);
+    double arc = arc_x;
+    int reached[2] = {0, 0};
+    for (int q = 0; q < 2; q++) {
+        if (arc_x < target[q])
+            continue;
+        for (int k = 1; k < n_lv; k++)
+            if (arc_x - ar[k] <= target[q]) {
+                const double a0 = arc_x - ar[k - 1], a1 = arc_x - ar[k];
+                const double t = a0 > a1 ? (a0 - target[q]) / (a0 - a1) : 0.0;
+                reach[q] = lv[k - 1] + t * (lv[k] - lv[k - 1]);
+                reached[q] = 1;
+                break;
+            }
+        if (!reached[q]) {
+            reach[q] = lv[n_lv - 1] * target[q] / (arc_x > 0.0 ? arc_x : 1.0);
+            reached[q] = 1;
+        }
+    }
+    if (blocked >= p->b_star) {
+        extrapolate_reach(reach, reached, target, c, arc_x, p);
         return c; /* blocked below X: X stays where it is */
+    }
 
     /* Forwards, until the blockage is used up, the frame or fmax. */
     double fx = x, fy = y, ell = p->fmax;
@@ -112,9 +169,16 @@ double fl_flow_trace_cap(const fl_flow *f, double x, double y, int *by_frame)
         blocked += b * dc;
         if (h2 < gmin2)
             h2 = gmin2;
+        for (int q = 0; q < 2; q++)
+            if (!reached[q] && arc + dc / sqrt(h2) >= target[q]) {
+                reach[q] = cc + dc * (target[q] - arc) / (dc / sqrt(h2));
+                reached[q] = 1;
+            }
+        arc += dc / sqrt(h2);
         fx += dc * hx / h2;
         fy += dc * hy / h2;
     }
+    extrapolate_reach(reach, reached, target, cc, arc, p);
     const double lo = c > p->fmax ? c : p->fmax;
     return ell < lo ? ell : lo;
 }
@@ -127,6 +191,54 @@ typedef struct cap_smoothing {
     long radius;
     int pass;
 } cap_smoothing;
+
+/* One pass of the Gaussian at node n (i, j): along x (pass 0) or y
+ * (pass 1), fields[0..k) (k at most 2; offsets in fl_flow_node) of the
+ * nodes in reach into out[]. The nodes below half this node's level are
+ * left out (the weights normalised over the others), so that the values
+ * of the route's own side are not mixed with those across it or next to
+ * it; so are the nodes beyond the grid. The node itself always counts. */
+static void gaussian_pass(const fl_flow *f, const cap_smoothing *sm,
+                          const fl_flow_node *n, long i, long j, const size_t *fields,
+                          int k, double *out)
+{
+    double sum[2] = {0.0, 0.0}, wsum = 0.0;
+    for (long r = -sm->radius; r <= sm->radius; r++) {
+        const fl_flow_node *m =
+            sm->pass == 0 ? fl_flow_node_at(f, i + r, j) : fl_flow_node_at(f, i, j + r);
+        if (!m || m->q < 0.25 * n->q)
+            continue;
+        const double w = sm->w[r + sm->radius];
+        for (int c = 0; c < k; c++)
+            sum[c] += w * *(const double *)((const char *)m + fields[c]);
+        wsum += w;
+    }
+    for (int c = 0; c < k; c++)
+        out[c] = sum[c] / wsum;
+}
+
+/* Runs the three passes of node_fn with a Gaussian of sigma (in node
+ * spacings) on every core. */
+static fl_status smooth_nodes(fl_flow *f, double sigma, fl_flow_node_fn node_fn,
+                              int n_threads, const char *what, fl_error *err)
+{
+    const long radius = (long)(4.0 * sigma + 0.5);
+    double *w = malloc((size_t)(2 * radius + 1) * sizeof *w);
+    if (!w)
+        return fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the flow model's %s",
+                            what);
+    double sum = 0.0;
+    for (long r = -radius; r <= radius; r++)
+        sum += w[r + radius] = exp(-0.5 * (double)(r * r) / (sigma * sigma));
+    for (long r = -radius; r <= radius; r++)
+        w[r + radius] /= sum;
+    cap_smoothing sm = {w, radius, 0};
+    fl_status st = FL_OK;
+    for (; st == FL_OK && sm.pass < 3; sm.pass++)
+        st = fl_flow_for_nodes(f, NULL, 0, n_threads, node_fn, &sm, err);
+    free(w);
+    return st;
+}
 
 static void smooth_cap_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
                             double y, void *arg)
@@ -148,43 +260,50 @@ static void smooth_cap_node(fl_flow *f, fl_flow_node *n, long i, long j, double 
         n->ell += weight * (smooth - n->ell);
         return;
     }
-    /* the nodes below half this node's level are left out (the weights
-     * normalised over the others), so that the caps of the route's own
-     * side are not mixed with those across it or next to it; so are the
-     * nodes beyond the grid */
-    double sum = 0.0, wsum = 0.0;
-    for (long r = -sm->radius; r <= sm->radius; r++) {
-        const fl_flow_node *m =
-            sm->pass == 0 ? fl_flow_node_at(f, i + r, j) : fl_flow_node_at(f, i, j + r);
-        if (!m || m->q < 0.25 * n->q)
-            continue;
-        const double w = sm->w[r + sm->radius];
-        sum += w * (sm->pass == 0 ? m->ell : m->tx);
-        wsum += w;
-    }
-    if (sm->pass == 0)
-        n->tx = sum / wsum; /* the node itself is always counted */
-    else
-        n->ty = sum / wsum;
+    const size_t field = sm->pass == 0 ? offsetof(fl_flow_node, ell) : offsetof(fl_flow_node, tx);
+    gaussian_pass(f, sm, n, i, j, &field, 1, sm->pass == 0 ? &n->tx : &n->ty);
 }
 
 fl_status fl_flow_smooth_caps(fl_flow *f, int n_threads, fl_error *err)
 {
-    const double s = f->p.cap_sigma / f->p.h;
-    const long radius = (long)(4.0 * s + 0.5);
-    double *w = malloc((size_t)(2 * radius + 1) * sizeof *w);
-    if (!w)
-        return fl_set_error(err, FL_ERR_NO_MEMORY,
-                            "out of memory for the flow model's fade lengths");
-    double sum = 0.0;
-    for (long r = -radius; r <= radius; r++)
-        sum += w[r + radius] = exp(-0.5 * (double)(r * r) / (s * s));
-    for (long r = -radius; r <= radius; r++)
-        w[r + radius] /= sum;
-    cap_smoothing sm = {w, radius, 0};
-    fl_status st = FL_OK;
-    for (; st == FL_OK && sm.pass < 3; sm.pass++)
-        st = fl_flow_for_nodes(f, NULL, 0, n_threads, smooth_cap_node, &sm, err);
-    free(w);
-    return st;
+    return smooth_nodes(f, f->p.cap_sigma / f->p.h, smooth_cap_node, n_threads,
+                        "fade lengths", err);
+}
+
+/* The levels of the level map's start and target, smoothed across the
+ * lines at every level: the same separable Gaussian as the caps' (reach
+ * into tx and ty, reach0 into sx and sy, then back), of reach_sigma.
+ * Taken from each node's own line alone, they change from line to line
+ * where the route's vertices are dense, and the map, stretched ninefold
+ * next to the route, shears with them (docs/quality.md). */
+static void smooth_reach_node(fl_flow *f, fl_flow_node *n, long i, long j, double x,
+                              double y, void *arg)
+{
+    (void)x;
+    (void)y;
+    const cap_smoothing *sm = arg;
+    if (sm->pass == 2) {
+        n->reach = n->ty;
+        n->reach0 = n->sy;
+        return;
+    }
+    const size_t first[2] = {offsetof(fl_flow_node, reach), offsetof(fl_flow_node, reach0)};
+    const size_t second[2] = {offsetof(fl_flow_node, tx), offsetof(fl_flow_node, sx)};
+    double v[2];
+    gaussian_pass(f, sm, n, i, j, sm->pass == 0 ? first : second, 2, v);
+    if (sm->pass == 0) {
+        n->tx = v[0];
+        n->sx = v[1];
+    } else {
+        n->ty = v[0];
+        n->sy = v[1];
+    }
+}
+
+fl_status fl_flow_smooth_reach(fl_flow *f, int n_threads, fl_error *err)
+{
+    if (!(f->p.reach_sigma > 0.0))
+        return FL_OK;
+    return smooth_nodes(f, f->p.reach_sigma / f->p.h, smooth_reach_node, n_threads,
+                        "corridor levels", err);
 }

@@ -235,13 +235,13 @@ static int cell_nodes(const fl_flow *f, double x, double y, long *i, long *j,
 typedef enum { READ_PLAIN, READ_SIDE, READ_NEAR } cell_read;
 
 static void read_cell(const fl_flow *f, double x, double y, const size_t *fields,
-                      int k, double missing, cell_read how, double *out);
+                      int k, const double *missing, cell_read how, double *out);
 
 double fl_flow_bilinear(const fl_flow *f, double x, double y, size_t field,
                         double missing)
 {
     double v;
-    read_cell(f, x, y, &field, 1, missing, READ_PLAIN, &v);
+    read_cell(f, x, y, &field, 1, &missing, READ_PLAIN, &v);
     return v;
 }
 
@@ -288,16 +288,17 @@ size_t fl_flow_segments_in_box(const fl_flow *f, long i, long j, double x0,
     return n;
 }
 
-/* Reads fields[0..k) (k at most 2) of the cell of (x, y) into out[]. */
+/* Reads fields[0..k) (k at most 3) of the cell of (x, y) into out[]
+ * (missing[m] where there is no cell). */
 static void read_cell(const fl_flow *f, double x, double y, const size_t *fields,
-                      int k, double missing, cell_read how, double *out)
+                      int k, const double *missing, cell_read how, double *out)
 {
     long i, j;
     double s, t;
     const fl_flow_node *n[4];
     if (!cell_nodes(f, x, y, &i, &j, &s, &t, n)) {
         for (int m = 0; m < k; m++)
-            out[m] = missing;
+            out[m] = missing[m];
         return;
     }
     if (how == READ_NEAR) {
@@ -325,7 +326,7 @@ static void read_cell(const fl_flow *f, double x, double y, const size_t *fields
     const size_t n_seg = fl_flow_segments_in_box(f, i, j, x0, y0, x0 + f->p.h,
                                                  y0 + f->p.h, seg,
                                                  FL_CELL_SEGMENTS);
-    double sum[2] = {0.0, 0.0}, wsum = 0.0;
+    double sum[3] = {0.0, 0.0, 0.0}, wsum = 0.0;
     for (int q = 0; q < 4; q++) {
         const int a = q & 1, b = q >> 1;
         double nx, ny;
@@ -349,8 +350,14 @@ double fl_flow_bilinear_side(const fl_flow *f, double x, double y, size_t field,
                              double missing)
 {
     double v;
-    read_cell(f, x, y, &field, 1, missing, READ_SIDE, &v);
+    read_cell(f, x, y, &field, 1, &missing, READ_SIDE, &v);
     return v;
+}
+
+void fl_flow_bilinear_fields(const fl_flow *f, double x, double y, const size_t *fields,
+                             int k, const double *missing, int side, double *out)
+{
+    read_cell(f, x, y, fields, k, missing, side ? READ_SIDE : READ_PLAIN, out);
 }
 
 void fl_flow_bilinear_near_pair(const fl_flow *f, double x, double y,
@@ -358,8 +365,9 @@ void fl_flow_bilinear_near_pair(const fl_flow *f, double x, double y,
                                 double *a, double *b)
 {
     const size_t fields[2] = {field_a, field_b};
+    const double none[2] = {missing, missing};
     double v[2];
-    read_cell(f, x, y, fields, 2, missing, READ_NEAR, v);
+    read_cell(f, x, y, fields, 2, none, READ_NEAR, v);
     *a = v[0];
     *b = v[1];
 }

@@ -843,10 +843,14 @@ static void test_roundabout_is_enlarged(void **state)
     FL_ASSERT_WARP(m, -10.0, 0.0, -10.0, 0.0, 0.0);
     FL_ASSERT_WARP(m, 0.0, a - 0.5, 0.0, a - 0.5, 0.0);
     FL_ASSERT_WARP(m, -(a + 2.0), 0.0, -(a + 2.0 + delta * 0.25), 0.0, 1e-6);
-    /* 2 m outside the ring's west point: out of the new ring's corridor */
+    /* 2 m outside the ring's west point, within w0 of it: pushed out
+     * beyond 15 m of the new ring, within its new half width (18.7 m: the
+     * level map's target is where the gradient lines are 1.25 w1 long,
+     * which the ring's bend brings nearer than w1 in d_s) */
     double px = -27.0, py = 0.0;
     fl_warp_xy(m, &px, sizeof px, &py, sizeof py, 1, NULL, NULL);
-    assert_true(px < -(r + delta) - 0.5 * W_NEW && fabs(py) < 1.0);
+    assert_true(px < -(r + delta) - 15.0 && px > -(r + delta) - 0.5 * W_NEW &&
+                fabs(py) < 1.0);
     long left = -1;
     fl_model_flow_stats(m, &left, NULL);
     assert_int_equal(left, 0);
@@ -957,7 +961,7 @@ static void test_roundabout_passed_alongside_is_not_enlarged(void **state)
     for (int k = 0; k <= 24; k++) /* the ring, on the route's arc or not */
         FL_ASSERT_WARP(m, rx[k], ry[k], rx[k], ry[k], 1e-6);
     FL_ASSERT_WARP(m, 27.0, 40.0, 27.0, 40.0, 1e-6); /* the route past it */
-    FL_ASSERT_WARP(m, 0.0, 5.0, 0.0, 5.0, 0.0);      /* the island */
+    FL_ASSERT_WARP(m, 0.0, 5.0, 0.0, 5.0, 1e-3);     /* the island: 0.2 mm */
     fl_model_free(m);
 }
 

@@ -66,12 +66,14 @@ def test_flow_is_the_default_and_clears_the_demo_town(tmp_path):
     # (5 before the caps were smoothed across the gradient lines: 3 on the
     # bisector of the zoomed 45-degree turn, where the two arms' pushes
     # meet inside the zoom's fade, 2 beside its eastern arm), but the map
-    # comes close to it
+    # comes close to it (0.0062 of a cell's area, beside the right-angled
+    # turn below, since the corridor is measured along the gradient lines;
+    # below 0.001 before)
     fine = r["folds"]["fine"]
     assert fine["grid_step"] == 1.0 and fine["within"] == 120.0
     assert fine["cells"] == 507904 and fine["count"] == 0 and fine["within_w_old"] == 0
     assert fine["confirmed"] == 0
-    assert 0.0 < fine["least_area_ratio"] < 0.001
+    assert 0.0 < fine["least_area_ratio"] < 0.01
     # on the coarse grid nothing turns over, but the map comes close to it
     # on the bisector of the right-angled turn at (500700, 5800310), where
     # the gradient lines from the two arms converge (a crease)
@@ -139,9 +141,12 @@ def test_parallel_legs_with_the_flow_model_kept_in_place(tmp_path, option):
     c = r["corridor_intrusions"]
     # paper: 37 intrusions, 386 folds; legs moved apart (the default): 2
     assert c["count"] == 13 and c["moved_out"] == 229
-    # all 13 lie between the legs, where the flow has no room to push
+    # all 13 lie between the legs, where the flow has no room to push:
+    # none moves by more than 15 mm
     assert c["not_moved"] == 13
-    assert all(p["moved"] == 0.0 and p["d_after"] == p["d_before"] for p in c["first"])
+    assert all(p["moved"] <= 0.015 and abs(p["d_after"] - p["d_before"]) <= 0.015
+               for p in c["first"])
+    assert sum(p["moved"] == 0.0 for p in c["first"]) == 10
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
     assert r["close_legs"] == {"runs": 0, "moved_apart": 0, "pieces": 0,
@@ -181,22 +186,22 @@ def test_munich_with_the_flow_model(tmp_path):
     # 2 polygons made invalid; without the zoom of its 77-degree turn
     # (-turns none): 35 and 14440 (its 89-degree turn has an arm that bends
     # within the zoom's reach: left to the flow)
-    assert c["count"] == 29 and c["moved_out"] == 14446
-    # every one moved, but not far enough (docs/quality.md): the 19 inside
-    # a right-angled turn by 0.7 to 2.3 m, the 10 at a junction of five
-    # short route pieces by 16.3 to 16.8 m (16.7 to 16.9 m before the
-    # repair's window grew from 3 h to 4 h)
+    assert c["count"] == 27 and c["moved_out"] == 14448
+    # every one moved, but not far enough (docs/quality.md): the 17 inside
+    # a right-angled turn by 3.6 to 9.2 m (19, by 0.7 to 2.3 m, before the
+    # corridor was measured along the gradient lines), the 10 at a junction
+    # of five short route pieces by 16.6 to 17.1 m
     assert c["not_moved"] == 0
     moved = sorted(p["moved"] for p in c["first"])
-    assert moved[0] == pytest.approx(0.699, abs=0.002) and moved[18] < 2.3
-    assert 16.3 < moved[19] and moved[-1] < 16.8
+    assert moved[0] == pytest.approx(3.638, abs=0.002) and moved[16] < 9.2
+    assert 16.6 < moved[17] and moved[-1] < 17.1
     assert r["folds"]["count"] == 0
-    # all 3 lie within W0/2 of the route, under its own symbol (4 and 3
-    # before the caps were smoothed across the gradient lines; 13 and 12
-    # when the blockage cap next to the route mixed in the nodes across it;
-    # 7 and 6 when it took the nodes within centimetres of the route at
-    # full weight)
-    assert r["folds"]["fine"]["count"] == 3 and r["folds"]["fine"]["within_w_old"] == 3
+    # all 4 lie within W0/2 of the route, under its own symbol (3 before the
+    # corridor was measured along the gradient lines; 4 and 3 before the
+    # caps were smoothed across the gradient lines; 13 and 12 when the
+    # blockage cap next to the route mixed in the nodes across it; 7 and 6
+    # when it took the nodes within centimetres of the route at full weight)
+    assert r["folds"]["fine"]["count"] == 4 and r["folds"]["fine"]["within_w_old"] == 4
     # the one at the route vertex (239, -388) does not on its sub-cells:
     # the map bends there so strongly that the 1 m cell's straight-edged
     # image flips while it stays one-to-one
@@ -229,16 +234,21 @@ def test_the_repair_leaves_no_fold_of_its_own_inside_a_turn(tmp_path):
     it, and with a window of 3 h that blend folded two cells of the fine
     grid (1 m) within W0/2 of the route itself, a fold 2 m across. With the
     window of 4 h, and the rounds checking sub-cells of h/4 where the
-    blend reaches beyond 4 h, no cell of either grid folds (docs/quality.md,
-    "The repair's own folds")."""
+    blend reaches beyond 4 h, no cell of either grid folds there
+    (docs/quality.md, "The repair's own folds")."""
     if not MUNICH.exists():
         pytest.skip("no shared Munich data")
     route = route_file(tmp_path / "turn.gpkg", MUNICH_TURN, epsg=25832)
     r = report(tmp_path, "-route", route, MUNICH, timeout=120)
     assert r["working_crs"] == "EPSG:25832" and r["route_segments"] == 18
     assert r["folds"]["count"] == 0
-    assert r["folds"]["fine"]["count"] == 0 and r["folds"]["fine"]["within_w_old"] == 0
-    assert r["corridor_intrusions"]["count"] == 22
+    # none in the turn; since the corridor is measured along the gradient
+    # lines, one cell folds under the route's own symbol 85 m from it, at
+    # the sharp turn where the stretch begins
+    fine = r["folds"]["fine"]
+    assert fine["count"] == 1 and fine["within_w_old"] == 1
+    assert all(math.hypot(x - 691645.0, y - 5334519.3) > 50.0 for x, y in fine["first"])
+    assert r["corridor_intrusions"]["count"] == 16
     # one pair of lines that were closer than the densify tolerance before
     assert r["new_crossings"]["count"] == 1 and r["new_crossings"]["closer_than_tolerance"] == 1
     assert r["polygons_made_invalid"]["count"] == 0
@@ -281,7 +291,8 @@ def test_the_repairs_rounds_look_between_the_nodes(tmp_path):
     up to 100 degrees with a mouth. Beyond 4 h of the route the repair's
     rounds warp the sub-cells of h/4 of the cells where the flow bends
     (docs/quality.md, "The repair's own folds", "Folds between the
-    nodes"). What is left: 2 fine cells, both within W0/2 of the route."""
+    nodes"). What is left: 1 fine cell, within W0/2 of the route (2 before
+    the corridor was measured along the gradient lines)."""
     if not MUNICH.exists():
         pytest.skip("no shared Munich data")
     route = route_file(tmp_path / "walk.gpkg", MUNICH_WALK, epsg=25832)
@@ -289,10 +300,10 @@ def test_the_repairs_rounds_look_between_the_nodes(tmp_path):
     assert r["route_segments"] == 63 and r["folds"]["count"] == 0
     assert r["close_legs"]["runs"] == 1 and r["close_legs"]["pieces_moved_apart"] == 2
     fine = r["folds"]["fine"]
-    assert fine["count"] == 2 and fine["within_w_old"] == 2
+    assert fine["count"] == 1 and fine["within_w_old"] == 1
     assert all(math.hypot(x - 691521.3, y - 5334386.9) > 50.0 for x, y in fine["first"])
-    assert r["corridor_intrusions"]["count"] == 1012
-    assert r["new_crossings"]["count"] == r["new_crossings"]["closer_than_tolerance"] == 10
+    assert r["corridor_intrusions"]["count"] == 962
+    assert r["new_crossings"]["count"] == r["new_crossings"]["closer_than_tolerance"] == 12
 
 
 def test_helsinki_with_the_flow_model(tmp_path):
@@ -310,14 +321,13 @@ def test_helsinki_with_the_flow_model(tmp_path):
     # that the flow does not move apart: nearly none of them moves
     assert c["not_moved"] == 1598
     assert r["folds"]["count"] == 0
-    # within W0/2 of the route, under its own symbol (36 along the
-    # carriageways when the blockage cap next to the route mixed in the
-    # nodes across it, 2 while it took the nodes whose level continued
-    # along the gradient stays above 0)
-    assert r["folds"]["fine"]["count"] == 1 and r["folds"]["fine"]["within_w_old"] == 1
-    # real (9 cells of 0.1 m turn over), but smaller than a sub-cell of
-    # 0.25 m
-    assert r["folds"]["fine"]["confirmed"] == 0
+    # nor on the fine grid since the corridor is measured along the
+    # gradient lines (1 before, within W0/2 of the route, 9 cells of 0.1 m
+    # turned over; 36 along the carriageways when the blockage cap next to
+    # the route mixed in the nodes across it, 2 while it took the nodes
+    # whose level continued along the gradient stays above 0)
+    assert r["folds"]["fine"]["count"] == 0 and r["folds"]["fine"]["within_w_old"] == 0
+    assert r["folds"]["fine"]["least_area_ratio"] > 0.05
     # all 4 pairs and the polygon (a 2 mm sliver of way 22466181) were
     # closer than the densify tolerance before (5 pairs while the lines
     # before were tested unprepared: GEOS then found that a ferry way of
@@ -511,10 +521,12 @@ def test_auto_shears_legs_apart_where_the_legs_flow_folds_the_map(tmp_path):
     assert a["corridor_intrusions"]["count"] == 0
     assert a["folds"]["count"] == 0 and a["folds"]["fine"]["count"] == 0
     assert a["new_crossings"]["count"] == 0
-    # moved by the legs' flow: fewer intrusions than in place, but the map folds
+    # moved by the legs' flow: no intrusion either, but the map folds (2
+    # cells and 1 intrusion before the corridor was measured along the
+    # gradient lines)
     assert b["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
                                "pieces_moved_apart": 1, "pieces_sheared": 0}
-    assert b["folds"]["count"] == 2 and b["corridor_intrusions"]["count"] == 1
+    assert b["folds"]["count"] == 1 and b["corridor_intrusions"]["count"] == 0
     assert c["folds"]["count"] == 0 and c["corridor_intrusions"]["count"] == 28
     # half way along, the warped legs are 72 m apart, the ridge where it was
     out = tmp_path / "c.gpkg"
@@ -544,7 +556,8 @@ def test_auto_moves_the_pieces_of_a_run_that_fold_nothing(tmp_path):
                                "pieces_moved_apart": 1, "pieces_sheared": 0}
     assert a["folds"]["count"] == 0 and a["corridor_intrusions"]["count"] == 18
     assert b["close_legs"]["pieces_moved_apart"] == 2
-    assert b["folds"]["count"] == 2 and b["corridor_intrusions"]["count"] == 0
+    # (2 folded cells before the corridor was measured along the lines)
+    assert b["folds"]["count"] == 1 and b["corridor_intrusions"]["count"] == 0
     assert c["close_legs"]["runs"] == 0
     assert c["folds"]["count"] == 0 and c["corridor_intrusions"]["count"] == 41
     rc, _, err = run("-route", route, tmp_path / "d.gpkg", TOWN)
@@ -573,7 +586,8 @@ def test_auto_moves_legs_near_folds_that_are_not_theirs(tmp_path):
     assert k["close_legs"]["runs"] == 0
     assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 2,
                                "pieces_moved_apart": 2, "pieces_sheared": 0}
-    assert a["corridor_intrusions"]["count"] == 2
+    # (2 before the corridor was measured along the gradient lines)
+    assert a["corridor_intrusions"]["count"] == 0
     # the same cells fold, the points' own
     assert a["folds"]["count"] == 16 and a["folds"]["first"] == k["folds"]["first"]
     assert (a["folds"]["first"], a["corridor_intrusions"]["count"]) == \
@@ -590,7 +604,8 @@ def test_the_legs_of_a_narrow_v_shaped_u_turn_are_moved_apart(tmp_path):
     a, b = legs_reports(tmp_path, route, "", "keep")
     assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
                                "pieces_moved_apart": 1, "pieces_sheared": 0}
-    assert a["corridor_intrusions"]["count"] == 4 and a["folds"]["count"] == 0
+    # (4 before the corridor was measured along the gradient lines)
+    assert a["corridor_intrusions"]["count"] == 0 and a["folds"]["count"] == 0
     assert b["corridor_intrusions"]["count"] == 37 and b["folds"]["count"] == 0
     # the same V closed at one vertex is an acute turn of 30 degrees: its
     # arms keep their places (the zoom opens it), 1 intrusion left
@@ -747,13 +762,15 @@ def test_close_legs_along_a_roundabout_keep_it_round(tmp_path):
     assert spreads[(3810307, 160527471)]["spread_after"] < 0.007
     assert rb["max_spread_after"] < 0.007
     assert r["corridor_intrusions"]["count"] == 534
-    # the flow's own folds beside the roundabout, none of the legs': 1 cell of
-    # the coarse grid at the turn north-east of it (unconfirmed); 2 fine
+    # the flow's own folds beside the roundabout, none of the legs': there
+    # was 1 cell of the coarse grid at the turn north-east of it
+    # (unconfirmed); 2 fine
     # cells 29 m beside the diagonal north-east of it, where the flow
     # folds between the repair's nodes with no repair there, until the
     # repair looked at the sub-cells of the cells where the flow bends
-    # (docs/quality.md, "Folds between the nodes")
-    assert r["folds"]["count"] == 1 and r["folds"]["confirmed"] == 0
+    # (docs/quality.md, "Folds between the nodes"); since the corridor is
+    # measured along the gradient lines, not that coarse cell either
+    assert r["folds"]["count"] == 0
     assert r["folds"]["fine"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"]["count"] == 0
@@ -796,16 +813,16 @@ def test_a_roundabout_with_something_on_its_island_is_enlarged(tmp_path):
     "Roundabouts"); one cell of the fine grid still did, 70 m from the
     ring, until the repair looked at the sub-cells where the flow bends
     (docs/quality.md, "Folds between the nodes"), and since the repair's
-    window grew from 3 h to 4 h ("The repair's own folds") one does, 27 m
-    from the centre, between the kept island and the moved ring."""
+    window grew from 3 h to 4 h ("The repair's own folds") one did, 27 m
+    from the centre, between the kept island and the moved ring, until the
+    corridor was measured along the gradient lines ("The corridor measured
+    along the lines")."""
     town = tmp_path / "island.gpkg"
     fountain = town_with_island(TOWN, town)
     r = report(tmp_path, "-route_layer", "route", town)
     assert r["corridor_intrusions"]["count"] == 0
     assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
-    assert r["folds"]["fine"]["count"] == 1
-    (x, y), = r["folds"]["fine"]["first"]
-    assert 26.0 < math.hypot(x - 500700.0, y - 5800500.0) < 29.0
+    assert r["folds"]["fine"]["count"] == 0
     assert r["roundabouts"]["count"] == 1
     assert r["roundabouts"]["max_spread_after"] < 0.02  # 0.015: round within 1.5 %
     radii = ring_radii(tmp_path / "out.gpkg", "streets", [68], (500700.0, 5800500.0))
@@ -822,18 +839,19 @@ def test_a_roundabout_with_something_on_its_island_is_enlarged(tmp_path):
 def test_munich_gaertnerplatz_enlarged(tmp_path):
     """The Gärtnerplatz ring enlarged (the default): its island's paths and
     lawns, inside the corridor when the ring keeps its radius (535 samples
-    with -roundabouts keep), leave it but for 34; the ring moves out by
+    with -roundabouts keep), leave it but for 35; the ring moves out by
     16 m and is rounder than before."""
     if not MUNICH.exists():
         pytest.skip("no shared Munich data")
     r = report(tmp_path, "-route", MUNICH, "-route_layer", "lines", "-route_where",
                GAERTNERPLATZ_HALF, MUNICH, timeout=300)
-    assert r["corridor_intrusions"]["count"] == 34
+    # (34 before the corridor was measured along the gradient lines)
+    assert r["corridor_intrusions"]["count"] == 35
     assert r["folds"]["count"] == 0
-    # the fine grid's 4 flipped cells round the enlarged ring: straight-edged
-    # images of a map that bends strongly there; none of their sub-cells of
-    # 0.25 m turns over
-    assert r["folds"]["fine"]["count"] == 4 and r["folds"]["fine"]["confirmed"] == 0
+    # none of the fine grid's cells flips either (4 before, round the
+    # enlarged ring: straight-edged images of a map that bends strongly
+    # there, none of their sub-cells of 0.25 m turned over)
+    assert r["folds"]["fine"]["count"] == 0 and r["folds"]["fine"]["least_area_ratio"] > 0.1
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"]["count"] == 0
     rb = r["roundabouts"]["kept"][0]
