@@ -558,6 +558,38 @@ def test_warp_map_legs_equal_ogrfocusline_legs(qgis_app, town_layer, tmp_path):
                             {k: v[1] for k, v in pois["separate"].items()}) == 0.0
 
 
+def test_warp_map_summary_counts_one_in_the_singular(qgis_app, town_layer, tmp_path):
+    """One sign half way between route_parallel's legs, kept in place: the
+    flow has no room to push it there, and the log counts it in the
+    singular ("1 corridor intrusion"), the rest in the plural."""
+    from osgeo import ogr, osr
+    from qgis.core import QgsProject, QgsVectorLayer
+    path = str(tmp_path / "sign.gpkg")
+    ds = ogr.GetDriverByName("GPKG").CreateDataSource(path)
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(25833)
+    layer = ds.CreateLayer("sign", srs, ogr.wkbPoint)
+    feature = ogr.Feature(layer.GetLayerDefn())
+    feature.SetGeometry(ogr.CreateGeometryFromWkt("POINT (500917.5 5800500)"))
+    layer.CreateFeature(feature)
+    feature = layer = ds = None
+    sign = QgsVectorLayer("%s|layername=sign" % path, "sign", "ogr")
+    assert sign.isValid()
+    QgsProject.instance().addMapLayer(sign, False)
+    log = info_log()
+    run("focusline:warpmap", {
+        "INPUTS": [sign], "ROUTE": town_layer("route_parallel"), "LEGS": "keep",
+        "REPORT": str(tmp_path / "sign.json"), "OUTPUT": str(tmp_path / "out.gpkg")},
+        feedback=log)
+    quality = [line for line in log.lines if line.startswith("Quality: ")]
+    assert len(quality) == 1, log.lines
+    assert quality[0].startswith("Quality: 1 corridor intrusion (0.0 % of the samples")
+    assert "moved out), 0 folded grid cells (" in quality[0]
+    assert quality[0].endswith(", 0 new crossings, 0 polygons made invalid")
+    assert any("Of the intrusions, 1 did not move" in line and "and 0 moved too little" in line
+               for line in log.lines)
+
+
 def test_warp_map_roundabouts_off_equals_ogrfocusline_roundabouts_none(qgis_app, town_layer,
                                                                        tmp_path):
     from qgis.core import QgsApplication
