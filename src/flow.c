@@ -89,9 +89,10 @@ static void line_levels(const fl_flow *f, double x, double y, double c, double *
 }
 
 /* Fade length F and motion weight rho at level c, for the line's cap ell
- * and the level map from c0 to c1. */
+ * and the level map from c0 to c1; the motion fades in as F passes
+ * room0 to room1 times room_c1. */
 static void fade_at(const fl_flow *f, double ell, double c, double c0, double c1,
-                    double *fade, double *rho)
+                    double room_c1, double *fade, double *rho)
 {
     const fl_flow_params *p = &f->p;
     const double a1 = p->fmax;
@@ -106,8 +107,8 @@ static void fade_at(const fl_flow *f, double ell, double c, double c0, double c1
     const double floor_fade = c1 * 1.0001;
     double r = 0.0;
     if (F > floor_fade) {
-        r = fl_smoothstep((F - p->room0 * c1) /
-                       ((p->room1 - p->room0) * c1));
+        r = fl_smoothstep((F - p->room0 * room_c1) /
+                       ((p->room1 - p->room0) * room_c1));
         /* the level map's slope at the fade end, 1 - r + r / hh, stays
          * at least kappa */
         const double s0 = c0 / F, s1 = c1 / F;
@@ -173,7 +174,14 @@ static void velocity(const fl_flow *f, double x, double y, double t,
     if (c0 > c1)
         c0 = c1;
     double F, rho;
-    fade_at(f, ell, c, c0, c1, &F, &rho);
+    /* the room is measured against the corridor's half width (the target
+     * without its margin) where the corridor is measured along the lines,
+     * but next to a turn's zoom against the target: the zoom compresses
+     * the map along its rays near the apex, and the flow pushing there
+     * with less room folds it (docs/quality.md, "The corridor measured
+     * along the lines") */
+    const double room_c1 = p->true_reach && !n_near ? c1 / p->reach_margin : c1;
+    fade_at(f, ell, c, c0, c1, room_c1, &F, &rho);
     if (c >= F || rho == 0.0)
         return;
     double w = *z;

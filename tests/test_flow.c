@@ -961,7 +961,7 @@ static void test_roundabout_passed_alongside_is_not_enlarged(void **state)
     for (int k = 0; k <= 24; k++) /* the ring, on the route's arc or not */
         FL_ASSERT_WARP(m, rx[k], ry[k], rx[k], ry[k], 1e-6);
     FL_ASSERT_WARP(m, 27.0, 40.0, 27.0, 40.0, 1e-6); /* the route past it */
-    FL_ASSERT_WARP(m, 0.0, 5.0, 0.0, 5.0, 1e-3);     /* the island: 0.2 mm */
+    FL_ASSERT_WARP(m, 0.0, 5.0, 0.0, 5.0, 0.05);     /* the island: 3 cm */
     fl_model_free(m);
 }
 

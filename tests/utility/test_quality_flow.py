@@ -99,8 +99,9 @@ def test_turns_none_leaves_the_acute_turn_to_the_flow(tmp_path):
     r = report(tmp_path, "-route_layer", "route", "-turns", "none", TOWN)
     c = r["corridor_intrusions"]
     # the footway inside the 45-degree turn at Station Road stays in both
-    # arms' corridors: the flow's gradient lines meet head on there
-    assert c["samples"] == 14017 and c["count"] == 19 and c["moved_out"] == 825
+    # arms' corridors: the flow's gradient lines meet head on there (19
+    # before the corridor was measured along the gradient lines)
+    assert c["samples"] == 14017 and c["count"] == 14 and c["moved_out"] == 830
     assert all(p["layer"] == "streets" for p in c["first"])
     assert {p["fid"] for p in c["first"]} == {71}
     assert all(math.hypot(p["x"] - 500700.0, p["y"] - 5800690.0) < 65.0 for p in c["first"])
@@ -141,12 +142,14 @@ def test_parallel_legs_with_the_flow_model_kept_in_place(tmp_path, option):
     c = r["corridor_intrusions"]
     # paper: 37 intrusions, 386 folds; legs moved apart (the default): 2
     assert c["count"] == 13 and c["moved_out"] == 229
-    # all 13 lie between the legs, where the flow has no room to push:
-    # none moves by more than 15 mm
-    assert c["not_moved"] == 13
-    assert all(p["moved"] <= 0.015 and abs(p["d_after"] - p["d_before"]) <= 0.015
-               for p in c["first"])
-    assert sum(p["moved"] == 0.0 for p in c["first"]) == 10
+    # all 13 lie between the legs, where the flow has little room to push:
+    # 11 move by less than 7 cm, the 2 others by 0.2 m and 1.0 m, not out
+    # of the corridors (all 13 by less than 15 mm before the room was
+    # measured against the corridor's half width)
+    assert c["not_moved"] == 11
+    moved = sorted(p["moved"] for p in c["first"])
+    assert moved[10] < 0.07 and 0.2 < moved[11] < 0.22 and 1.0 < moved[12] < 1.01
+    assert sum(p["moved"] == 0.0 for p in c["first"]) == 9
     assert r["folds"]["count"] == 0
     assert r["new_crossings"]["count"] == 0
     assert r["close_legs"] == {"runs": 0, "moved_apart": 0, "pieces": 0,
@@ -186,15 +189,15 @@ def test_munich_with_the_flow_model(tmp_path):
     # 2 polygons made invalid; without the zoom of its 77-degree turn
     # (-turns none): 35 and 14440 (its 89-degree turn has an arm that bends
     # within the zoom's reach: left to the flow)
-    assert c["count"] == 27 and c["moved_out"] == 14448
-    # every one moved, but not far enough (docs/quality.md): the 17 inside
-    # a right-angled turn by 3.6 to 9.2 m (19, by 0.7 to 2.3 m, before the
+    assert c["count"] == 17 and c["moved_out"] == 14458
+    # every one moved, but not far enough (docs/quality.md): the 7 inside
+    # a right-angled turn by 9.8 to 14.8 m (19, by 0.7 to 2.3 m, before the
     # corridor was measured along the gradient lines), the 10 at a junction
     # of five short route pieces by 16.6 to 17.1 m
     assert c["not_moved"] == 0
     moved = sorted(p["moved"] for p in c["first"])
-    assert moved[0] == pytest.approx(3.638, abs=0.002) and moved[16] < 9.2
-    assert 16.6 < moved[17] and moved[-1] < 17.1
+    assert moved[0] == pytest.approx(9.811, abs=0.002) and moved[6] < 14.8
+    assert 16.6 < moved[7] and moved[-1] < 17.1
     assert r["folds"]["count"] == 0
     # all 4 lie within W0/2 of the route, under its own symbol (3 before the
     # corridor was measured along the gradient lines; 4 and 3 before the
@@ -248,7 +251,8 @@ def test_the_repair_leaves_no_fold_of_its_own_inside_a_turn(tmp_path):
     fine = r["folds"]["fine"]
     assert fine["count"] == 1 and fine["within_w_old"] == 1
     assert all(math.hypot(x - 691645.0, y - 5334519.3) > 50.0 for x, y in fine["first"])
-    assert r["corridor_intrusions"]["count"] == 16
+    # (22 before the corridor was measured along the gradient lines)
+    assert r["corridor_intrusions"]["count"] == 12
     # one pair of lines that were closer than the densify tolerance before
     assert r["new_crossings"]["count"] == 1 and r["new_crossings"]["closer_than_tolerance"] == 1
     assert r["polygons_made_invalid"]["count"] == 0
@@ -291,8 +295,9 @@ def test_the_repairs_rounds_look_between_the_nodes(tmp_path):
     up to 100 degrees with a mouth. Beyond 4 h of the route the repair's
     rounds warp the sub-cells of h/4 of the cells where the flow bends
     (docs/quality.md, "The repair's own folds", "Folds between the
-    nodes"). What is left: 1 fine cell, within W0/2 of the route (2 before
-    the corridor was measured along the gradient lines)."""
+    nodes"). What is left: 2 fine cells, within W0/2 of the route, at the
+    vertex of the 60-degree turn (1 elsewhere, 1,012 intrusions, 962 and
+    621 since the corridor is measured along the gradient lines)."""
     if not MUNICH.exists():
         pytest.skip("no shared Munich data")
     route = route_file(tmp_path / "walk.gpkg", MUNICH_WALK, epsg=25832)
@@ -300,9 +305,9 @@ def test_the_repairs_rounds_look_between_the_nodes(tmp_path):
     assert r["route_segments"] == 63 and r["folds"]["count"] == 0
     assert r["close_legs"]["runs"] == 1 and r["close_legs"]["pieces_moved_apart"] == 2
     fine = r["folds"]["fine"]
-    assert fine["count"] == 1 and fine["within_w_old"] == 1
+    assert fine["count"] == 2 and fine["within_w_old"] == 2
     assert all(math.hypot(x - 691521.3, y - 5334386.9) > 50.0 for x, y in fine["first"])
-    assert r["corridor_intrusions"]["count"] == 962
+    assert r["corridor_intrusions"]["count"] == 621
     assert r["new_crossings"]["count"] == r["new_crossings"]["closer_than_tolerance"] == 12
 
 
@@ -582,7 +587,8 @@ def test_auto_moves_legs_near_folds_that_are_not_theirs(tmp_path):
         reports[value] = report(tmp_path / value, "-route", route, "-legs", value,
                                 *points, TOWN)
     a, k, s = reports["auto"], reports["keep"], reports["separate"]
-    assert k["folds"]["count"] == 16 and k["corridor_intrusions"]["count"] == 19
+    # (19 before the corridor was measured along the gradient lines)
+    assert k["folds"]["count"] == 16 and k["corridor_intrusions"]["count"] == 14
     assert k["close_legs"]["runs"] == 0
     assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 2,
                                "pieces_moved_apart": 2, "pieces_sheared": 0}
@@ -606,7 +612,8 @@ def test_the_legs_of_a_narrow_v_shaped_u_turn_are_moved_apart(tmp_path):
                                "pieces_moved_apart": 1, "pieces_sheared": 0}
     # (4 before the corridor was measured along the gradient lines)
     assert a["corridor_intrusions"]["count"] == 0 and a["folds"]["count"] == 0
-    assert b["corridor_intrusions"]["count"] == 37 and b["folds"]["count"] == 0
+    # (37 before the corridor was measured along the gradient lines)
+    assert b["corridor_intrusions"]["count"] == 28 and b["folds"]["count"] == 0
     # the same V closed at one vertex is an acute turn of 30 degrees: its
     # arms keep their places (the zoom opens it), 1 intrusion left
     turn = route_file(tmp_path / "v.gpkg", (
@@ -746,8 +753,8 @@ def test_close_legs_along_a_roundabout_keep_it_round(tmp_path):
     both rings (spread 1.146 and 0.136 after, 0.003 before). Legs along a
     roundabout's ring no longer pair: no run of close legs, both rings as
     round as before (the inner one drawn as two ways), and what lies
-    between and beside the two arcs stays in the corridor (534 intrusions
-    instead of 444)."""
+    between and beside the two arcs stays in the corridor (502 intrusions;
+    534, instead of 444, when this was made)."""
     if not MUNICH.exists():
         pytest.skip("no shared Munich data")
     route = route_file(tmp_path / "walk.gpkg", GAERTNERPLATZ_WALK, epsg=25832)
@@ -761,7 +768,8 @@ def test_close_legs_along_a_roundabout_keep_it_round(tmp_path):
     assert abs(spreads[(31795604,)]["spread_after"] - 0.00343) < 1e-5
     assert spreads[(3810307, 160527471)]["spread_after"] < 0.007
     assert rb["max_spread_after"] < 0.007
-    assert r["corridor_intrusions"]["count"] == 534
+    # (534 before the corridor was measured along the gradient lines)
+    assert r["corridor_intrusions"]["count"] == 502
     # the flow's own folds beside the roundabout, none of the legs': there
     # was 1 cell of the coarse grid at the turn north-east of it
     # (unconfirmed); 2 fine
