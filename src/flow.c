@@ -64,21 +64,15 @@ static void line_levels(const fl_flow *f, double x, double y, double c, double *
                         double *c0, double *c1)
 {
     const fl_flow_params *p = &f->p;
-    const int side = c < 2.0 * p->h;
-    if (!p->true_reach) {
-        *ell = side ? fl_flow_bilinear_side(f, x, y, offsetof(fl_flow_node, ell), p->fmax)
-                    : fl_flow_bilinear(f, x, y, offsetof(fl_flow_node, ell), p->fmax);
-        *c0 = p->c0;
-        *c1 = p->c1;
-        return;
-    }
     const size_t fields[3] = {offsetof(fl_flow_node, ell), offsetof(fl_flow_node, reach0),
                               offsetof(fl_flow_node, reach)};
     const double missing[3] = {p->fmax, p->c0, p->c1};
-    double v[3];
-    fl_flow_bilinear_fields(f, x, y, fields, 3, missing, side, v);
+    /* without true_reach only the cap is read: c0 and c1 are the model's */
+    const int k = p->true_reach ? 3 : 1;
+    double v[3] = {p->fmax, p->c0, p->c1};
+    fl_flow_bilinear_fields(f, x, y, fields, k, missing, c < 2.0 * p->h, v);
     *ell = v[0];
-    for (int m = 1; m < 3; m++) {
+    for (int m = 1; m < k; m++) {
         if (v[m] > missing[m])
             v[m] = missing[m];
         if (v[m] < FL_FLOW_REACH_FLOOR * missing[m])
