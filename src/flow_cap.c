@@ -124,7 +124,9 @@ double fl_flow_trace_cap(const fl_flow *f, double x, double y, int *by_frame,
                 break;
             }
         if (!reached[q]) {
-            reach[q] = lv[n_lv - 1] * target[q] / (arc_x > 0.0 ? arc_x : 1.0);
+            /* in the straight remainder below the last level taken, where
+             * the level is the arc length from the route */
+            reach[q] = target[q];
             reached[q] = 1;
         }
     }
