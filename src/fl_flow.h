@@ -227,6 +227,7 @@ typedef struct fl_flow {
     size_t leg_runs_moved; /* of them, moved apart in whole or in part */
     size_t leg_pieces;     /* the runs' pieces (one ridge segment each) */
     size_t leg_pieces_moved; /* of them, moved apart */
+    size_t leg_pieces_wide;  /* of them, wide pairs' (legs at least W1 apart) */
     long folds_left;       /* grid cells still folded after the repair */
     int repair_rounds;     /* repair iterations used */
     struct fl_flow_memo *memo; /* the exact integrations done while
@@ -347,7 +348,7 @@ fl_status fl_flow_smooth_caps(fl_flow *flow, int n_threads, fl_error *err);
 fl_status fl_flow_smooth_reach(fl_flow *flow, int n_threads, fl_error *err);
 
 /* flow_legs.c: the segments of the ridges between route legs closer than
- * 2 w1 (kind FL_FOCUS_ROUTE, w0 half the narrowest gap along the segment,
+ * 2.75 w1 (kind FL_FOCUS_ROUTE, w0 half the narrowest gap along the segment,
  * w1 the half width 1.8 w1 to move the legs to), but for legs along the
  * rings[0..n_rings) (roundabouts that stay round; borrowed, may be NULL
  * for none). *out is the caller's (free); NULL, 0 when there are none. */
@@ -521,7 +522,14 @@ typedef struct fl_legs_choice {
     int attempt;              /* FL_LEGS_AUTO's try, from 0 (with close
                                * legs, try k takes [1 - 2^-k, 1 - 2^-k-1]
                                * of the set-up's progress); -1: none */
+    int with_wide;            /* 0: the pieces of wide pairs (legs
+                               * farther apart than W1) stay in place
+                               * whatever use says */
 } fl_legs_choice;
+
+/* flow_legs.c: whether a ridge segment of fl_flow_leg_foci is the piece
+ * of a wide pair (legs at least W1 apart). */
+int fl_flow_ridge_wide(const fl_focus *ridge);
 
 /* flow.c: builds the flow model of a model's route with the close legs
  * that legs chooses moved apart; *out is the caller's (fl_flow_free). */

@@ -872,12 +872,18 @@ static size_t chosen_ridges(fl_flow *f, fl_focus *r, size_t *piece_of, size_t n,
     size_t kept = 0, run = 0;
     int run_moved = 0;
     f->leg_runs = f->leg_runs_moved = f->leg_pieces = f->leg_pieces_moved = 0;
+    f->leg_pieces_wide = 0;
     for (size_t k = 0; k < n; k++) {
         if (starts_run(r, k) && k > 0) {
             run++;
             run_moved = 0;
         }
-        const unsigned char use = !choice->use ? 1 : k < choice->n_use ? choice->use[k] : 0;
+        unsigned char use = !choice->use ? 1 : k < choice->n_use ? choice->use[k] : 0;
+        if (fl_flow_ridge_wide(&r[k])) {
+            f->leg_pieces_wide++;
+            if (!choice->with_wide)
+                use = 0;
+        }
         if (use == 1) {
             piece_of[kept] = k;
             r[kept++] = r[k];

@@ -8,7 +8,7 @@
  * sample whose nearest route point farther along the same piece of the
  * route (by more than 1.5 d + w0 in arc length, d the distance: another
  * leg, not the same one round a bend; a hairpin's legs count beyond its
- * half circle, pi d / 2) lies within 2 w1 but not within 2 w0, on a leg
+ * half circle, pi d / 2) lies within FL_LEGS_PAIR w1 but not within 2 w0, on a leg
  * running within 40 degrees of the same or the opposite way (the two
  * sides of a narrow V-shaped U-turn), pairs with it, unless the sample
  * lies beyond an end of the route on that leg (its nearest point is the
@@ -30,6 +30,9 @@
  * model of their own that moves what lies at 0.84 of that gap's half
  * from them to FL_LEGS_APART = 1.8 w1 (room for both corridors and for
  * the route flow's fade between them), and so the legs apart.
+ * Legs up to FL_LEGS_PAIR w1 apart pair; runs of pairs wider than W1
+ * (wide pairs) and of narrower ones are separate runs, so that the
+ * narrower runs and their pieces are the same as without wide pairs.
  */
 #include "fl_flow.h"
 
@@ -51,6 +54,20 @@
  * routes of docs/quality.md: 1.4, 1.7, 1.8 and 1.9 w1 left 9,218, 8,580,
  * 7,694 and 8,708 corridor intrusions. */
 #define FL_LEGS_APART 1.8
+
+/* Legs pair up to this many w1 apart. Pairs wider than W1 = 2 w1 have
+ * room for both corridors, but hardly any for what lies between them:
+ * the route's flow, its level map's slope at the fade end bounded,
+ * leaves samples there 17-20 m from the route (docs/quality.md, "Wide
+ * pairs"). Their runs are apart from those of the narrower pairs, and
+ * -legs auto tries their pieces last (flow_legs_auto.c). */
+#define FL_LEGS_PAIR 2.75
+
+int fl_flow_ridge_wide(const fl_focus *ridge)
+{
+    /* w0 is half the piece's narrowest gap, w1 FL_LEGS_APART w1 */
+    return ridge->w0 * FL_LEGS_APART >= ridge->w1 * (1.0 - 1e-9);
+}
 
 typedef struct sample {
     double x, y;   /* on the route */
@@ -102,7 +119,7 @@ static void pair(sample *a, const fl_focus *route, const double *start,
     for (size_t j = 0; j < n; j++) {
         double t;
         const double d = sqrt(fl_focus_nearest2(&route[j], a->x, a->y, &t));
-        if (!(d < best) || !(d < 2.0 * w1))
+        if (!(d < best) || !(d < FL_LEGS_PAIR * w1))
             continue;
         if (start[j] + t < a->s)
             continue; /* the pair is found from the earlier leg only */
@@ -124,7 +141,7 @@ static void pair(sample *a, const fl_focus *route, const double *start,
         bx = route[j].ax + t * route[j].ux;
         by = route[j].ay + t * route[j].uy;
     }
-    if (best < 2.0 * w1 && best >= 2.0 * w0 &&
+    if (best < FL_LEGS_PAIR * w1 && best >= 2.0 * w0 &&
         !on_ring(rings, n_rings, bx, by, 0.25 * w0)) {
         a->gap = best;
         a->mx = 0.5 * (a->x + bx);
@@ -255,7 +272,9 @@ fl_status fl_flow_leg_foci(const fl_focus *route, size_t n, double w0,
             continue;
         }
         size_t end = i;
+        /* a run's pairs are all wide, or all narrower than W1 */
         while (end + 1 < m && sm[end + 1].gap > 0.0 &&
+               (sm[end + 1].gap >= 2.0 * w1) == (sm[i].gap >= 2.0 * w1) &&
                sm[end + 1].s - sm[end].s < 2.0 * step &&
                hypot(sm[end + 1].mx - sm[end].mx, sm[end + 1].my - sm[end].my) <
                    2.0 * step)

@@ -28,8 +28,10 @@
  * and checked the same way on the report's grid within the shears'
  * reach, against the model without them: the pieces nearest to the cells
  * it folds stay in place, until none folds or none is left.
+ * The pieces of wide pairs (legs at least W1 apart) are left out of all
+ * that and tried last, on a finer grid (check_wide).
  * FL_LEGS_SEPARATE moves every run by the legs' flow and takes the same
- * repair rounds, but keeps what they leave.
+ * repair rounds, but keeps what they leave (wide pairs too).
  */
 #include "fl_flow.h"
 
@@ -161,8 +163,8 @@ static double report_step(const fl_flow *warp)
 /* The cells of the grid of cells of about step over the frame that fold
  * under warp within box, those of skip left out (keys and centres as the
  * job asks). */
-static long box_folds(const fl_flow *warp, double step, const double *box,
-                      int n_threads, const fold_cells *skip, fold_job *job)
+static long box_folds_on(const fl_flow *warp, double step, int exact, const double *box,
+                         int n_threads, const fold_cells *skip, fold_job *job)
 {
     const fl_frame *fr = &warp->frame;
     const double w = fr->xmax - fr->xmin, h = fr->ymax - fr->ymin;
@@ -170,8 +172,8 @@ static long box_folds(const fl_flow *warp, double step, const double *box,
     job->flow = warp;
     job->x0 = fr->xmin;
     job->y0 = fr->ymin;
-    job->gx = w / (double)nx;
-    job->gy = h / (double)ny;
+    job->gx = exact ? step : w / (double)nx;
+    job->gy = exact ? step : h / (double)ny;
     job->skip = skip ? skip->keys : NULL;
     job->n_skip = skip ? skip->n : 0;
     atomic_init(&job->folds, 0);
@@ -184,9 +186,16 @@ static long box_folds(const fl_flow *warp, double step, const double *box,
     return atomic_load(&job->folds);
 }
 
+/* box_folds_on on a grid of cells of about step that spans the frame. */
+static long box_folds(const fl_flow *warp, double step, const double *box,
+                      int n_threads, const fold_cells *skip, fold_job *job)
+{
+    return box_folds_on(warp, step, 0, box, n_threads, skip, job);
+}
+
 /* Into *cells (sorted keys): the cells of box_folds. 0, or -1 when out of
  * memory. */
-static int box_fold_cells(const fl_flow *warp, double step, const double *box,
+static int box_fold_cells(const fl_flow *warp, double step, int exact, const double *box,
                           int n_threads, fold_cells *cells)
 {
     size_t cap = 1024;
@@ -195,7 +204,7 @@ static int box_fold_cells(const fl_flow *warp, double step, const double *box,
         if (!keys)
             return -1;
         fold_job job = {.keys = keys, .max_keys = cap};
-        const long n = box_folds(warp, step, box, n_threads, NULL, &job);
+        const long n = box_folds_on(warp, step, exact, box, n_threads, NULL, &job);
         if ((size_t)n <= cap) {
             qsort(keys, (size_t)n, sizeof *keys, compare_keys);
             cells->keys = keys;
@@ -262,7 +271,7 @@ static int folds_kept(const fl_flow *kept, const fl_flow *moved, int n_threads,
         cells->n = 0;
         return 0;
     }
-    return box_fold_cells(kept, report_step(kept), b, n_threads, cells);
+    return box_fold_cells(kept, report_step(kept), 0, b, n_threads, cells);
 }
 
 /* Repair rounds (fl_flow_repair_around) around what folds near the moved
@@ -391,7 +400,7 @@ static fl_status shear_the_rest(const fl_model *model, int n_threads, unsigned c
     fold_cells before = {NULL, 0};
     int before_known = 0;
     while (any && st == FL_OK) {
-        const fl_legs_choice choice = {1, use, pieces, -1};
+        const fl_legs_choice choice = {1, use, pieces, -1, 0};
         fl_flow *f = NULL;
         st = fl_flow_build_with(model, &choice, n_threads, &f, err);
         if (st != FL_OK)
@@ -399,7 +408,7 @@ static fl_status shear_the_rest(const fl_model *model, int n_threads, unsigned c
         if (f->n_shear && !before_known) {
             double box[4];
             shear_box(f, box);
-            if (box_fold_cells(*out, report_step(*out), box, n_threads, &before) != 0) {
+            if (box_fold_cells(*out, report_step(*out), 0, box, n_threads, &before) != 0) {
                 st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the route's legs");
                 fl_flow_free(f);
                 break;
@@ -424,13 +433,113 @@ static fl_status shear_the_rest(const fl_model *model, int n_threads, unsigned c
     return st;
 }
 
+/* Builds that check_wide tries at most (on the 17 derived routes of
+ * docs/quality.md 2 give the same maps as 8). */
+#define FL_WIDE_ROUNDS 4
+
+/* The box of wide piece r, grown by 3 w1 (w1 = c1). */
+static void wide_box(const fl_focus *r, double c1, double *box)
+{
+    const double grow = 3.0 * c1;
+    box[0] = fmin(r->ax, r->bx) - grow;
+    box[1] = fmin(r->ay, r->by) - grow;
+    box[2] = fmax(r->ax, r->bx) + grow;
+    box[3] = fmax(r->ay, r->by) + grow;
+}
+
+/* Whether a cell folds under h and not under before within box, on the
+ * report's grid of W0/2 or on its fine grid (W0/8 from the frame's
+ * corner): 1 or 0, -1 out of memory. The coarse grid first, and the fine
+ * grid under before only where it folds under h. */
+static int new_folds_in(const fl_flow *h, const fl_flow *before, const double *box,
+                        int n_threads)
+{
+    const double fine = 0.25 * h->p.w0, coarse = report_step(h);
+    fold_cells was = {NULL, 0}, is = {NULL, 0};
+    int found = -1;
+    if (box_fold_cells(before, coarse, 0, box, n_threads, &was) == 0) {
+        fold_job job = {.at = NULL};
+        if (box_folds(h, coarse, box, n_threads, &was, &job) > 0)
+            found = 1;
+        else if (box_fold_cells(h, fine, 1, box, n_threads, &is) == 0) {
+            free(was.keys);
+            was.keys = NULL;
+            found = 0;
+            if (is.n && box_fold_cells(before, fine, 1, box, n_threads, &was) != 0)
+                found = -1;
+            for (size_t k = 0; found == 0 && k < is.n; k++)
+                found = !was.n || !bsearch(&is.keys[k], was.keys, was.n, sizeof *was.keys,
+                                           compare_keys);
+        }
+    }
+    free(was.keys);
+    free(is.keys);
+    return found;
+}
+
+/* The pieces of wide pairs (legs at least W1 apart, flow_legs.c), tried
+ * after the others are chosen (use, n pieces; *out the model chosen
+ * without them): built with every wide piece moved by the legs' flow
+ * and repaired near the legs as the others were, then checked within
+ * 3 w1 of each moved wide piece on the report's fine grid (W0/8) and on
+ * its grid (W0/2), against *out. A wide piece that adds a folded cell
+ * there stays in place, and the model is built again, until none folds
+ * (that build replaces *out) or none is left (*out stays; at most
+ * FL_WIDE_ROUNDS builds). Wide pieces have room for both corridors
+ * before they move, so the move is worth a fold of none: the report's
+ * grid of W0/2 missed folds a few metres wide that a wide piece's move
+ * made (docs/quality.md, "Wide pairs"). */
+static fl_status check_wide(const fl_model *model, int n_threads, unsigned char *use,
+                            size_t pieces, fl_flow **out, fl_error *err)
+{
+    fl_status st = FL_OK;
+    if (!(*out)->leg_pieces_wide)
+        return FL_OK;
+    for (int round = 0; round < FL_WIDE_ROUNDS && st == FL_OK; round++) {
+        const fl_legs_choice choice = {1, use, pieces, -1, 1};
+        fl_flow *h = NULL;
+        st = fl_flow_build_with(model, &choice, n_threads, &h, err);
+        if (st != FL_OK)
+            break;
+        double at[2 * FL_FOLDS_LOOKED_AT];
+        const long folds = folds_near_legs(h, n_threads, NULL, NULL, at, FL_FOLDS_LOOKED_AT);
+        repair_near_legs(h, NULL, at, FL_FOLDS_LOOKED_AT, folds, FL_LEGS_REPAIR_ROUNDS,
+                         n_threads, &st, err);
+        size_t moved = 0, dropped = 0;
+        for (size_t i = 0; i < h->n_ridges && st == FL_OK; i++) {
+            const fl_focus *r = &h->ridges[i];
+            if (!fl_flow_ridge_wide(r))
+                continue;
+            moved++;
+            double box[4];
+            wide_box(r, h->p.c1, box);
+            const int n = new_folds_in(h, *out, box, n_threads);
+            if (n < 0)
+                st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the route's legs");
+            else if (n > 0) {
+                use[h->ridge_piece[i]] = 0;
+                dropped++;
+            }
+        }
+        if (st == FL_OK && moved && !dropped) {
+            fl_flow_free(*out);
+            *out = h;
+            break;
+        }
+        fl_flow_free(h);
+        if (dropped == moved)
+            break; /* none left to move */
+    }
+    return st;
+}
+
 /* The flow as the model asks (the legs chosen, repaired near them). */
 static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
                             fl_error *err)
 {
     *out = NULL;
     if (model->separate_legs != FL_LEGS_AUTO) {
-        const fl_legs_choice choice = {model->separate_legs != FL_LEGS_KEEP, NULL, 0, -1};
+        const fl_legs_choice choice = {model->separate_legs != FL_LEGS_KEEP, NULL, 0, -1, 1};
         fl_status st = fl_flow_build_with(model, &choice, n_threads, out, err);
         if (st == FL_OK && (*out)->legs_flow) {
             /* every run moves: what folds near them is repaired as far as
@@ -455,7 +564,7 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
     fl_flow *in_place = NULL; /* the model with every leg in place, once built */
     fl_status st = FL_OK;
     for (int attempt = 0;; attempt++) {
-        const fl_legs_choice choice = {1, use, pieces, attempt};
+        const fl_legs_choice choice = {1, use, pieces, attempt, 0};
         fl_flow *f = NULL;
         st = fl_flow_build_with(model, &choice, n_threads, &f, err);
         if (st != FL_OK)
@@ -468,7 +577,7 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
             /* once: the cells that fold with every leg in place (where
              * they lay before the move, within the first try's reach,
              * which holds every later one's) are not the moved legs' */
-            const fl_legs_choice none = {0, NULL, 0, -1};
+            const fl_legs_choice none = {0, NULL, 0, -1, 0};
             st = fl_flow_build_with(model, &none, n_threads, &in_place, err);
             if (st == FL_OK && folds_kept(in_place, f, n_threads, &kept) != 0)
                 st = fl_set_error(err, FL_ERR_NO_MEMORY,
@@ -510,6 +619,7 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
              * the one that try would build, but for the legs found */
             in_place->leg_runs = f->leg_runs;
             in_place->leg_pieces = f->leg_pieces;
+            in_place->leg_pieces_wide = f->leg_pieces_wide;
             *out = in_place;
             in_place = NULL;
             fl_flow_free(f);
@@ -519,6 +629,15 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
     }
     if (st == FL_OK && *out && use)
         st = shear_the_rest(model, n_threads, use, pieces, out, err);
+    if (st == FL_OK && *out && !use && pieces) {
+        use = malloc(pieces);
+        if (!use)
+            st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the route's legs");
+        else
+            memset(use, 1, pieces);
+    }
+    if (st == FL_OK && *out && use)
+        st = check_wide(model, n_threads, use, pieces, out, err);
     fl_flow_free(in_place);
     free(use);
     free(kept.keys);

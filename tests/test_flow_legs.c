@@ -140,12 +140,48 @@ static void test_legs_along_a_roundabout_stay(void **state)
     free(ridges);
 }
 
+static void test_wide_pairs_make_runs_of_their_own(void **state)
+{
+    (void)state;
+    /* a V whose legs are 30 m apart at its connecting leg and 54 m at its
+     * open end: they pass W1 = 40 m 167 m from the open end */
+    const double x[4] = {0.0, 400.0, 400.0, 0.0}, y[4] = {0.0, 0.0, 30.0, 54.0};
+    size_t n = 0;
+    fl_focus *ridges = ridges_of(x, y, 4, &n);
+    assert_true(n >= 2);
+    int wide = 0, narrow = 0;
+    for (size_t k = 0; k < n; k++) {
+        const int w = fl_flow_ridge_wide(&ridges[k]);
+        wide += w;
+        narrow += !w;
+        /* wide: the narrowest gap along the piece at least W1 */
+        assert_int_equal(w, 2.0 * ridges[k].w0 >= 2.0 * HALF_NEW);
+        assert_true(2.0 * ridges[k].w0 < 2.75 * HALF_NEW);
+        /* a run (segments that share their ends) is all wide or all not */
+        if (k > 0 && ridges[k - 1].bx == ridges[k].ax && ridges[k - 1].by == ridges[k].ay)
+            assert_int_equal(fl_flow_ridge_wide(&ridges[k - 1]), w);
+    }
+    assert_true(wide >= 1 && narrow >= 1);
+    free(ridges);
+    /* legs 45 m apart: one wide pair; 56 m apart: none (beyond 2.75 w1) */
+    const double y45[4] = {0.0, 0.0, 45.0, 45.0}, y56[4] = {0.0, 0.0, 56.0, 56.0};
+    ridges = ridges_of(x, y45, 4, &n);
+    assert_int_equal(n, 1);
+    assert_true(fl_flow_ridge_wide(&ridges[0]));
+    FL_ASSERT_NEAR(2.0 * ridges[0].w0, 45.0, 1e-9);
+    free(ridges);
+    ridges = ridges_of(x, y56, 4, &n);
+    assert_int_equal(n, 0);
+    free(ridges);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_a_ridge_ends_where_the_other_leg_ends),
         cmocka_unit_test(test_each_ridge_carries_its_own_gap),
         cmocka_unit_test(test_legs_along_a_roundabout_stay),
+        cmocka_unit_test(test_wide_pairs_make_runs_of_their_own),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

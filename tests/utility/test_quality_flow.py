@@ -303,7 +303,9 @@ def test_the_repairs_rounds_look_between_the_nodes(tmp_path):
     route = route_file(tmp_path / "walk.gpkg", MUNICH_WALK, epsg=25832)
     r = report(tmp_path, "-route", route, MUNICH, timeout=120)
     assert r["route_segments"] == 63 and r["folds"]["count"] == 0
-    assert r["close_legs"]["runs"] == 1 and r["close_legs"]["pieces_moved_apart"] == 2
+    # 3 more runs are wide pairs (legs 40-55 m apart), which stay: moving
+    # them folds the map (1 run before wide pairs, the same map)
+    assert r["close_legs"]["runs"] == 4 and r["close_legs"]["pieces_moved_apart"] == 2
     fine = r["folds"]["fine"]
     assert fine["count"] == 2 and fine["within_w_old"] == 2
     assert all(math.hypot(x - 691521.3, y - 5334386.9) > 50.0 for x, y in fine["first"])
@@ -398,10 +400,22 @@ def test_lines_farther_apart_than_the_tolerance_do_not_cross(tmp_path):
     assert r["new_crossings"]["count"] == 0
 
 
+def warped_legs(out, layer, ridge_x):
+    """The warped vertices of the U-turn route in layer of out left of the
+    ridge x = ridge_x above its connecting leg, and the least distance
+    between them and those right of it."""
+    ds = ogr.Open(str(out))
+    feature = ds.GetLayerByName(layer).GetNextFeature()
+    pts = feature.GetGeometryRef().GetPoints()
+    left = [p for p in pts if p[0] < ridge_x and p[1] > 5800340]
+    right = [p for p in pts if p[0] > ridge_x and p[1] > 5800340]
+    assert left and right
+    return left, min(math.hypot(a[0] - b[0], a[1] - b[1]) for a in left for b in right)
+
+
 @pytest.mark.parametrize("option", [[], ["-legs", "auto"], ["-legs", "separate"],
                                     ["-separate_legs"]])
 def test_separate_legs_moves_close_legs_apart(tmp_path, option):
-    from osgeo import ogr
     r = report(tmp_path, "-route_layer", "route_parallel", *option, TOWN)
     c = r["corridor_intrusions"]
     # with -keep_legs: 13 intrusions, legs 35 m apart; moving them folds
@@ -411,14 +425,8 @@ def test_separate_legs_moves_close_legs_apart(tmp_path, option):
     assert r["folds"]["fine"]["count"] == 0
     assert r["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
                                "pieces_moved_apart": 1, "pieces_sheared": 0}
-    ds = ogr.Open(str(tmp_path / "out.gpkg"))
-    feature = ds.GetLayerByName("route_parallel").GetNextFeature()
-    pts = feature.GetGeometryRef().GetPoints()
     # the legs (x = 900 and 935 before) above the short connecting leg
-    left = [p for p in pts if p[0] < 500917.5 and p[1] > 5800340]
-    right = [p for p in pts if p[0] > 500917.5 and p[1] > 5800340]
-    assert left and right
-    gap = min(math.hypot(a[0] - b[0], a[1] - b[1]) for a in left for b in right)
+    left, gap = warped_legs(tmp_path / "out.gpkg", "route_parallel", 500917.5)
     assert gap >= 40.0  # the new width W1
     # along the legs' middle, each 17.5 m from the ridge (x = 917.5) goes to
     # the level map of the legs' own flow: old width the gap, new width
@@ -431,6 +439,61 @@ def test_separate_legs_moves_close_legs_apart(tmp_path, option):
     assert middle
     for p in middle:
         assert abs(p[0] - (500917.5 - level)) < 0.05
+
+
+def town_with_wide_legs(path, gap):
+    """The demo town with a layer route_wide: route_parallel's U-turn with
+    its legs gap metres apart (x = 500900 and 500900 + gap)."""
+    import shutil
+    shutil.copy(TOWN, path)
+    ds = ogr.Open(str(path), 1)
+    srs = ds.GetLayerByName("route_parallel").GetSpatialRef()
+    lyr = ds.CreateLayer("route_wide", srs, ogr.wkbLineString)
+    x = 500900 + gap
+    f = ogr.Feature(lyr.GetLayerDefn())
+    f.SetGeometry(ogr.CreateGeometryFromWkt(
+        "LINESTRING (500900 5800620,500900 5800310,%r 5800310,%r 5800620)" % (x, x)))
+    lyr.CreateFeature(f)
+    del f, lyr, srs  # before the dataset they belong to
+    ds = None
+    return path
+
+
+@pytest.mark.parametrize("option", [[], ["-legs", "auto"]])
+def test_legs_a_little_farther_apart_than_w1_are_moved_apart(tmp_path, option):
+    # legs 45 m apart, W1 = 40 m: room for both corridors, hardly any for
+    # what lies between them; in place, the route's flow leaves 328 samples
+    # inside the corridor and folds 2 cells of the fine grid (both
+    # confirmed); moved apart (a wide pair, tried last and checked on the
+    # fine grid too), nothing is left inside and nothing folds
+    src = town_with_wide_legs(tmp_path / "wide.gpkg", 45.0)
+    (tmp_path / "keep").mkdir()
+    keep = report(tmp_path / "keep", "-route_layer", "route_wide", "-legs", "keep", src)
+    assert keep["corridor_intrusions"]["count"] == 328
+    assert keep["folds"]["fine"]["count"] == 2
+    assert keep["close_legs"]["runs"] == 0
+    r = report(tmp_path, "-route_layer", "route_wide", *option, src)
+    assert r["corridor_intrusions"]["count"] == 0
+    assert r["folds"]["count"] == 0 and r["folds"]["fine"]["count"] == 0
+    assert r["new_crossings"]["count"] == 0
+    assert r["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
+                               "pieces_moved_apart": 1, "pieces_sheared": 0}
+    _, gap = warped_legs(tmp_path / "out.gpkg", "route_wide", 500922.5)
+    assert gap >= 72.0  # 1.8 W1: each leg 0.9 W1 from the ridge
+
+
+def test_wide_legs_whose_move_folds_the_map_stay(tmp_path):
+    # legs 50 m apart: moved apart, the map folds, so they stay, and the
+    # map is the one with -legs keep
+    src = town_with_wide_legs(tmp_path / "wide.gpkg", 50.0)
+    (tmp_path / "keep").mkdir()
+    keep = report(tmp_path / "keep", "-route_layer", "route_wide", "-legs", "keep", src)
+    r = report(tmp_path, "-route_layer", "route_wide", src)
+    assert r["close_legs"] == {"runs": 1, "moved_apart": 0, "pieces": 1,
+                               "pieces_moved_apart": 0, "pieces_sheared": 0}
+    assert r["corridor_intrusions"] == keep["corridor_intrusions"]
+    assert r["corridor_intrusions"]["count"] == 29
+    assert r["folds"] == keep["folds"]
 
 
 @pytest.mark.parametrize("option, name", [
@@ -590,8 +653,12 @@ def test_auto_moves_legs_near_folds_that_are_not_theirs(tmp_path):
     # (19 before the corridor was measured along the gradient lines)
     assert k["folds"]["count"] == 16 and k["corridor_intrusions"]["count"] == 14
     assert k["close_legs"]["runs"] == 0
-    assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 2,
+    # the V's wide end (legs more than W1 apart) is a wide pair of its own,
+    # which stays: moved too, as -legs separate does, it folds 280 cells
+    # of the fine grid instead of 276 (1 run of 2 pieces before wide pairs)
+    assert a["close_legs"] == {"runs": 2, "moved_apart": 1, "pieces": 3,
                                "pieces_moved_apart": 2, "pieces_sheared": 0}
+    assert a["folds"]["fine"]["count"] == 276 and s["folds"]["fine"]["count"] == 280
     # (2 before the corridor was measured along the gradient lines)
     assert a["corridor_intrusions"]["count"] == 0
     # the same cells fold, the points' own
@@ -608,7 +675,9 @@ def test_the_legs_of_a_narrow_v_shaped_u_turn_are_moved_apart(tmp_path):
     route = route_file(tmp_path / "v_u.gpkg", (
         "LINESTRING (500400 5800320, 500700 5800392, 500700 5800408, 500400 5800480)"))
     a, b = legs_reports(tmp_path, route, "", "keep")
-    assert a["close_legs"] == {"runs": 1, "moved_apart": 1, "pieces": 1,
+    # the V's wide end is a wide pair of its own, which stays: moving it
+    # folds the map (1 run of 1 piece before wide pairs, the same map)
+    assert a["close_legs"] == {"runs": 2, "moved_apart": 1, "pieces": 2,
                                "pieces_moved_apart": 1, "pieces_sheared": 0}
     # (4 before the corridor was measured along the gradient lines)
     assert a["corridor_intrusions"]["count"] == 0 and a["folds"]["count"] == 0
