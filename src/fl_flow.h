@@ -333,7 +333,8 @@ fl_status fl_flow_grid_build(fl_flow *flow, int n_threads, fl_error *err);
  * *by_frame set when the line leaves the frame or the grid below fmax,
  * unblocked. reach (the caller's 2 doubles) receives the levels at which
  * the line is c0 and reach_margin c1 long from the route (a line that
- * ends before: extrapolated at its mean slope), each at most c0, c1. */
+ * ends before: extrapolated at its mean slope, then at most c0 and c1;
+ * the level map takes each at most c0 and c1, flow.c). */
 double fl_flow_trace_cap(const fl_flow *flow, double x, double y, int *by_frame,
                          double *reach);
 /* Smooths the nodes' caps (ell) across the gradient lines away from the
