@@ -349,7 +349,7 @@ fl_status fl_flow_smooth_caps(fl_flow *flow, int n_threads, fl_error *err);
 fl_status fl_flow_smooth_reach(fl_flow *flow, int n_threads, fl_error *err);
 
 /* flow_legs.c: the segments of the ridges between route legs closer than
- * 2.75 w1 (kind FL_FOCUS_ROUTE, w0 half the narrowest gap along the segment,
+ * 3 w1 (kind FL_FOCUS_ROUTE, w0 half the narrowest gap along the segment,
  * w1 the half width 1.8 w1 to move the legs to), but for legs along the
  * rings[0..n_rings) (roundabouts that stay round; borrowed, may be NULL
  * for none). *out is the caller's (free); NULL, 0 when there are none. */

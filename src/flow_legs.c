@@ -60,8 +60,11 @@
  * the route's flow, its level map's slope at the fade end bounded,
  * leaves samples there 17-20 m from the route (docs/quality.md, "Wide
  * pairs"). Their runs are apart from those of the narrower pairs, and
- * -legs auto tries their pieces last (flow_legs_auto.c). */
-#define FL_LEGS_PAIR 2.75
+ * -legs auto tries their pieces last (flow_legs_auto.c). Measured on the
+ * 17 derived routes: pairing up to 2.5, 2.75, 3 and 3.25 w1 left 4,367,
+ * 3,873, 3,700 and 4,043 corridor intrusions, and 56, 47, 39 and 48
+ * folded cells of the report's fine grid. */
+#define FL_LEGS_PAIR 3.0
 
 int fl_flow_ridge_wide(const fl_focus *ridge)
 {

@@ -156,21 +156,26 @@ static void test_wide_pairs_make_runs_of_their_own(void **state)
         narrow += !w;
         /* wide: the narrowest gap along the piece at least W1 */
         assert_int_equal(w, 2.0 * ridges[k].w0 >= 2.0 * HALF_NEW);
-        assert_true(2.0 * ridges[k].w0 < 2.75 * HALF_NEW);
+        assert_true(2.0 * ridges[k].w0 < 3.0 * HALF_NEW);
         /* a run (segments that share their ends) is all wide or all not */
         if (k > 0 && ridges[k - 1].bx == ridges[k].ax && ridges[k - 1].by == ridges[k].ay)
             assert_int_equal(fl_flow_ridge_wide(&ridges[k - 1]), w);
     }
     assert_true(wide >= 1 && narrow >= 1);
     free(ridges);
-    /* legs 45 m apart: one wide pair; 56 m apart: none (beyond 2.75 w1) */
-    const double y45[4] = {0.0, 0.0, 45.0, 45.0}, y56[4] = {0.0, 0.0, 56.0, 56.0};
-    ridges = ridges_of(x, y45, 4, &n);
-    assert_int_equal(n, 1);
-    assert_true(fl_flow_ridge_wide(&ridges[0]));
-    FL_ASSERT_NEAR(2.0 * ridges[0].w0, 45.0, 1e-9);
-    free(ridges);
-    ridges = ridges_of(x, y56, 4, &n);
+    /* legs 45 and 58 m apart: one wide pair; 62 m apart: none (beyond
+     * 3 w1 = 60 m) */
+    const double gaps[2] = {45.0, 58.0};
+    for (int k = 0; k < 2; k++) {
+        const double yk[4] = {0.0, 0.0, gaps[k], gaps[k]};
+        ridges = ridges_of(x, yk, 4, &n);
+        assert_int_equal(n, 1);
+        assert_true(fl_flow_ridge_wide(&ridges[0]));
+        FL_ASSERT_NEAR(2.0 * ridges[0].w0, gaps[k], 1e-9);
+        free(ridges);
+    }
+    const double y62[4] = {0.0, 0.0, 62.0, 62.0};
+    ridges = ridges_of(x, y62, 4, &n);
     assert_int_equal(n, 0);
     free(ridges);
 }

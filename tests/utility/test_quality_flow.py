@@ -303,7 +303,7 @@ def test_the_repairs_rounds_look_between_the_nodes(tmp_path):
     route = route_file(tmp_path / "walk.gpkg", MUNICH_WALK, epsg=25832)
     r = report(tmp_path, "-route", route, MUNICH, timeout=120)
     assert r["route_segments"] == 63 and r["folds"]["count"] == 0
-    # 3 more runs are wide pairs (legs 40-55 m apart), which stay: moving
+    # 3 more runs are wide pairs (legs 40-60 m apart), which stay: moving
     # them folds the map (1 run before wide pairs, the same map)
     assert r["close_legs"]["runs"] == 4 and r["close_legs"]["pieces_moved_apart"] == 2
     fine = r["folds"]["fine"]
@@ -654,11 +654,12 @@ def test_auto_moves_legs_near_folds_that_are_not_theirs(tmp_path):
     assert k["folds"]["count"] == 16 and k["corridor_intrusions"]["count"] == 14
     assert k["close_legs"]["runs"] == 0
     # the V's wide end (legs more than W1 apart) is a wide pair of its own,
-    # which stays: moved too, as -legs separate does, it folds 280 cells
-    # of the fine grid instead of 276 (1 run of 2 pieces before wide pairs)
+    # which stays: moved too, as -legs separate does, it folds 283 cells
+    # of the fine grid instead of 276 (280 while wide pairs reached only
+    # 2.75 w1; 1 run of 2 pieces before wide pairs)
     assert a["close_legs"] == {"runs": 2, "moved_apart": 1, "pieces": 3,
                                "pieces_moved_apart": 2, "pieces_sheared": 0}
-    assert a["folds"]["fine"]["count"] == 276 and s["folds"]["fine"]["count"] == 280
+    assert a["folds"]["fine"]["count"] == 276 and s["folds"]["fine"]["count"] == 283
     # (2 before the corridor was measured along the gradient lines)
     assert a["corridor_intrusions"]["count"] == 0
     # the same cells fold, the points' own
