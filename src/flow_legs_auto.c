@@ -434,7 +434,8 @@ static fl_status shear_the_rest(const fl_model *model, int n_threads, unsigned c
 }
 
 /* Builds that check_wide tries at most (on the 17 derived routes of
- * docs/quality.md 2 give the same maps as 8). */
+ * docs/quality.md 8 give the same maps, with wide pairs up to 2.75 w1
+ * and up to 3 w1). */
 #define FL_WIDE_ROUNDS 4
 
 /* The box of wide piece r, grown by 3 w1 (w1 = c1). */
