@@ -105,6 +105,9 @@ typedef struct fl_flow_params {
                           * 4 h (repair_bend), the repair's rounds also
                           * check the map applied on sub-cells of
                           * h / repair_sub (at most 8; 0: not) */
+    int repair_scan_all; /* the repair looks at every tile in every round,
+                          * not only those its windows reached (the
+                          * reference the tests check that against) */
     double repair_bend;  /* a cell's flow bends when its centre's
                           * displacement is farther than repair_bend h
                           * from the mean of its nodes' */

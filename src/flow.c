@@ -428,6 +428,7 @@ static fl_flow_params params_for(double w0, double w1)
      * (for h = 2 m): it can fold between the nodes with no blend there
      * (docs/quality.md, "Folds between the nodes") */
     p.repair_bend = 0.05;
+    p.repair_scan_all = 0;
     p.repair_iterations = 12;
     p.exact_level = 6.0 * h;
     p.near_r1 = 2.0 * w1;

@@ -38,12 +38,18 @@
  * its nodes' by repair_bend h or more), a cell also counts as folded when
  * one of its sub-cells of h / repair_sub flips under the map applied
  * (fl_flow_route_disp): the next round widens the window around it.
+ * The folded cells are looked for tile by tile on every core, and after
+ * the first look only in the tiles that a round's windows reached: a
+ * round changes k and the reference nowhere else (fold_scan).
  */
 #include "fl_flow.h"
+#include "fl_parallel.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdlib.h>
+#include <string.h>
 
 static double smoothstep(double t)
 {
@@ -256,78 +262,195 @@ static int sub_folded(const fl_flow *f, long i, long j, double x, double y,
     return 0;
 }
 
-/* Collects the centres of the folded cells of both grids. */
-static int find_folds(const fl_flow *f, centres *out)
+/* The repaired images of the corners of the cell of step nodes with
+ * node (i, j), at (x, y), at its lower left corner, counter-clockwise
+ * (quad_folded's order), and the sum of their displacements' absolute
+ * coordinates; 0 where a corner node is missing. */
+static int node_quad(const fl_flow *f, long i, long j, int step, double x, double y,
+                     double p[4][2], double *moved)
+{
+    int all = 1;
+    *moved = 0.0;
+    for (int q = 0; q < 4; q++) {
+        double dx, dy;
+        int ok;
+        node_disp(f, i + step * corner[q][0], j + step * corner[q][1], &dx, &dy, &ok);
+        all &= ok;
+        *moved += fabs(dx) + fabs(dy);
+        p[q][0] = x + (double)step * corner[q][0] * f->p.h + dx;
+        p[q][1] = y + (double)step * corner[q][1] * f->p.h + dy;
+    }
+    return all;
+}
+
+/* The centres of the folded cells of both grids in tile t (a, b), in
+ * the order of its cells; 0 out of memory. */
+static int tile_folds(const fl_flow *f, long t, centres *out)
 {
     const double h = f->p.h;
     const int sub = f->p.repair_sub < SUB_MAX ? f->p.repair_sub : SUB_MAX;
-    out->n = out->n_coarse = 0;
-    for (long t = 0; t < f->ti * f->tj; t++) {
-        if (!f->tiles[t])
-            continue;
-        const long a = t % f->ti, b = t / f->ti;
-        for (long jj = 0; jj < FL_TILE; jj++)
-            for (long ii = 0; ii < FL_TILE; ii++) {
-                const long i = a * FL_TILE + ii, j = b * FL_TILE + jj;
-                if (i >= f->ni - 1 || j >= f->nj - 1)
-                    continue;
-                double x, y, p[4][2], moved = 0.0;
-                int all = 1;
-                fl_flow_node_xy(f, i, j, &x, &y);
-                /* the node grid's cell (i, j) */
-                for (int q = 0; q < 4; q++) {
-                    double dx, dy;
-                    int ok;
-                    node_disp(f, i + corner[q][0], j + corner[q][1], &dx, &dy,
-                              &ok);
-                    all &= ok;
-                    moved += fabs(dx) + fabs(dy);
-                    p[q][0] = x + corner[q][0] * h + dx;
-                    p[q][1] = y + corner[q][1] * h + dy;
-                }
-                const int folded =
-                    all && ((moved > 0.0 && quad_folded(p)) ||
-                            (sub > 0 && sub_folded(f, i, j, x, y, sub)));
-                if (folded && !push(out, x + 0.5 * h, y + 0.5 * h))
-                    return 0;
-                /* the dual cell around node (i, j): centres of the cells
-                 * (i-1, j-1), (i, j-1), (i, j), (i-1, j) */
-                all = 1;
-                moved = 0.0;
-                for (int q = 0; q < 4; q++) {
-                    double dx, dy;
-                    int ok;
-                    const long ci = i - 1 + corner[q][0], cj = j - 1 + corner[q][1];
-                    centre_disp(f, ci, cj, &dx, &dy, &ok);
-                    all &= ok;
-                    moved += fabs(dx) + fabs(dy);
-                    p[q][0] = x + (corner[q][0] - 0.5) * h + dx;
-                    p[q][1] = y + (corner[q][1] - 0.5) * h + dy;
-                }
-                if (all && moved > 0.0 && quad_folded(p) && !push(out, x, y))
-                    return 0;
-                /* the cell of twice the size with node (i, j) at its
-                 * corner: a map can bend enough over 2 h to flip it while
-                 * every cell of h stays upright (a report on a grid of
-                 * 2 h sees that); repaired as far as the rounds go */
-                all = 1;
-                moved = 0.0;
-                for (int q = 0; q < 4; q++) {
-                    double dx, dy;
-                    int ok;
-                    node_disp(f, i + 2 * corner[q][0], j + 2 * corner[q][1], &dx, &dy,
-                              &ok);
-                    all &= ok;
-                    moved += fabs(dx) + fabs(dy);
-                    p[q][0] = x + 2.0 * corner[q][0] * h + dx;
-                    p[q][1] = y + 2.0 * corner[q][1] * h + dy;
-                }
-                if (all && moved > 0.0 && quad_folded(p)) {
-                    if (!push(out, x + h, y + h))
-                        return 0;
-                    out->n_coarse++;
-                }
+    const long a = t % f->ti, b = t / f->ti;
+    for (long jj = 0; jj < FL_TILE; jj++)
+        for (long ii = 0; ii < FL_TILE; ii++) {
+            const long i = a * FL_TILE + ii, j = b * FL_TILE + jj;
+            if (i >= f->ni - 1 || j >= f->nj - 1)
+                continue;
+            double x, y, p[4][2], moved;
+            fl_flow_node_xy(f, i, j, &x, &y);
+            /* the node grid's cell (i, j) */
+            int all = node_quad(f, i, j, 1, x, y, p, &moved);
+            const int folded =
+                all && ((moved > 0.0 && quad_folded(p)) ||
+                        (sub > 0 && sub_folded(f, i, j, x, y, sub)));
+            if (folded && !push(out, x + 0.5 * h, y + 0.5 * h))
+                return 0;
+            /* the dual cell around node (i, j): centres of the cells
+             * (i-1, j-1), (i, j-1), (i, j), (i-1, j) */
+            all = 1;
+            moved = 0.0;
+            for (int q = 0; q < 4; q++) {
+                double dx, dy;
+                int ok;
+                const long ci = i - 1 + corner[q][0], cj = j - 1 + corner[q][1];
+                centre_disp(f, ci, cj, &dx, &dy, &ok);
+                all &= ok;
+                moved += fabs(dx) + fabs(dy);
+                p[q][0] = x + (corner[q][0] - 0.5) * h + dx;
+                p[q][1] = y + (corner[q][1] - 0.5) * h + dy;
             }
+            if (all && moved > 0.0 && quad_folded(p) && !push(out, x, y))
+                return 0;
+            /* the cell of twice the size with node (i, j) at its
+             * corner: a map can bend enough over 2 h to flip it while
+             * every cell of h stays upright (a report on a grid of
+             * 2 h sees that); repaired as far as the rounds go */
+            all = node_quad(f, i, j, 2, x, y, p, &moved);
+            if (all && moved > 0.0 && quad_folded(p)) {
+                if (!push(out, x + h, y + h))
+                    return 0;
+                out->n_coarse++;
+            }
+        }
+    return 1;
+}
+
+/* The repair's scans for folded cells, tile by tile: what each active
+ * tile held at the last scan, and which tiles the rounds since may have
+ * changed. A cell's fold depends on the nodes within 2 of its corner
+ * (the cell, its dual, its cell of 2 h), and a round changes k and the
+ * reference only within its windows, so a tile that no window came near
+ * holds what it held. */
+typedef struct fold_scan {
+    long n_active;
+    long *tiles;           /* the active tiles, in order */
+    long *slot;            /* slot of each tile of the grid, -1: inactive */
+    centres *of;           /* one per active tile */
+    unsigned char *stale;  /* one per active tile: to scan again */
+    long *todo;            /* the stale ones' slots */
+    atomic_int failed;     /* out of memory in a tile's scan */
+} fold_scan;
+
+static void scan_free(fold_scan *sc)
+{
+    for (long k = 0; sc->of && k < sc->n_active; k++)
+        free(sc->of[k].xy);
+    free(sc->of);
+    free(sc->tiles);
+    free(sc->slot);
+    free(sc->stale);
+    free(sc->todo);
+}
+
+/* Every active tile, all stale; 0 out of memory. */
+static int scan_init(const fl_flow *f, fold_scan *sc)
+{
+    const long n_tiles = f->ti * f->tj;
+    *sc = (fold_scan){0};
+    atomic_init(&sc->failed, 0);
+    for (long t = 0; t < n_tiles; t++)
+        sc->n_active += f->tiles[t] != NULL;
+    const size_t n = sc->n_active ? (size_t)sc->n_active : 1;
+    sc->tiles = malloc(n * sizeof *sc->tiles);
+    sc->slot = malloc((size_t)(n_tiles ? n_tiles : 1) * sizeof *sc->slot);
+    sc->of = calloc(n, sizeof *sc->of);
+    sc->stale = malloc(n);
+    sc->todo = malloc(n * sizeof *sc->todo);
+    if (!sc->tiles || !sc->slot || !sc->of || !sc->stale || !sc->todo)
+        return 0;
+    long k = 0;
+    for (long t = 0; t < n_tiles; t++) {
+        sc->slot[t] = f->tiles[t] ? k : -1;
+        if (f->tiles[t])
+            sc->tiles[k++] = t;
+    }
+    memset(sc->stale, 1, n);
+    return 1;
+}
+
+/* Marks stale the tiles that the windows of radius around c's centres
+ * reach, with the 2 nodes on which their cells' folds depend. */
+static void scan_touch(const fl_flow *f, fold_scan *sc, const centres *c,
+                       double radius)
+{
+    const double span = FL_TILE * f->p.h, grow = radius + 3.0 * f->p.h;
+    for (size_t m = 0; m < c->n; m++) {
+        const double cx = c->xy[2 * m], cy = c->xy[2 * m + 1];
+        long a0 = (long)floor((cx - grow - f->x0) / span);
+        long a1 = (long)floor((cx + grow - f->x0) / span);
+        long b0 = (long)floor((cy - grow - f->y0) / span);
+        long b1 = (long)floor((cy + grow - f->y0) / span);
+        a0 = a0 < 0 ? 0 : a0;
+        b0 = b0 < 0 ? 0 : b0;
+        a1 = a1 >= f->ti ? f->ti - 1 : a1;
+        b1 = b1 >= f->tj ? f->tj - 1 : b1;
+        for (long b = b0; b <= b1; b++)
+            for (long a = a0; a <= a1; a++) {
+                const long k = sc->slot[b * f->ti + a];
+                if (k >= 0)
+                    sc->stale[k] = 1;
+            }
+    }
+}
+
+typedef struct folds_job {
+    const fl_flow *f;
+    fold_scan *sc;
+} folds_job;
+
+static void folds_of_tile(void *ctx, size_t i)
+{
+    folds_job *job = ctx;
+    fold_scan *sc = job->sc;
+    const long k = sc->todo[i];
+    sc->of[k].n = sc->of[k].n_coarse = 0;
+    if (!tile_folds(job->f, sc->tiles[k], &sc->of[k]))
+        atomic_store(&sc->failed, 1);
+}
+
+/* Collects the centres of the folded cells of both grids into out, in
+ * the tiles' order (the same on any number of threads): the stale tiles
+ * scanned again on every core, the others as they were; 0 out of
+ * memory. */
+static int find_folds(const fl_flow *f, int n_threads, fold_scan *sc, centres *out)
+{
+    out->n = out->n_coarse = 0;
+    if (f->p.repair_scan_all)
+        memset(sc->stale, 1, (size_t)sc->n_active);
+    size_t n_todo = 0;
+    for (long k = 0; k < sc->n_active; k++)
+        if (sc->stale[k]) {
+            sc->todo[n_todo++] = k;
+            sc->stale[k] = 0;
+        }
+    folds_job job = {f, sc};
+    fl_parallel_for(n_todo, n_threads, folds_of_tile, &job);
+    if (atomic_load(&sc->failed))
+        return 0;
+    for (long k = 0; k < sc->n_active; k++) {
+        for (size_t m = 0; m < sc->of[k].n; m++)
+            if (!push(out, sc->of[k].xy[2 * m], sc->of[k].xy[2 * m + 1]))
+                return 0;
+        out->n_coarse += sc->of[k].n_coarse;
     }
     return 1;
 }
@@ -406,13 +529,19 @@ fl_status fl_flow_repair_around(fl_flow *f, const double *xy, size_t n,
 fl_status fl_flow_repair(fl_flow *f, int n_threads, fl_error *err)
 {
     centres c = {0};
+    fold_scan scan;
+    if (!scan_init(f, &scan)) {
+        scan_free(&scan);
+        return fl_set_error(err, FL_ERR_NO_MEMORY,
+                            "out of memory for the flow model's repair");
+    }
     fl_status st = smooth_all(f, f->p.sigma, 1, n_threads, err);
     if (st == FL_OK)
         st = reference_all(f, REF_START, n_threads, err);
     double r = f->p.r_win;
     f->repair_rounds = 0;
     while (st == FL_OK) {
-        if (!find_folds(f, &c)) {
+        if (!find_folds(f, n_threads, &scan, &c)) {
             st = fl_set_error(err, FL_ERR_NO_MEMORY,
                               "out of memory for the flow model's repair");
             break;
@@ -433,6 +562,7 @@ fl_status fl_flow_repair(fl_flow *f, int n_threads, fl_error *err)
             r = f->p.r_win;
         }
         widen(f, &c, r);
+        scan_touch(f, &scan, &c, r);
         st = reference_all(f, REF_TAKE, n_threads, err);
         r *= 1.5;
         f->repair_rounds++;
@@ -442,5 +572,6 @@ fl_status fl_flow_repair(fl_flow *f, int n_threads, fl_error *err)
     if (st == FL_OK)
         f->folds_left = (long)(c.n - c.n_coarse);
     free(c.xy);
+    scan_free(&scan);
     return st;
 }
