@@ -32,6 +32,9 @@
  * (c0 = 0.84 w0): a sample just outside w0 ends clearly outside w1. */
 #define FL_FLOW_C0_SHARE 0.84
 
+/* log 2, as log(1.0 + exp(-0.0)) gives it (both correctly rounded) */
+#define FL_FLOW_LOG2 0.69314718055994530942
+
 /* The level map's start and target are never taken below this share of
  * c0 and c1. */
 #define FL_FLOW_REACH_FLOOR 0.5
@@ -94,8 +97,17 @@ static void fade_at(const fl_flow *f, double ell, double c, double c0, double c1
     /* the soft minimum m - T log(exp(-(a1 - m) / T) + exp(-(a2 - m) / T)),
      * whose term at the minimum is exp(-0) = 1 */
     const double m = a1 < a2 ? a1 : a2;
-    const double other = a1 < a2 ? exp(-(a2 - m) / p->temper) : exp(-(a1 - m) / p->temper);
-    double F = m - p->temper * log(1.0 + other);
+    const double gap = a1 < a2 ? a2 - m : a1 - m;
+    /* the same values without exp and log where they are known: equal
+     * arguments (an unblocked line: exp(-0) = 1, log 2), and arguments
+     * more than 40 T apart (exp(-40) < 2^-53: 1 + it rounds to 1) */
+    double F;
+    if (gap == 0.0)
+        F = m - p->temper * FL_FLOW_LOG2;
+    else if (gap > 40.0 * p->temper)
+        F = m;
+    else
+        F = m - p->temper * log(1.0 + exp(-gap / p->temper));
     if (F < c)
         F = c;
     const double floor_fade = c1 * 1.0001;
