@@ -341,6 +341,7 @@ static int tile_folds(const fl_flow *f, long t, centres *out)
  * reference only within its windows, so a tile that no window came near
  * holds what it held. */
 typedef struct fold_scan {
+    const fl_flow *f;
     long n_active;
     long *tiles;           /* the active tiles, in order */
     long *slot;            /* slot of each tile of the grid, -1: inactive */
@@ -366,6 +367,7 @@ static int scan_init(const fl_flow *f, fold_scan *sc)
 {
     const long n_tiles = f->ti * f->tj;
     *sc = (fold_scan){0};
+    sc->f = f;
     atomic_init(&sc->failed, 0);
     for (long t = 0; t < n_tiles; t++)
         sc->n_active += f->tiles[t] != NULL;
@@ -412,18 +414,12 @@ static void scan_touch(const fl_flow *f, fold_scan *sc, const centres *c,
     }
 }
 
-typedef struct folds_job {
-    const fl_flow *f;
-    fold_scan *sc;
-} folds_job;
-
 static void folds_of_tile(void *ctx, size_t i)
 {
-    folds_job *job = ctx;
-    fold_scan *sc = job->sc;
+    fold_scan *sc = ctx;
     const long k = sc->todo[i];
     sc->of[k].n = sc->of[k].n_coarse = 0;
-    if (!tile_folds(job->f, sc->tiles[k], &sc->of[k]))
+    if (!tile_folds(sc->f, sc->tiles[k], &sc->of[k]))
         atomic_store(&sc->failed, 1);
 }
 
@@ -442,8 +438,7 @@ static int find_folds(const fl_flow *f, int n_threads, fold_scan *sc, centres *o
             sc->todo[n_todo++] = k;
             sc->stale[k] = 0;
         }
-    folds_job job = {f, sc};
-    fl_parallel_for(n_todo, n_threads, folds_of_tile, &job);
+    fl_parallel_for(n_todo, n_threads, folds_of_tile, sc);
     if (atomic_load(&sc->failed))
         return 0;
     for (long k = 0; k < sc->n_active; k++) {
