@@ -155,15 +155,26 @@ typedef struct fl_flow_turn {
     int by_half;         /* the half zoom (the full one would bend the route) */
 } fl_flow_turn;
 
-/* A roundabout enlarged about its centre (flow_rings.c). */
+/* A roundabout enlarged about its centre (flow_rings.c), or nested
+ * roundabouts about one centre (a path round a fountain inside the ring
+ * of the road), enlarged together. */
+#define FL_FLOW_RING_NEST 4 /* rings in one nest, at most */
 typedef struct fl_flow_ring {
-    double cx, cy;   /* centre of the fitted circle */
+    double cx, cy;   /* centre of the fitted circle (the outermost's) */
     double a;        /* nothing moves up to this radius */
-    double r_lo;     /* the ring's vertices lie between r_lo and r_hi */
-    double r_hi;
-    double delta;    /* the ring moves out by delta */
-    double w0;       /* width of the inner band widened */
+    double r_lo;     /* the outermost ring's vertices lie between r_lo and */
+    double r_hi;     /* r_hi */
+    double delta;    /* each band widened moves what lies beyond by delta */
+    double shift;    /* the outermost ring moves out by shift */
+    double w0;       /* width of each band widened */
     double fade;     /* the shift fades from r_hi to r_hi + fade */
+    int n_ramps;     /* bands widened, from the centre out */
+    double ramp_at[2 * FL_FLOW_RING_NEST - 1]; /* band k spans [at, at + w0] */
+    int ramp_in[2 * FL_FLOW_RING_NEST - 1];    /* 1: a ring's inner side (the
+                                                 slope rises towards the
+                                                 ring), 0: its outer side */
+    int n_nest;      /* rings, the outermost last */
+    double nest_lo[FL_FLOW_RING_NEST], nest_hi[FL_FLOW_RING_NEST];
 } fl_flow_ring;
 
 /* Items with a box by bucket of a uniform grid (flow_index.c): each
@@ -412,6 +423,15 @@ int fl_flow_in_pocket(const fl_flow *flow, double x, double y);
  * has no inside beyond w0 or the map would reach the frame's border. */
 int fl_flow_ring_make(const fl_frame *frame, double cx, double cy, double r_lo,
                       double r_hi, double w0, double w1, fl_flow_ring *out);
+/* The enlargement of n (2 to FL_FLOW_RING_NEST) rings about one centre
+ * (cx, cy), ring k's vertices between lo[k] and hi[k] from it, in
+ * increasing order: each ring's inner band and, but for the outermost's,
+ * its outer band widened from w0 to w1. 0 (out untouched) when the
+ * innermost has no inside beyond w0, two rings lie closer than 2 w0
+ * apart, or the map would reach the frame's border. */
+int fl_flow_ring_make_nest(const fl_frame *frame, double cx, double cy,
+                           const double *lo, const double *hi, int n, double w0,
+                           double w1, fl_flow_ring *out);
 /* Applies the enlargement to (x, y). */
 void fl_flow_ring_map(const fl_flow_ring *g, double *x, double *y);
 /* Whether the enlargement keeps the shape of the route route[0..n) (not

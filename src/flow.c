@@ -782,7 +782,7 @@ static void drop_turns_at_rings(fl_flow *f, double w1)
         for (size_t k = 0; k < f->n_rings && !at_ring; k++) {
             const fl_flow_ring *g = &f->rings[k];
             at_ring = hypot(f->turns[t].vx - g->cx, f->turns[t].vy - g->cy) <
-                      g->r_hi + g->delta + w1;
+                      g->r_hi + g->shift + w1;
         }
         if (!at_ring)
             f->turns[kept++] = f->turns[t];
@@ -790,29 +790,90 @@ static void drop_turns_at_rings(fl_flow *f, double w1)
     f->n_turns = kept;
 }
 
+/* The nest of roundabouts about ring i's centre (cx[i], cy[i]): the
+ * rings j whose centres lie within w0/2 of it and that lie more than
+ * 2 w0 inside it, their radii about that centre taken e farther in and
+ * out for a centre e off it (lo, hi, by radius, ring i last), and their
+ * count with ring i; 0 when no ring lies inside it or more than
+ * FL_FLOW_RING_NEST - 1 do (fl_flow_ring_make_nest checks the rest). */
+static int ring_nest(const fl_model *model, const double *cx, const double *cy,
+                     size_t i, double w0, double *lo, double *hi)
+{
+    const fl_ring *outer = &model->rings[i];
+    int n = 0;
+    size_t pick[FL_FLOW_RING_NEST - 1];
+    for (size_t j = 0; j < model->n_rings; j++) {
+        const double e = hypot(cx[j] - cx[i], cy[j] - cy[i]);
+        const fl_ring *g = &model->rings[j];
+        if (j == i || !(e <= 0.5 * w0) || !(g->r_hi + e + 2.0 * w0 <= outer->r_lo))
+            continue;
+        if (n == FL_FLOW_RING_NEST - 1)
+            return 0;
+        pick[n++] = j;
+    }
+    if (!n)
+        return 0;
+    /* by radius, the innermost first */
+    for (int a = 1; a < n; a++)
+        for (int b = a; b > 0 && model->rings[pick[b]].r_hi < model->rings[pick[b - 1]].r_hi; b--) {
+            const size_t t = pick[b];
+            pick[b] = pick[b - 1];
+            pick[b - 1] = t;
+        }
+    for (int k = 0; k < n; k++) {
+        const size_t j = pick[k];
+        const double e = hypot(cx[j] - cx[i], cy[j] - cy[i]);
+        lo[k] = model->rings[j].r_lo - e;
+        hi[k] = model->rings[j].r_hi + e;
+    }
+    lo[n] = outer->r_lo;
+    hi[n] = outer->r_hi;
+    return n + 1;
+}
+
 /* The enlargements of the model's roundabouts that apply. */
 static fl_status make_rings(fl_flow *f, const fl_model *model,
                             const fl_focus *route, size_t n_route, double w0,
                             double w1, fl_error *err)
 {
-    f->rings = malloc(model->n_rings * sizeof *f->rings);
-    if (!f->rings)
+    f->rings = malloc(2 * model->n_rings * sizeof *f->rings);
+    double *cx = malloc(2 * model->n_rings * sizeof *cx);
+    if (!f->rings || !cx) {
+        free(cx);
         return fl_set_error(err, FL_ERR_NO_MEMORY,
                             "out of memory for the roundabouts");
+    }
+    double *cy = cx + model->n_rings;
+    for (size_t i = 0; i < model->n_rings; i++) {
+        cx[i] = model->rings[i].cx;
+        cy[i] = model->rings[i].cy;
+        if (f->n_points)
+            fl_blend_foci(&f->frame, f->points, f->n_points, &cx[i], &cy[i]);
+        legs_map(f, &cx[i], &cy[i]);
+    }
+    /* rings with others inside them about the same centre (a path round
+     * the island's fountain inside the ring of the road) enlarged
+     * together, where that fits and keeps the route's shape */
+    for (size_t i = 0; i < model->n_rings; i++) {
+        double lo[FL_FLOW_RING_NEST], hi[FL_FLOW_RING_NEST];
+        const int n = ring_nest(model, cx, cy, i, w0, lo, hi);
+        f->n_rings += (size_t)(n && fl_flow_ring_make_nest(&f->frame, cx[i], cy[i], lo, hi, n,
+                                                           w0, w1, &f->rings[f->n_rings]) &&
+                               fl_flow_ring_keeps_route(&f->rings[f->n_rings], route,
+                                                        n_route));
+    }
     for (size_t i = 0; i < model->n_rings; i++) {
         const fl_ring *g = &model->rings[i];
-        double cx = g->cx, cy = g->cy;
-        if (f->n_points)
-            fl_blend_foci(&f->frame, f->points, f->n_points, &cx, &cy);
-        legs_map(f, &cx, &cy);
-        f->n_rings += (size_t)(fl_flow_ring_make(&f->frame, cx, cy, g->r_lo,
+        f->n_rings += (size_t)(fl_flow_ring_make(&f->frame, cx[i], cy[i], g->r_lo,
                                                  g->r_hi, w0, w1,
                                                  &f->rings[f->n_rings]) &&
                                fl_flow_ring_keeps_route(&f->rings[f->n_rings],
                                                         route, n_route));
     }
-    /* of rings whose enlargements meet (a path round the island's
-     * fountain inside the ring of the road), only the largest */
+    free(cx);
+    /* of enlargements that meet (a ring nested in another, where the nest
+     * does not apply), only the largest: a nest before its outermost ring
+     * alone */
     size_t kept = 0;
     for (size_t i = 0; i < f->n_rings; i++) {
         const fl_flow_ring *g = &f->rings[i];

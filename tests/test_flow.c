@@ -722,6 +722,24 @@ static void test_auto_moves_legs_whose_fold_the_repair_undoes(void **state)
     fl_model_free(m);
 }
 
+/* A model (frame +-1000 m) of the route (x, y)[0..n) and the kept line
+ * (kx, ky)[0..nk). */
+static fl_model *route_and_kept_model(const double *x, const double *y, size_t n,
+                                      const double *kx, const double *ky, size_t nk)
+{
+    fl_error err;
+    fl_model *m = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
+    assert_non_null(m);
+    assert_int_equal(fl_model_add_polyline(m, FL_FOCUS_ROUTE, x, sizeof x[0], y,
+                                           sizeof y[0], n, W_OLD, W_NEW, 40.0, NULL,
+                                           &err),
+                     FL_OK);
+    assert_int_equal(fl_model_add_kept_line(m, kx, sizeof kx[0], ky, sizeof ky[0], nk,
+                                            &err),
+                     FL_OK);
+    return m;
+}
+
 /* A 24-gon ring of radius 25 m about the origin, (rx, ry)[0..25) from
  * its bottom point counter-clockwise, and a model whose route comes up a
  * south arm, runs along the ring to its east point and leaves east
@@ -731,7 +749,6 @@ static void test_auto_moves_legs_whose_fold_the_repair_undoes(void **state)
 static fl_model *ring_route_model(double *rx, double *ry, double *x, double *y,
                                   int tangential)
 {
-    fl_error err;
     const double r = 25.0, step = 8.0 * atan(1.0) / 24.0; /* 2 pi / 24 */
     for (int k = 0; k <= 24; k++) {
         rx[k] = r * cos(-2.0 * atan(1.0) + k * step); /* from the bottom */
@@ -747,17 +764,8 @@ static fl_model *ring_route_model(double *rx, double *ry, double *x, double *y,
     } else {
         x[n] = 300.0, y[n++] = 0.0;
     }
-    fl_model *m = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
-    assert_non_null(m);
-    assert_int_equal(fl_model_add_polyline(m, FL_FOCUS_ROUTE, x, sizeof x[0], y,
-                                           sizeof y[0], n, W_OLD, W_NEW, 40.0, NULL,
-                                           &err),
-                     FL_OK);
     /* the rest of the ring, from the east point round to the bottom */
-    assert_int_equal(fl_model_add_kept_line(m, rx + 6, sizeof rx[0], ry + 6,
-                                            sizeof ry[0], 19, &err),
-                     FL_OK);
-    return m;
+    return route_and_kept_model(x, y, n, rx + 6, ry + 6, 19);
 }
 
 static fl_model *ring_model(double *rx, double *ry, double *x, double *y)
@@ -869,6 +877,102 @@ static void test_roundabout_is_enlarged(void **state)
     FL_ASSERT_ERROR(fl_model_add_roundabout(m, rx, sizeof rx[0], bad, sizeof bad[0], 3, &err),
                     err, FL_ERR_NON_FINITE, "vertex 1 is not finite");
     assert_int_equal(fl_model_roundabout_count(m), 1);
+    fl_model_free(m);
+}
+
+/* Two 24-gon rings about the origin, of radius r_in (its centre at
+ * (off, 0)) and 28 m, both roundabouts, and a route that comes up a south
+ * arm onto the outer ring, runs along it to its east point, in along the
+ * x axis to the inner ring, along that to its top and out north; the rest
+ * of both rings kept lines. (ix, iy) and (ox, oy) receive the rings'
+ * vertices. */
+static fl_model *nest_model(double r_in, double off, double *ix, double *iy,
+                            double *ox, double *oy)
+{
+    fl_error err;
+    const double step = 8.0 * atan(1.0) / 24.0, start = -2.0 * atan(1.0);
+    for (int k = 0; k <= 24; k++) {
+        ix[k] = off + r_in * cos(start + k * step);
+        iy[k] = r_in * sin(start + k * step);
+        ox[k] = 28.0 * cos(start + k * step);
+        oy[k] = 28.0 * sin(start + k * step);
+    }
+    double x[16], y[16];
+    size_t n = 0;
+    x[n] = 0.0, y[n++] = -300.0;
+    for (int k = 0; k <= 6; k++) /* the outer ring, bottom to east */
+        x[n] = ox[k], y[n++] = oy[k];
+    for (int k = 6; k <= 12; k++) /* the inner ring, east to top */
+        x[n] = ix[k], y[n++] = iy[k];
+    x[n] = off, y[n++] = 300.0;
+    fl_model *m = route_and_kept_model(x, y, n, ox + 6, oy + 6, 19);
+    double kx[19], ky[19]; /* the inner ring from its top round to its east point */
+    for (int k = 0; k < 19; k++)
+        kx[k] = ix[(12 + k) % 24], ky[k] = iy[(12 + k) % 24];
+    assert_int_equal(fl_model_add_kept_line(m, kx, sizeof kx[0], ky, sizeof ky[0], 19,
+                                            &err),
+                     FL_OK);
+    assert_int_equal(fl_model_add_roundabout(m, ix, sizeof ix[0], iy, sizeof iy[0], 25,
+                                             &err),
+                     FL_OK);
+    assert_int_equal(fl_model_add_roundabout(m, ox, sizeof ox[0], oy, sizeof oy[0], 25,
+                                             &err),
+                     FL_OK);
+    assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_KEEP, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    return m;
+}
+
+/* A path round a fountain (radius 14 m) inside the ring of the road
+ * (28 m), the route along both: the two enlarged together about the
+ * outer one's centre. The inner ring's inner band, its outer band and the
+ * outer ring's inner band each widen from w0 to w1, so the inner ring
+ * moves out by delta = w1 - w0 = 16 m, what lies between the rings by
+ * 2 delta and the outer ring by 3 delta, all along the rays from the
+ * centre: the fountain stays exactly, what lies between the rings ends
+ * w1 from both, both rings stay round, and nothing folds. Alone (before)
+ * the outer ring moved by delta and the inner one not at all. */
+static void test_nested_roundabouts_enlarged_together(void **state)
+{
+    (void)state;
+    const double delta = 0.5 * (W_NEW - W_OLD);
+    double ix[25], iy[25], ox[25], oy[25];
+    fl_model *m = nest_model(14.0, 0.0, ix, iy, ox, oy);
+    for (int k = 0; k < 24; k++) {
+        FL_ASSERT_WARP(m, ix[k], iy[k], ix[k] * (14.0 + delta) / 14.0,
+                       iy[k] * (14.0 + delta) / 14.0, 1e-6);
+        FL_ASSERT_WARP(m, ox[k], oy[k], ox[k] * (28.0 + 3.0 * delta) / 28.0,
+                       oy[k] * (28.0 + 3.0 * delta) / 28.0, 1e-6);
+    }
+    /* the fountain: farther than w0 inside the inner ring's chords */
+    FL_ASSERT_WARP(m, -5.0, 0.0, -5.0, 0.0, 0.0);
+    FL_ASSERT_WARP(m, 3.0, -9.0, 3.0, -9.0, 0.0);
+    /* between the rings, farther than w0 from both: out by 2 delta */
+    FL_ASSERT_WARP(m, -21.0, 0.0, -21.0 - 2.0 * delta, 0.0, 1e-6);
+    FL_ASSERT_WARP(m, 0.0, -20.0, 0.0, -20.0 - 2.0 * delta, 1e-6);
+    /* 2 m outside the inner ring: half of the outer band's widening,
+     * 16 (1 - 0.25) = 12 m on top of delta */
+    FL_ASSERT_WARP(m, -16.0, 0.0, -16.0 - delta - 0.75 * delta, 0.0, 1e-6);
+    assert_int_equal(folded_triangles(m, -150.0, -150.0, 150.5, 150.5, 1.5), 0);
+    long left = -1;
+    fl_model_flow_stats(m, &left, NULL);
+    assert_int_equal(left, 0);
+    fl_model_free(m);
+
+    /* the inner ring 1 m off the outer one's centre: still one nest, the
+     * rays from the outer one's centre */
+    m = nest_model(14.0, 1.0, ix, iy, ox, oy);
+    FL_ASSERT_WARP(m, ox[18], oy[18], ox[18] * (28.0 + 3.0 * delta) / 28.0,
+                   oy[18] * (28.0 + 3.0 * delta) / 28.0, 1e-6);
+    FL_ASSERT_WARP(m, -21.0, 0.0, -21.0 - 2.0 * delta, 0.0, 1e-6);
+    fl_model_free(m);
+
+    /* rings closer than 2 w0 (22 and 28 m): no nest, the outer ring alone
+     * moves out by delta */
+    m = nest_model(22.0, 0.0, ix, iy, ox, oy);
+    FL_ASSERT_WARP(m, ox[18], oy[18], ox[18] * (28.0 + delta) / 28.0,
+                   oy[18] * (28.0 + delta) / 28.0, 1e-6);
     fl_model_free(m);
 }
 
@@ -1627,6 +1731,7 @@ int main(void)
         cmocka_unit_test(test_auto_moves_legs_whose_fold_the_repair_undoes),
         cmocka_unit_test(test_kept_line_stays_like_the_route),
         cmocka_unit_test(test_roundabout_is_enlarged),
+        cmocka_unit_test(test_nested_roundabouts_enlarged_together),
         cmocka_unit_test(test_legs_along_a_round_ring_stay),
         cmocka_unit_test(test_roundabout_passed_alongside_is_not_enlarged),
         cmocka_unit_test(test_curved_route_stays_put),

@@ -818,28 +818,42 @@ GAERTNERPLATZ_WALK = (
 
 
 def test_close_legs_along_a_roundabout_keep_it_round(tmp_path):
-    """The walk runs along two rings of Gärtnerplatz 14 m apart, the path
-    outside its road and the one inside: close legs. Moved apart, they bent
-    both rings (spread 1.146 and 0.136 after, 0.003 before). Legs along a
-    roundabout's ring no longer pair: no run of close legs, both rings as
-    round as before (the inner one drawn as two ways), and what lies
-    between and beside the two arcs stays in the corridor (502 intrusions;
-    534, instead of 444, when this was made)."""
+    """The walk runs along two rings of Gärtnerplatz 14 m apart, the road
+    and the path round the fountain inside it: close legs. Moved apart,
+    they bent both rings (spread 1.146 and 0.136 after, 0.003 before).
+    Legs along a roundabout's ring no longer pair: no run of close legs.
+    The two rings have one centre (0.5 m apart), so they are enlarged
+    together along the rays from it: the path's inner band, its outer
+    band and the road's inner band each widen from w0 to w1, the path
+    moves out by 16 m (14 m to 30 m) and the road by 48 m (28 m to 76 m),
+    and the fountain and what lies between the rings leave the corridor:
+    86 intrusions, where 502 stayed with the road enlarged alone (the
+    path could not be: the radial shift would push the route's arc along
+    the road sideways). Both rings stay round: the path's spread rises
+    from 0.0034 to 0.010 only because the output's densified vertices
+    show the sagitta (0.19 m) of its chords, which the radial shift keeps
+    while the ring doubles."""
     if not MUNICH.exists():
         pytest.skip("no shared Munich data")
     route = route_file(tmp_path / "walk.gpkg", GAERTNERPLATZ_WALK, epsg=25832)
-    r = report(tmp_path, "-route", route, MUNICH, timeout=300)
+    r = report(tmp_path, "-route", route, "-t_srs", "EPSG:25832", MUNICH, timeout=300)
     assert r["working_crs"] == "EPSG:25832" and r["route_segments"] == 25
     assert r["close_legs"]["runs"] == 0 and r["close_legs"]["moved_apart"] == 0
     rb = r["roundabouts"]
     assert rb["count"] == 2
     spreads = {tuple(sorted(f["fid"] for f in k["features"])): k for k in rb["kept"]}
     assert sorted(spreads) == [(3810307, 160527471), (31795604,)]
-    assert abs(spreads[(31795604,)]["spread_after"] - 0.00343) < 1e-5
-    assert spreads[(3810307, 160527471)]["spread_after"] < 0.007
-    assert rb["max_spread_after"] < 0.007
-    # (534 before the corridor was measured along the gradient lines)
-    assert r["corridor_intrusions"]["count"] == 502
+    assert abs(spreads[(31795604,)]["spread_before"] - 0.00343) < 1e-5
+    assert spreads[(31795604,)]["spread_after"] < 0.011
+    assert spreads[(3810307, 160527471)]["spread_after"] < 0.005
+    centre = (691662.98, 5334148.01)  # the road's fitted circle
+    road = ring_radii(tmp_path / "out.gpkg", "lines", [3810307, 160527471], centre)
+    path = ring_radii(tmp_path / "out.gpkg", "lines", [31795604], centre)
+    assert 75.7 < min(road) and max(road) < 76.2  # 27.87-27.97 before
+    assert 29.6 < min(path) and max(path) < 31.0  # 13.86-14.86 before, vertices
+    # (502 with the road alone enlarged; 534 before the corridor was
+    # measured along the gradient lines)
+    assert r["corridor_intrusions"]["count"] == 86
     # the flow's own folds beside the roundabout, none of the legs': there
     # was 1 cell of the coarse grid at the turn north-east of it
     # (unconfirmed); 2 fine
