@@ -4,8 +4,8 @@ grid, from the project's own output.
 
     before_after.py <source.gpkg> <warped.gpkg> <out.png> [title]
 
-Draws the layers streets, buildings, pois and route (or route_parallel)
-when present, and the grid layer of the warped dataset. Needs Debian's
+Draws the layers streets, buildings, pois and route (or route_parallel,
+route_u_turn, route_nested) when present, and the grid layer of the warped dataset. Needs Debian's
 python3-gdal and python3-matplotlib (run with /usr/bin/python3).
 """
 import sys
@@ -40,9 +40,10 @@ def draw(ax, path, title, grid):
         "route": dict(color="#d62728", lw=2.5),
         "route_parallel": dict(color="#ff7f0e", lw=2.5),
         "route_u_turn": dict(color="#d62728", lw=2.5),
+        "route_nested": dict(color="#d62728", lw=2.5),
     }
     for name in ["grid", "buildings", "streets", "route", "route_parallel", "route_u_turn",
-                 "pois"]:
+                 "route_nested", "pois"]:
         layer = ds.GetLayerByName(name)
         if layer is None or (name == "grid" and not grid):
             continue

@@ -3,17 +3,19 @@
 with the paper's model and with the flow model (and the flow with
 -legs keep for the parallel legs, with -turns none for the acute turn),
 zoomed on a route end, on the acute turn, on the roundabout (also with a
-fountain on its island, kept and enlarged), on the parallel legs and on a
+fountain on its island, kept and enlarged, and with a path round the
+fountain that the route runs along too), on the parallel legs and on a
 U-turn whose legs 15 m apart are sheared apart (with -legs keep and
 -legs separate too). Runs ogrfocusline from a build tree.
 
     quality_pictures.py <ogrfocusline> <town.gpkg> <work folder> <images folder> [name ...]
 
 With names (turn, acute_turn, roundabout, parallel_legs,
-roundabout_island, sheared_legs), only those pictures.
+roundabout_island, nested_roundabouts, sheared_legs), only those pictures.
 
 Needs Debian's python3-gdal and python3-matplotlib (/usr/bin/python3).
 """
+import math
 import os
 import subprocess
 import sys
@@ -35,6 +37,8 @@ VIEWS = [
      "parallel legs 35 m apart"),
     ("roundabout_island", "route", (500590, 5800390, 500810, 5800610),
      "the roundabout with a fountain on its island"),
+    ("nested_roundabouts", "route_nested", (500550, 5800350, 500850, 5800650),
+     "a path round the fountain inside the roundabout, both on the route"),
     ("sheared_legs", "route_u_turn", (500330, 5800300, 500780, 5800560),
      "a U-turn with legs 15 m apart"),
 ]
@@ -71,18 +75,65 @@ def town_with_fountain(town, path):
     ds = None
 
 
-def town_with_u_turn(town, path):
-    """A copy of the town whose only route is U_TURN, in a layer
-    route_u_turn (the town's own routes left out)."""
-    from osgeo import gdal, ogr
-    gdal.VectorTranslate(path, town, format="GPKG")
-    ds = ogr.Open(path, 1)
+def without_routes(ds):
+    """Deletes the town's own route layers from ds; their CRS."""
     srs = ds.GetLayerByName("route").GetSpatialRef().Clone()
     for name in ("route", "route_parallel"):
         for k in range(ds.GetLayerCount()):
             if ds.GetLayer(k).GetName() == name:
                 ds.DeleteLayer(k)
                 break
+    return srs
+
+
+def ring_wkt(cx, cy, r, n=24):
+    """A closed n-gon of radius r about (cx, cy), from its east point."""
+    pts = [(cx + r * math.cos(2 * math.pi * k / n), cy + r * math.sin(2 * math.pi * k / n))
+           for k in range(n + 1)]
+    pts[-1] = pts[0]
+    return "LINESTRING (" + ", ".join("%.3f %.3f" % p for p in pts) + ")"
+
+
+def town_with_nested_rings(town, path):
+    """The town with the fountain of town_with_fountain, a footway of
+    radius 12 m round it inside Station Circle (radius 25 m) and, instead
+    of the town's own routes, a route (layer route_nested) up the south
+    arm, along Station Circle's south-east quarter, in along its east arm
+    to the footway, along that to its top and out north: the route runs
+    along both rings."""
+    from osgeo import ogr
+    town_with_fountain(town, path)
+    ds = ogr.Open(path, 1)
+    srs = without_routes(ds)
+    streets = ds.GetLayerByName("streets")
+    f = ogr.Feature(streets.GetLayerDefn())
+    f.SetField("name", "Fountain Path")
+    f.SetField("highway", "footway")
+    f.SetGeometry(ogr.CreateGeometryFromWkt(ring_wkt(500700.0, 5800500.0, 12.0)))
+    streets.CreateFeature(f)
+    station_circle = streets.GetFeature(68)  # referenced while its geometry is read
+    circle = station_circle.GetGeometryRef().GetPoints()
+    # Station Circle's vertices from its bottom round to its east point
+    quarter = [p for p in circle if p[0] >= 500700.0 and p[1] <= 5800500.0]
+    quarter.sort(key=lambda p: math.atan2(p[1] - 5800500.0, p[0] - 500700.0))
+    inner = [(500700.0 + 12.0 * math.cos(math.pi * k / 12),
+              5800500.0 + 12.0 * math.sin(math.pi * k / 12)) for k in range(7)]
+    pts = [(500700.0, 5800310.0)] + quarter + inner + [(500700.0, 5800690.0)]
+    layer = ds.CreateLayer("route_nested", srs, ogr.wkbLineString)
+    f = ogr.Feature(layer.GetLayerDefn())
+    f.SetGeometry(ogr.CreateGeometryFromWkt(
+        "LINESTRING (" + ", ".join("%.3f %.3f" % p for p in pts) + ")"))
+    layer.CreateFeature(f)
+    ds = None
+
+
+def town_with_u_turn(town, path):
+    """A copy of the town whose only route is U_TURN, in a layer
+    route_u_turn (the town's own routes left out)."""
+    from osgeo import gdal, ogr
+    gdal.VectorTranslate(path, town, format="GPKG")
+    ds = ogr.Open(path, 1)
+    srs = without_routes(ds)
     layer = ds.CreateLayer("route_u_turn", srs, ogr.wkbLineString)
     f = ogr.Feature(layer.GetLayerDefn())
     f.SetGeometry(ogr.CreateGeometryFromWkt(U_TURN))
@@ -104,7 +155,9 @@ def main(argv):
     os.makedirs(work, exist_ok=True)
     island = os.path.join(work, "town_island.gpkg")
     u_turn = os.path.join(work, "town_u_turn.gpkg")
-    for path, make in ((island, town_with_fountain), (u_turn, town_with_u_turn)):
+    nested = os.path.join(work, "town_nested.gpkg")
+    for path, make in ((island, town_with_fountain), (u_turn, town_with_u_turn),
+                       (nested, town_with_nested_rings)):
         if os.path.exists(path):
             os.remove(path)
         make(town, path)
@@ -117,6 +170,8 @@ def main(argv):
         source = town
         if name == "roundabout_island":
             panels, source = ISLAND_PANELS, island
+        if name == "nested_roundabouts":
+            panels, source = ISLAND_PANELS, nested
         if name == "sheared_legs":
             panels, source = SHEAR_PANELS, u_turn
         fig, axes = plt.subplots(1, 1 + len(panels), figsize=(4.5 * (1 + len(panels)), 4.8))
