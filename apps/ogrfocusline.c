@@ -89,6 +89,18 @@ static void print_summary(const fl_warp_stats *s, const char *dest)
                     ? "; the others are left to the flow (their zoom would bend the route, "
                       "pass an arm's end, reach the frame's border or meet another zoom)"
                     : "");
+    if (s->n_rings_island && s->blend == FL_BLEND_FLOW)
+        fprintf(stderr,
+                "  roundabouts: %zu kept round, %zu with something on the island, %zu of "
+                "them enlarged%s%s\n",
+                s->n_rings, s->n_rings_island, s->n_rings_enlarged,
+                s->n_rings_together
+                    ? CPLSPrintf(" (%zu together, nested about one centre)", s->n_rings_together)
+                    : "",
+                s->n_rings_enlarged < s->n_rings_island
+                    ? "; the others keep their size (their enlargement would push the route "
+                      "sideways or reach the frame's border)"
+                    : "");
     if (s->has_report) {
         fprintf(stderr,
                 "  quality: %lld corridor intrusion%s (%.1f %% of the samples between "

@@ -441,6 +441,19 @@ FL_API void fl_model_legs_sheared(const fl_model *model, size_t *sheared);
 FL_API void fl_model_turns_stats(const fl_model *model, size_t *acute,
                                  size_t *zoomed, size_t *by_half);
 
+/**
+ * The roundabouts (fl_model_add_roundabout) that the prepared flow model
+ * enlarged about their centre into *enlarged, and of them, into
+ * *together, those enlarged together with others nested about one centre
+ * (a path round a fountain inside the ring of the road; docs/quality.md,
+ * "Nested roundabouts"). The others stay at their size: their
+ * enlargement would push the route sideways or reach the frame's border.
+ * Any pointer may be NULL; both are 0 with the paper's blend and before
+ * fl_model_prepare.
+ */
+FL_API void fl_model_roundabouts_stats(const fl_model *model, size_t *enlarged,
+                                       size_t *together);
+
 /* ------------------------------------------------------------------ */
 /* Warping                                                             */
 /* ------------------------------------------------------------------ */

@@ -110,6 +110,14 @@ typedef struct fl_warp_stats {
     size_t n_turns_zoomed_half; /* of those, by the half zoom */
     size_t n_leg_pieces_sheared; /* of the pieces moved apart, those
                                  * sheared (fl_model_legs_sheared) */
+    size_t n_rings;             /* roundabouts on the route kept round
+                                 * (fl_model_round_ring_count) */
+    size_t n_rings_island;      /* of them, with something on the island
+                                 * (fl_model_roundabout_count) */
+    size_t n_rings_enlarged;    /* of those, enlarged about their centre
+                                 * (fl_model_roundabouts_stats) */
+    size_t n_rings_together;    /* of those, enlarged together with others
+                                 * nested about one centre */
 } fl_warp_stats;
 
 /**

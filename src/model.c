@@ -168,6 +168,21 @@ void fl_model_turns_stats(const fl_model *model, size_t *acute, size_t *zoomed,
     }
 }
 
+void fl_model_roundabouts_stats(const fl_model *model, size_t *enlarged,
+                                size_t *together)
+{
+    const fl_flow *f = model ? model->flow : NULL;
+    size_t all = 0, nested = 0;
+    for (size_t k = 0; f && k < f->n_rings; k++) {
+        all += (size_t)f->rings[k].n_nest;
+        nested += f->rings[k].n_nest > 1 ? (size_t)f->rings[k].n_nest : 0;
+    }
+    if (enlarged)
+        *enlarged = all;
+    if (together)
+        *together = nested;
+}
+
 void fl_model_legs_pieces(const fl_model *model, size_t *pieces, size_t *moved)
 {
     const fl_flow *f = model ? model->flow : NULL;

@@ -1280,9 +1280,12 @@ int fl_quality_write_json(const fl_quality *q, const char *path, const char *sho
         worst_after = fmax(worst_after, fl_ring_spread(rr->ax, rr->ay, rr->na));
     }
     VSIFPrintfL(fp, "  \"roundabouts\": {\n    \"count\": %zu,\n"
+                    "    \"with_island\": %zu,\n    \"enlarged\": %zu,\n"
+                    "    \"enlarged_together\": %zu,\n"
                     "    \"max_spread_before\": %.6f,\n    \"max_spread_after\": %.6f,\n"
                     "    \"kept\": [",
-                n_measured, worst_before, worst_after);
+                n_measured, s->n_rings_island, s->n_rings_enlarged, s->n_rings_together,
+                worst_before, worst_after);
     for (size_t i = 0, k = 0; i < q->n_rings; i++) {
         const struct ring_rec *rr = &q->rings[i];
         if (!rr->n_features)

@@ -882,6 +882,9 @@ static void fill_stats(run *r)
     fl_model_legs_sheared(r->model, &s->n_leg_pieces_sheared);
     fl_model_turns_stats(r->model, &s->n_acute_turns, &s->n_turns_zoomed,
                          &s->n_turns_zoomed_half);
+    s->n_rings = fl_model_round_ring_count(r->model);
+    s->n_rings_island = fl_model_roundabout_count(r->model);
+    fl_model_roundabouts_stats(r->model, &s->n_rings_enlarged, &s->n_rings_together);
     s->damping = r->damping;
     s->densify = r->tolerance;
     s->n_vertices_in = (long long)r->warper.n_vertices_in;

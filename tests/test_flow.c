@@ -862,6 +862,10 @@ static void test_roundabout_is_enlarged(void **state)
     long left = -1;
     fl_model_flow_stats(m, &left, NULL);
     assert_int_equal(left, 0);
+    size_t enlarged = 0, together = 1;
+    fl_model_roundabouts_stats(m, &enlarged, &together);
+    assert_int_equal(enlarged, 1);
+    assert_int_equal(together, 0);
 
     /* bad input: nothing added */
     FL_ASSERT_ERROR(fl_model_add_roundabout(NULL, rx, sizeof rx[0], ry, sizeof ry[0], 3,
@@ -958,6 +962,10 @@ static void test_nested_roundabouts_enlarged_together(void **state)
     long left = -1;
     fl_model_flow_stats(m, &left, NULL);
     assert_int_equal(left, 0);
+    size_t enlarged = 0, together = 0;
+    fl_model_roundabouts_stats(m, &enlarged, &together);
+    assert_int_equal(enlarged, 2);
+    assert_int_equal(together, 2);
     fl_model_free(m);
 
     /* the inner ring 1 m off the outer one's centre: still one nest, the
@@ -973,7 +981,12 @@ static void test_nested_roundabouts_enlarged_together(void **state)
     m = nest_model(22.0, 0.0, ix, iy, ox, oy);
     FL_ASSERT_WARP(m, ox[18], oy[18], ox[18] * (28.0 + delta) / 28.0,
                    oy[18] * (28.0 + delta) / 28.0, 1e-6);
+    fl_model_roundabouts_stats(m, &enlarged, &together);
+    assert_int_equal(enlarged, 1);
+    assert_int_equal(together, 0);
     fl_model_free(m);
+    fl_model_roundabouts_stats(NULL, &enlarged, &together);
+    assert_int_equal(enlarged + together, 0);
 }
 
 /* A route along half of a roundabout's outer path (radius 33 m), across

@@ -8,6 +8,7 @@ import subprocess
 import pytest
 
 from conftest import MUNICH, ROOT, TOWN, TRAUMPFAD, assert_same_layer, features, ogrfocusline
+import ogr_features  # noqa: E402 (tests/, on the path from conftest)
 
 PLUGIN = os.path.join(ROOT, "plugin", "focusline")
 
@@ -438,6 +439,29 @@ def test_warp_map_says_which_acute_turns_were_zoomed(qgis_app, town_layer, tmp_p
     # the demo route's 45-degree turn, zoomed in full (its arms are straight)
     assert "Acute turns: 1 of 1 zoomed (0 of them by half)" in lines
     assert not any("Close legs" in line for line in lines)
+    # Station Circle's island is empty: nothing said of roundabouts
+    assert not any("Roundabouts" in line for line in lines)
+
+
+def test_warp_map_says_which_roundabouts_were_enlarged(qgis_app, tmp_path):
+    """The demo town with a fountain on Station Circle's island: the flow
+    enlarges the ring, and the log says so (nothing is said of roundabouts
+    on the plain demo town, whose island is empty)."""
+    from qgis.core import QgsProject, QgsVectorLayer
+    town = str(tmp_path / "island.gpkg")
+    ogr_features.town_with_island(TOWN, town)
+    layers = {}
+    for name in ("streets", "pois", "route"):
+        layers[name] = QgsVectorLayer(town + "|layername=" + name, name, "ogr")
+        assert layers[name].isValid()
+        QgsProject.instance().addMapLayer(layers[name], False)
+    log = info_log()
+    run("focusline:warpmap", {
+        "INPUTS": [layers["streets"], layers["pois"]], "ROUTE": layers["route"],
+        "REPORT": str(tmp_path / "q.json"), "OUTPUT": str(tmp_path / "q.gpkg")},
+        feedback=log)
+    assert ("Roundabouts: 1 kept round, 1 with something on the island, 1 of them "
+            "enlarged") in log.lines
 
 
 # ---------------------------------------------------------------------------

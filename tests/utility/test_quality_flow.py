@@ -836,11 +836,17 @@ def test_close_legs_along_a_roundabout_keep_it_round(tmp_path):
     if not MUNICH.exists():
         pytest.skip("no shared Munich data")
     route = route_file(tmp_path / "walk.gpkg", GAERTNERPLATZ_WALK, epsg=25832)
-    r = report(tmp_path, "-route", route, "-t_srs", "EPSG:25832", MUNICH, timeout=300)
+    _, err = run_ok("-route", route, "-t_srs", "EPSG:25832", "-report",
+                    tmp_path / "report.json", tmp_path / "out.gpkg", MUNICH, timeout=300)
+    assert ("  roundabouts: 2 kept round, 2 with something on the island, 2 of them "
+            "enlarged (2 together, nested about one centre)\n") in err
+    with open(tmp_path / "report.json", encoding="utf-8") as fh:
+        r = json.load(fh)
     assert r["working_crs"] == "EPSG:25832" and r["route_segments"] == 25
     assert r["close_legs"]["runs"] == 0 and r["close_legs"]["moved_apart"] == 0
     rb = r["roundabouts"]
     assert rb["count"] == 2
+    assert (rb["with_island"], rb["enlarged"], rb["enlarged_together"]) == (2, 2, 2)
     spreads = {tuple(sorted(f["fid"] for f in k["features"])): k for k in rb["kept"]}
     assert sorted(spreads) == [(3810307, 160527471), (31795604,)]
     assert abs(spreads[(31795604,)]["spread_before"] - 0.00343) < 1e-5
@@ -916,6 +922,7 @@ def test_a_roundabout_with_something_on_its_island_is_enlarged(tmp_path):
     assert r["folds"]["count"] == 0 and r["new_crossings"]["count"] == 0
     assert r["folds"]["fine"]["count"] == 0
     assert r["roundabouts"]["count"] == 1
+    assert (r["roundabouts"]["with_island"], r["roundabouts"]["enlarged"]) == (1, 1)
     assert r["roundabouts"]["max_spread_after"] < 0.02  # 0.015: round within 1.5 %
     radii = ring_radii(tmp_path / "out.gpkg", "streets", [68], (500700.0, 5800500.0))
     assert min(radii) > 40.5 and max(radii) < 41.7
@@ -926,6 +933,30 @@ def test_a_roundabout_with_something_on_its_island_is_enlarged(tmp_path):
     keep = report(tmp_path / "keep", "-route_layer", "route", "-roundabouts", "keep", town)
     assert keep["corridor_intrusions"]["count"] == 1
     assert keep["folds"]["count"] == 0
+
+
+def test_a_roundabout_the_route_passes_alongside_keeps_its_size(tmp_path):
+    """The fountain on Station Circle's island, and a route that runs along
+    the ring's south-east quarter and then leaves it north 2 m outside its
+    east point, alongside the ring: the enlargement would push the route
+    there sideways, so the ring keeps its size, and the summary says so."""
+    town = tmp_path / "island.gpkg"
+    town_with_island(TOWN, town)
+    route = route_file(tmp_path / "route.gpkg", (
+        "LINESTRING (500700 5800310, 500700 5800475, 500706.47 5800475.852, "
+        "500712.5 5800478.349, 500717.678 5800482.322, 500721.651 5800487.5, "
+        "500724.148 5800493.53, 500725 5800500, 500727 5800540, 500727 5800800)"))
+    _, err = run_ok("-route", route, "-report", tmp_path / "report.json",
+                    tmp_path / "out.gpkg", town)
+    assert ("  roundabouts: 1 kept round, 1 with something on the island, 0 of them "
+            "enlarged; the others keep their size (their enlargement would push the route "
+            "sideways or reach the frame's border)\n") in err
+    with open(tmp_path / "report.json", encoding="utf-8") as fh:
+        rb = json.load(fh)["roundabouts"]
+    assert (rb["count"], rb["with_island"], rb["enlarged"], rb["enlarged_together"]) == \
+        (1, 1, 0, 0)
+    radii = ring_radii(tmp_path / "out.gpkg", "streets", [68], (500700.0, 5800500.0))
+    assert max(abs(r - 25.0) for r in radii) < 0.05
 
 
 def test_munich_gaertnerplatz_enlarged(tmp_path):

@@ -137,6 +137,17 @@ class WarpMapAlgorithm(FocusLineAlgorithm):
                    "; the others are left to the flow (their zoom would bend the route, "
                    "pass an arm's end, reach the frame's border or meet another zoom)"
                    if turns["zoomed"] < turns["found"] else ""))
+        rings = r.get("roundabouts", {})
+        if rings.get("with_island") and r.get("blend", "flow") == "flow":
+            feedback.pushInfo(
+                "Roundabouts: %d kept round, %d with something on the island, %d of them "
+                "enlarged%s%s"
+                % (rings["count"], rings["with_island"], rings["enlarged"],
+                   " (%d together, nested about one centre)" % rings["enlarged_together"]
+                   if rings.get("enlarged_together") else "",
+                   "; the others keep their size (their enlargement would push the route "
+                   "sideways or reach the frame's border)"
+                   if rings["enlarged"] < rings["with_island"] else ""))
         c = r["corridor_intrusions"]
         def plural(n):
             return "" if n == 1 else "s"
