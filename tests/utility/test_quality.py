@@ -208,7 +208,8 @@ def test_roundabouts_none_counts_the_roundabout_as_any_street(tmp_path):
     c = r["corridor_intrusions"]
     assert c["samples"] == 14114 and c["count"] == 81
     assert c["moved_out"] == 783 and c["samples_between_w_old_and_w_new"] == 864
-    assert r["roundabouts"] == {"count": 0, "max_spread_before": 0.0,
+    assert r["roundabouts"] == {"count": 0, "with_island": 0, "enlarged": 0,
+                                "enlarged_together": 0, "max_spread_before": 0.0,
                                 "max_spread_after": 0.0, "kept": []}
 
 
