@@ -54,8 +54,9 @@
 
 #include <math.h>
 
-/* The ring of the bands ramp_at[0..n_ramps) (set), its outermost ring
- * between r_lo and r_hi: 0 when the map would reach the frame's border. */
+/* Completes g, whose bands (ramp_at[0..n_ramps)) and outermost ring
+ * (r_lo, r_hi) are set: where nothing moves, the outermost ring's shift
+ * and its fade; 0 when the map would reach the frame's border. */
 static int ring_finish(const fl_frame *frame, fl_flow_ring *g)
 {
     g->a = g->ramp_at[0];
