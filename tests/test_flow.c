@@ -928,6 +928,82 @@ static fl_model *nest_model(double r_in, double off, double *ix, double *iy,
     return m;
 }
 
+/* Three 24-gon rings about the origin (radii 10, 24 and 38 m; (x, y)[k]
+ * receives ring k's vertices, the innermost first), all roundabouts, and a
+ * route up a south arm onto the outer ring, along it to its east point,
+ * in along the x axis to the middle ring, along that to its top, in to
+ * the inner ring, along that to its west point and out west; the rest of
+ * each ring kept lines. */
+static fl_model *nest3_model(double x[3][25], double y[3][25])
+{
+    fl_error err;
+    const double radius[3] = {10.0, 24.0, 38.0};
+    const double step = 8.0 * atan(1.0) / 24.0, start = -2.0 * atan(1.0);
+    for (int r = 0; r < 3; r++)
+        for (int k = 0; k <= 24; k++) {
+            x[r][k] = radius[r] * cos(start + k * step);
+            y[r][k] = radius[r] * sin(start + k * step);
+        }
+    double rx[24], ry[24];
+    size_t n = 0;
+    rx[n] = 0.0, ry[n++] = -300.0;
+    for (int k = 0; k <= 6; k++) /* outer, bottom to east */
+        rx[n] = x[2][k], ry[n++] = y[2][k];
+    for (int k = 6; k <= 12; k++) /* middle, east to top */
+        rx[n] = x[1][k], ry[n++] = y[1][k];
+    for (int k = 12; k <= 18; k++) /* inner, top to west */
+        rx[n] = x[0][k], ry[n++] = y[0][k];
+    rx[n] = -300.0, ry[n++] = 0.0;
+    /* the rest of each ring, from where the route leaves it */
+    fl_model *m = route_and_kept_model(rx, ry, n, x[2] + 6, y[2] + 6, 19);
+    const int from[2] = {18, 12};
+    for (int r = 0; r < 2; r++) {
+        double kx[19], ky[19];
+        for (int k = 0; k < 19; k++)
+            kx[k] = x[r][(from[r] + k) % 24], ky[k] = y[r][(from[r] + k) % 24];
+        assert_int_equal(fl_model_add_kept_line(m, kx, sizeof kx[0], ky, sizeof ky[0], 19,
+                                                &err),
+                         FL_OK);
+    }
+    for (int r = 0; r < 3; r++)
+        assert_int_equal(fl_model_add_roundabout(m, x[r], sizeof x[r][0], y[r],
+                                                 sizeof y[r][0], 25, &err),
+                         FL_OK);
+    assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
+    assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_KEEP, &err), FL_OK);
+    assert_int_equal(fl_model_prepare(m, 0, &err), FL_OK);
+    return m;
+}
+
+/* Three nested rings: ring k moves out by (2 k + 1) delta, what lies
+ * between rings k and k + 1 by (2 k + 2) delta, the inside of the
+ * innermost stays, and nothing folds. */
+static void test_three_nested_roundabouts(void **state)
+{
+    (void)state;
+    const double delta = 0.5 * (W_NEW - W_OLD), radius[3] = {10.0, 24.0, 38.0};
+    const double c45 = sqrt(0.5);
+    double x[3][25], y[3][25];
+    fl_model *m = nest3_model(x, y);
+    size_t enlarged = 0, together = 0;
+    fl_model_roundabouts_stats(m, &enlarged, &together);
+    assert_int_equal(enlarged, 3);
+    assert_int_equal(together, 3);
+    for (int r = 0; r < 3; r++)
+        for (int k = 0; k < 24; k += 3) {
+            const double to = (radius[r] + (2 * r + 1) * delta) / radius[r];
+            FL_ASSERT_WARP(m, x[r][k], y[r][k], x[r][k] * to, y[r][k] * to, 1e-6);
+        }
+    FL_ASSERT_WARP(m, 3.0, -2.0, 3.0, -2.0, 0.0);
+    /* south-west, between the rings */
+    FL_ASSERT_WARP(m, -17.0 * c45, -17.0 * c45, -(17.0 + 2.0 * delta) * c45,
+                   -(17.0 + 2.0 * delta) * c45, 1e-6);
+    FL_ASSERT_WARP(m, -31.0 * c45, -31.0 * c45, -(31.0 + 4.0 * delta) * c45,
+                   -(31.0 + 4.0 * delta) * c45, 1e-6);
+    assert_int_equal(folded_triangles(m, -200.0, -200.0, 200.5, 200.5, 1.5), 0);
+    fl_model_free(m);
+}
+
 /* A path round a fountain (radius 14 m) inside the ring of the road
  * (28 m), the route along both: the two enlarged together about the
  * outer one's centre. The inner ring's inner band, its outer band and the
@@ -1745,6 +1821,7 @@ int main(void)
         cmocka_unit_test(test_kept_line_stays_like_the_route),
         cmocka_unit_test(test_roundabout_is_enlarged),
         cmocka_unit_test(test_nested_roundabouts_enlarged_together),
+        cmocka_unit_test(test_three_nested_roundabouts),
         cmocka_unit_test(test_legs_along_a_round_ring_stay),
         cmocka_unit_test(test_roundabout_passed_alongside_is_not_enlarged),
         cmocka_unit_test(test_curved_route_stays_put),
