@@ -297,7 +297,14 @@ FL_API fl_status fl_model_add_kept_line(fl_model *model, const double *x,
  * reach the frame's border, or whose enlargement would push the route
  * sideways where it runs off the ring (a point moved by more than W0/8
  * on a segment more than 45 degrees off the ray from the centre), is left
- * as it is. ogrfocusline finds the
+ * as it is. Rings added that lie one inside the other about one centre
+ * (their circles' centres within W0/4, each ring at least W0 from the
+ * next) are enlarged together about the outermost's centre: each band of
+ * W0/2 facing what lies inside or between them widens to W1/2, so the
+ * innermost moves out by W1/2 - W0/2 and each next one by twice that more
+ * (docs/quality.md, "Nested roundabouts"); of other rings whose
+ * enlargements would meet, only the largest is enlarged
+ * (fl_model_roundabouts_stats tells which). ogrfocusline finds the
  * roundabouts itself (-roundabouts). The paper blend ignores it. Copies
  * nothing but the fitted circle; drops what fl_model_prepare built. Fails,
  * adding nothing, on a NULL model or array, fewer than 3 vertices,
