@@ -423,7 +423,7 @@ int fl_flow_in_pocket(const fl_flow *flow, double x, double y);
  * has no inside beyond w0 or the map would reach the frame's border. */
 int fl_flow_ring_make(const fl_frame *frame, double cx, double cy, double r_lo,
                       double r_hi, double w0, double w1, fl_flow_ring *out);
-/* The enlargement of n (2 to FL_FLOW_RING_NEST) rings about one centre
+/* The enlargement of n (1 to FL_FLOW_RING_NEST) rings about one centre
  * (cx, cy), ring k's vertices between lo[k] and hi[k] from it, in
  * increasing order: each ring's inner band and, but for the outermost's,
  * its outer band widened from w0 to w1. 0 (out untouched) when the
