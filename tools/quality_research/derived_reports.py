@@ -8,6 +8,8 @@ extract, keeps the reports as OUT/TAG/<route>.json and prints, per route
 and in total, intrusions / coarse folded cells (confirmed) / fine folded
 cells (confirmed) / new crossings (closer than the tolerance) / polygons
 made invalid. ONLY=name,name limits the routes, J the parallel runs (2).
+KEEP=1 keeps the outputs as OUT/TAG/<route>.gpkg (pass -conflicts to
+have the intrusions in them, for clusters.py).
 """
 import glob
 import json
@@ -48,7 +50,8 @@ def run(route, tag, extra):
     p = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if p.returncode:
         return name, None, p.stderr.strip()[-400:]
-    os.remove(out)
+    if not os.environ.get("KEEP"):
+        os.remove(out)
     with open(report) as f:
         return name, numbers(json.load(f)), None
 
