@@ -740,6 +740,16 @@ static fl_model *route_and_kept_model(const double *x, const double *y, size_t n
     return m;
 }
 
+/* Asserts what fl_model_roundabouts_stats says of model m (the sentinels
+ * show that it wrote both). */
+static void assert_rings_enlarged(const fl_model *m, size_t enlarged, size_t together)
+{
+    size_t e = 99, t = 99;
+    fl_model_roundabouts_stats(m, &e, &t);
+    assert_int_equal(e, enlarged);
+    assert_int_equal(t, together);
+}
+
 /* A 24-gon ring of radius 25 m about the origin, (rx, ry)[0..25) from
  * its bottom point counter-clockwise, and a model whose route comes up a
  * south arm, runs along the ring to its east point and leaves east
@@ -862,10 +872,7 @@ static void test_roundabout_is_enlarged(void **state)
     long left = -1;
     fl_model_flow_stats(m, &left, NULL);
     assert_int_equal(left, 0);
-    size_t enlarged = 0, together = 1;
-    fl_model_roundabouts_stats(m, &enlarged, &together);
-    assert_int_equal(enlarged, 1);
-    assert_int_equal(together, 0);
+    assert_rings_enlarged(m, 1, 0);
 
     /* bad input: nothing added */
     FL_ASSERT_ERROR(fl_model_add_roundabout(NULL, rx, sizeof rx[0], ry, sizeof ry[0], 3,
@@ -985,10 +992,7 @@ static void test_three_nested_roundabouts(void **state)
     const double c45 = sqrt(0.5);
     double x[3][25], y[3][25];
     fl_model *m = nest3_model(x, y);
-    size_t enlarged = 0, together = 0;
-    fl_model_roundabouts_stats(m, &enlarged, &together);
-    assert_int_equal(enlarged, 3);
-    assert_int_equal(together, 3);
+    assert_rings_enlarged(m, 3, 3);
     for (int r = 0; r < 3; r++)
         for (int k = 0; k < 24; k += 3) {
             const double to = (radius[r] + (2 * r + 1) * delta) / radius[r];
@@ -1038,10 +1042,7 @@ static void test_nested_roundabouts_enlarged_together(void **state)
     long left = -1;
     fl_model_flow_stats(m, &left, NULL);
     assert_int_equal(left, 0);
-    size_t enlarged = 0, together = 0;
-    fl_model_roundabouts_stats(m, &enlarged, &together);
-    assert_int_equal(enlarged, 2);
-    assert_int_equal(together, 2);
+    assert_rings_enlarged(m, 2, 2);
     fl_model_free(m);
 
     /* the inner ring 1 m off the outer one's centre: still one nest, the
@@ -1057,12 +1058,9 @@ static void test_nested_roundabouts_enlarged_together(void **state)
     m = nest_model(22.0, 0.0, ix, iy, ox, oy);
     FL_ASSERT_WARP(m, ox[18], oy[18], ox[18] * (28.0 + delta) / 28.0,
                    oy[18] * (28.0 + delta) / 28.0, 1e-6);
-    fl_model_roundabouts_stats(m, &enlarged, &together);
-    assert_int_equal(enlarged, 1);
-    assert_int_equal(together, 0);
+    assert_rings_enlarged(m, 1, 0);
     fl_model_free(m);
-    fl_model_roundabouts_stats(NULL, &enlarged, &together);
-    assert_int_equal(enlarged + together, 0);
+    assert_rings_enlarged(NULL, 0, 0);
 }
 
 /* A route along half of a roundabout's outer path (radius 33 m), across
