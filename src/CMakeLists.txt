@@ -10,6 +10,7 @@ add_library(focusline SHARED
   smooth_distance.c
   flow_grid.c
   flow_cap.c
+  flow_correct.c
   flow.c
   flow_repair.c
   flow_legs.c

@@ -193,6 +193,9 @@ typedef struct fl_flow_pocket {
     size_t first, n;
 } fl_flow_pocket;
 
+/* flow_correct.c: the corridor's correction's push at one tile's nodes. */
+typedef struct fl_flow_push fl_flow_push;
+
 typedef struct fl_flow {
     fl_flow_params p;
     fl_frame frame;
@@ -244,6 +247,13 @@ typedef struct fl_flow {
     size_t leg_pieces_wide;  /* of them, wide pairs' (legs at least W1 apart) */
     long folds_left;       /* grid cells still folded after the repair */
     int repair_rounds;     /* repair iterations used */
+    fl_focus *moved;       /* the route as the route's map keeps it (moved
+                            * by the legs, turns and roundabouts; without
+                            * the mouths and kept lines) */
+    size_t n_moved;
+    fl_flow_push **push;   /* ti * tj: the corridor's correction
+                            * (flow_correct.c), NULL where it pushes
+                            * nothing; NULL: none */
     struct fl_flow_memo *memo; /* the exact integrations done while
                                 * warping (flow_memo.c), made once the
                                 * flow is built; NULL: none */
@@ -520,6 +530,16 @@ void fl_flow_shear_point(const fl_flow *flow, double *x, double *y);
 /* What comes before the route's map: the focus points, the legs' flow
  * and shears, the turns' zooms and the roundabouts' enlargements. */
 void fl_flow_pre_map(const fl_flow *flow, double *x, double *y);
+
+/* flow_correct.c: measures where the old symbol's edge (orig[0..n_orig),
+ * the route before the warp, borrowed) ends closer than w1 to the moved
+ * route after the route's map, and sets flow->push to push it out. */
+fl_status fl_flow_correct(fl_flow *flow, const fl_focus *orig, size_t n_orig,
+                          int n_threads, fl_error *err);
+/* (x, y), after the route's map, moved by the corridor's correction. */
+void fl_flow_correct_point(const fl_flow *flow, double *x, double *y);
+/* Releases flow->push (and sets it NULL). */
+void fl_flow_push_free(fl_flow *flow);
 
 /* 3 t^2 - 2 t^3 of t clamped to [0, 1]: the smooth step of the flow's
  * fades. */

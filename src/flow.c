@@ -394,6 +394,8 @@ void fl_flow_warp_point(const fl_flow *f, double *x, double *y)
     fl_flow_pre_map(f, x, y);
     if (f->tiles)
         route_map(f, x, y);
+    if (f->push)
+        fl_flow_correct_point(f, x, y);
     if (f->n_free)
         fl_blend_foci(&f->frame, f->free_foci, f->n_free, x, y);
 }
@@ -529,6 +531,8 @@ void fl_flow_free(fl_flow *f)
     fl_flow_box_index_free(&f->pocket_index);
     fl_sdist_free(&f->field);
     fl_flow_memo_free(f->memo);
+    fl_flow_push_free(f);
+    free(f->moved);
     free(f);
 }
 
@@ -1100,6 +1104,16 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
         turns_map(f, &f->rings[k].cx, &f->rings[k].cy);
     if (st == FL_OK && f->n_rings)
         st = move_route_by(f, &route, &n_route, map_by_rings, NULL, err);
+    if (st == FL_OK && n_route && !model->own_widths) {
+        /* the route as the route's map keeps it: the corridor's
+         * correction measures against it */
+        f->moved = malloc(n_route * sizeof *f->moved);
+        if (!f->moved)
+            st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the flow model");
+        else
+            memcpy(f->moved, route, n_route * sizeof *route);
+        f->n_moved = f->moved ? n_route : 0;
+    }
     if (st == FL_OK && n_route && route[0].w1 > route[0].w0)
         st = add_mouths(f, &route, &n_route, err);
     if (st == FL_OK && n_route && model->n_kept)

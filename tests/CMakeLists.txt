@@ -28,17 +28,21 @@ target_sources(test_flow_memo PRIVATE ${PROJECT_SOURCE_DIR}/src/flow_memo.c)
 # The repair's internals, which the library hides: the flow model's
 # sources compiled into the test itself.
 set(FLOW_SOURCES version.c error.c distortion.c frame.c focus_line.c focus_point.c
-    model.c blend.c smooth_distance.c flow_grid.c flow_cap.c flow.c flow_repair.c
+    model.c blend.c smooth_distance.c flow_grid.c flow_cap.c flow_correct.c flow.c flow_repair.c
     flow_legs.c flow_shear.c flow_legs_auto.c flow_graph.c flow_mouths.c flow_rings.c
     flow_turns.c flow_index.c flow_memo.c watch.c parallel.c roundabout.c)
 list(TRANSFORM FLOW_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/src/)
-add_executable(test_flow_repair test_flow_repair.c ${FLOW_SOURCES})
-target_compile_options(test_flow_repair PRIVATE ${FOCUSLINE_WARNINGS})
-target_include_directories(test_flow_repair PRIVATE ${PROJECT_SOURCE_DIR}/src
-                           ${PROJECT_BINARY_DIR}/src)
-target_link_libraries(test_flow_repair PRIVATE PkgConfig::CMOCKA Threads::Threads GDAL::GDAL
-                      ${MATH_LIBRARY})
-add_test(NAME test_flow_repair COMMAND test_flow_repair)
+function(focusline_flow_test name)
+  add_executable(${name} ${name}.c ${FLOW_SOURCES})
+  target_compile_options(${name} PRIVATE ${FOCUSLINE_WARNINGS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src
+                             ${PROJECT_BINARY_DIR}/src)
+  target_link_libraries(${name} PRIVATE PkgConfig::CMOCKA Threads::Threads GDAL::GDAL
+                        ${MATH_LIBRARY})
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+focusline_flow_test(test_flow_repair)
+focusline_flow_test(test_flow_correct)
 focusline_c_test(test_flow_legs)
 target_sources(test_flow_legs PRIVATE ${PROJECT_SOURCE_DIR}/src/flow_legs.c
                ${PROJECT_SOURCE_DIR}/src/focus_line.c ${PROJECT_SOURCE_DIR}/src/frame.c

@@ -7,6 +7,7 @@
  * not fold; the model must be prepared before it warps.
  */
 #include "fl_test.h"
+#include "fl_helsinki_b_piece.h"
 
 #include <stdlib.h>
 
@@ -208,15 +209,7 @@ static void test_hairpin_does_not_fold(void **state)
 static void test_a_corner_casts_no_crease(void **state)
 {
     (void)state;
-    const double x[] = {-85.31, -85.26, -83.53, -83.04, -82.94, -77.3, -74.99, -31.32,
-                        -2.7,   -2.47,  -2.14,  7.17,   7.31,   7.91,  18.33,  52.67,
-                        59.03,  61.72,  61.96,  55.11,  34.22,  17.19, 17.17,  9.53,
-                        9.47,   10.43,  11.42,  13.13};
-    const double y[] = {134.49, 110.59, 97.64, 81.56, 78.29, 78.37, 75.29, 75.96,
-                        76.79,  70.52,  47.25, 47.59, 40.3,  8.52,  9.23,  9.27,
-                        10.77,  0.53,   -0.67, -3.55, -3.67, -3.7,  -9.06, -9.12,
-                        -11.48, -54.2,  -98.0, -163.48};
-    fl_model *m = repaired_model(x, y, sizeof x / sizeof x[0], 12);
+    fl_model *m = repaired_model(helsinki_b_x, helsinki_b_y, HELSINKI_B_N, 12);
     assert_true(folded_triangles(m, 40.0, 40.0, 130.0, 150.0, 0.5) <= 4);
     fl_model_free(m);
 }

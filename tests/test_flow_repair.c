@@ -8,20 +8,10 @@
 
 #include "fl_flow.h"
 #include "fl_internal.h"
+/* after fl_internal.h: its helper looks into the model */
+#include "fl_helsinki_b_piece.h"
 
 #include <stdlib.h>
-
-/* A piece of a route derived from the Helsinki data (helsinki_b, shifted
- * to the origin, as in test_flow.c): its concave corners make the repair
- * work for several rounds. */
-static const double route_x[] = {-85.31, -85.26, -83.53, -83.04, -82.94, -77.3, -74.99,
-                                 -31.32, -2.7,   -2.47,  -2.14,  7.17,   7.31,  7.91,
-                                 18.33,  52.67,  59.03,  61.72,  61.96,  55.11, 34.22,
-                                 17.19,  17.17,  9.53,   9.47,   10.43,  11.42, 13.13};
-static const double route_y[] = {134.49, 110.59, 97.64, 81.56, 78.29, 78.37, 75.29,
-                                 75.96,  76.79,  70.52, 47.25, 47.59, 40.3,  8.52,
-                                 9.23,   9.27,   10.77, 0.53,  -0.67, -3.55, -3.67,
-                                 -3.7,   -9.06,  -9.12, -11.48, -54.2, -98.0, -163.48};
 
 /* Every node's repair state: k and the reference. */
 typedef struct repair_state {
@@ -52,21 +42,13 @@ static repair_state state_of(const fl_flow *f)
 static void repair_twice(double ox, double oy)
 {
     fl_error err;
-    double x[sizeof route_x / sizeof route_x[0]], y[sizeof route_x / sizeof route_x[0]];
+    double x[sizeof helsinki_b_x / sizeof helsinki_b_x[0]], y[sizeof helsinki_b_x / sizeof helsinki_b_x[0]];
     for (size_t i = 0; i < sizeof x / sizeof x[0]; i++) {
-        x[i] = route_x[i] + ox;
-        y[i] = route_y[i] + oy;
+        x[i] = helsinki_b_x[i] + ox;
+        y[i] = helsinki_b_y[i] + oy;
     }
-    fl_model *m = fl_model_new(-1000.0, -1000.0, 1000.0, 1000.0, &err);
-    assert_non_null(m);
-    assert_int_equal(fl_model_add_polyline(m, FL_FOCUS_ROUTE, x, sizeof x[0], y,
-                                           sizeof y[0], sizeof x / sizeof x[0], 8.0, 40.0,
-                                           40.0, NULL, &err),
-                     FL_OK);
-    assert_int_equal(fl_model_set_blend(m, FL_BLEND_FLOW, &err), FL_OK);
     /* the route's flow alone, repaired once: no round of the legs' */
-    assert_int_equal(fl_model_set_separate_legs(m, FL_LEGS_KEEP, &err), FL_OK);
-    assert_int_equal(fl_model_prepare(m, 2, &err), FL_OK);
+    fl_model *m = prepared_route_model(x, y, sizeof x / sizeof x[0]);
     fl_flow *f = m->flow;
     assert_non_null(f);
     const int rounds = f->repair_rounds;

@@ -189,15 +189,16 @@ def test_munich_with_the_flow_model(tmp_path):
     # 2 polygons made invalid; without the zoom of its 77-degree turn
     # (-turns none): 35 and 14440 (its 89-degree turn has an arm that bends
     # within the zoom's reach: left to the flow)
-    assert c["count"] == 17 and c["moved_out"] == 14458
-    # every one moved, but not far enough (docs/quality.md): the 7 inside
-    # a right-angled turn by 9.8 to 14.8 m (19, by 0.7 to 2.3 m, before the
-    # corridor was measured along the gradient lines), the 10 at a junction
-    # of five short route pieces by 16.6 to 17.1 m
+    assert c["count"] == 6 and c["moved_out"] == 14469
+    # every one moved, but not far enough (docs/quality.md): the 6 inside
+    # a right-angled turn by 9.8 to 14.1 m (7 before the corridor's
+    # correction, and 19, by 0.7 to 2.3 m, before the corridor was
+    # measured along the gradient lines); the 10 at a junction of five
+    # short route pieces, moved 16.6 to 17.1 m and ending 0.7 and 1.1 m
+    # short of w1, the correction pushed out
     assert c["not_moved"] == 0
     moved = sorted(p["moved"] for p in c["first"])
-    assert moved[0] == pytest.approx(9.811, abs=0.002) and moved[6] < 14.8
-    assert 16.6 < moved[7] and moved[-1] < 17.1
+    assert moved[0] == pytest.approx(9.811, abs=0.002) and moved[-1] < 14.1
     assert r["folds"]["count"] == 0
     # all 4 lie within W0/2 of the route, under its own symbol (3 before the
     # corridor was measured along the gradient lines; 4 and 3 before the
@@ -297,7 +298,8 @@ def test_the_repairs_rounds_look_between_the_nodes(tmp_path):
     (docs/quality.md, "The repair's own folds", "Folds between the
     nodes"). What is left: 2 fine cells, within W0/2 of the route, at the
     vertex of the 60-degree turn (1 elsewhere, 1,012 intrusions, 962 and
-    621 since the corridor is measured along the gradient lines)."""
+    621 since the corridor is measured along the gradient lines, 609 since
+    the corridor's correction)."""
     if not MUNICH.exists():
         pytest.skip("no shared Munich data")
     route = route_file(tmp_path / "walk.gpkg", MUNICH_WALK, epsg=25832)
@@ -309,7 +311,7 @@ def test_the_repairs_rounds_look_between_the_nodes(tmp_path):
     fine = r["folds"]["fine"]
     assert fine["count"] == 2 and fine["within_w_old"] == 2
     assert all(math.hypot(x - 691521.3, y - 5334386.9) > 50.0 for x, y in fine["first"])
-    assert r["corridor_intrusions"]["count"] == 621
+    assert r["corridor_intrusions"]["count"] == 609
     assert r["new_crossings"]["count"] == r["new_crossings"]["closer_than_tolerance"] == 12
 
 
@@ -323,9 +325,10 @@ def test_helsinki_with_the_flow_model(tmp_path):
     c = r["corridor_intrusions"]
     # paper: 8432 intrusions, 43.7 % moved out, 83 folds, 848 new crossings,
     # 7 polygons made invalid
-    assert c["count"] == 1600 and c["moved_out"] == 13375
+    assert c["count"] == 1598 and c["moved_out"] == 13377
     # between and along the carriageways, separate pieces of the route
-    # that the flow does not move apart: nearly none of them moves
+    # that the flow does not move apart: none of them moves (the 2 that
+    # moved too little, the corridor's correction pushed out)
     assert c["not_moved"] == 1598
     assert r["folds"]["count"] == 0
     # nor on the fine grid since the corridor is measured along the
@@ -650,8 +653,9 @@ def test_auto_moves_legs_near_folds_that_are_not_theirs(tmp_path):
         reports[value] = report(tmp_path / value, "-route", route, "-legs", value,
                                 *points, TOWN)
     a, k, s = reports["auto"], reports["keep"], reports["separate"]
-    # (19 before the corridor was measured along the gradient lines)
-    assert k["folds"]["count"] == 16 and k["corridor_intrusions"]["count"] == 14
+    # (19 before the corridor was measured along the gradient lines, 14
+    # before the corridor's correction)
+    assert k["folds"]["count"] == 16 and k["corridor_intrusions"]["count"] == 13
     assert k["close_legs"]["runs"] == 0
     # the V's wide end (legs more than W1 apart) is a wide pair of its own,
     # which stays: moved too, as -legs separate does, it folds 283 cells
