@@ -40,13 +40,17 @@
  *   line, and each node's by its own place);
  * - D's slope between nodes: at most 1/2 (two chamfer passes lower the
  *   larger of two neighbours);
+ * - ridges: no push where |grad d_s| is below g_lo (0.3), the full push
+ *   from g_hi (0.6), as the flow's blockage;
  * - a fold guard: the quality report's two fold grids (every w0/4 from the
  *   frame's corner, and about every w0 fitted to the frame), within 1.5 w1
  *   of the pushed samples, warped by the route's map once; wherever the
- *   correction turns a cell over that the route's map alone does not, the
- *   push is taken away round it (within 2 h, growing by h each round) and
- *   the cells are looked at again, up to 10 rounds (then the correction is
- *   dropped whole).
+ *   correction turns a cell over, shrinks it below 0.4 of its area or
+ *   turns a cell that the route's map folds 2 % further over, the push is
+ *   halved round it (within 2 h) in the first 4 rounds and taken away
+ *   after them (within 2 h, growing by h each round), and the cells are
+ *   looked at again, up to 16 rounds (then the correction is dropped
+ *   whole).
  * Three rounds measure the edge again through the correction and add what
  * is still missing (a sample's push is at most w1/3 in all).
  */
@@ -632,6 +636,7 @@ static fl_status fill_pushes(fl_flow *f, const edge_sample *s, size_t n, int n_t
 #define GUARD_REACH 1.5
 #define GUARD_ROUNDS 16
 #define GUARD_SHRINK 0.4
+#define GUARD_HALVING 4
 
 typedef struct guard_block {
     double x0, y0, gx, gy;  /* node (0, 0) and the cell */
@@ -706,8 +711,8 @@ static int compare_u64(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* Takes the push away within r of (x, y). */
-static void unpush(fl_flow *f, double x, double y, double r)
+/* Keeps the share keep of the push within r of (x, y). */
+static void unpush(fl_flow *f, double x, double y, double r, double keep)
 {
     const double h = f->p.h;
     const long i0 = (long)floor((x - f->x0 - r) / h), i1 = (long)ceil((x - f->x0 + r) / h);
@@ -718,7 +723,7 @@ static void unpush(fl_flow *f, double x, double y, double r)
             fl_flow_node_xy(f, i, j, &nx, &ny);
             double *d = push_ref(f, i, j);
             if (d && hypot(nx - x, ny - y) <= r)
-                *d = 0.0;
+                *d *= keep;
         }
 }
 
@@ -792,7 +797,12 @@ static fl_status guard_folds(correct_ctx *c, int n_threads, fl_error *err)
             size_t n_at = 0;
             for (size_t k = 0; k < g.n; k++)
                 if (!isnan(g.at[2 * k])) {
-                    unpush(f, g.at[2 * k], g.at[2 * k + 1], (2.0 + round) * f->p.h);
+                    /* halved within 2 h in the first rounds, then taken
+                     * away within a radius growing by h a round */
+                    const int gentle = round < GUARD_HALVING;
+                    unpush(f, g.at[2 * k], g.at[2 * k + 1],
+                           (gentle ? 2.0 : (double)(round - GUARD_HALVING + 2)) * f->p.h,
+                           gentle ? 0.5 : 0.0);
                     n_at++;
                 }
             if (!n_at)

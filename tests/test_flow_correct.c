@@ -153,10 +153,10 @@ static void test_the_edge_is_pushed_out_to_the_new_width(void **state)
         if (without[k] >= W1)
             assert_true(with[k] >= W1);
     }
-    /* 106 and 18 of them (the rest lie where the fold guard takes the push
+    /* 106 and 23 of them (the rest lie where the fold guard takes the push
      * away, or where the lines' bending or the room caps it) */
     assert_true(near_misses >= 100);
-    assert_true(cleared >= 15);
+    assert_true(cleared >= 20);
     /* no cell turned over that the route's map alone leaves in place */
     for (size_t k = 0; k < cells; k++)
         assert_true(!turned_with[k] || turned_without[k]);
