@@ -531,11 +531,12 @@ void fl_flow_shear_point(const fl_flow *flow, double *x, double *y);
  * and shears, the turns' zooms and the roundabouts' enlargements. */
 void fl_flow_pre_map(const fl_flow *flow, double *x, double *y);
 
-/* flow_correct.c: measures where the old symbol's edge (orig[0..n_orig),
- * the route before the warp, borrowed) ends closer than w1 to the moved
- * route after the route's map, and sets flow->push to push it out. */
-fl_status fl_flow_correct(fl_flow *flow, const fl_focus *orig, size_t n_orig,
-                          int n_threads, fl_error *err);
+/* flow_correct.c: measures where the old symbol's edge (about model's
+ * route before the warp; model borrowed) ends closer than w1 to the moved
+ * route after the route's map, and sets flow->push to push it out; on
+ * the legs' flow (no moved route kept) it does nothing. */
+fl_status fl_flow_correct(fl_flow *flow, const fl_model *model, int n_threads,
+                          fl_error *err);
 /* (x, y), after the route's map, moved by the corridor's correction. */
 void fl_flow_correct_point(const fl_flow *flow, double *x, double *y);
 /* Releases flow->push (and sets it NULL). */

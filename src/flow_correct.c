@@ -199,6 +199,13 @@ static double push_at(const fl_flow *f, double x, double y, double *end)
     if (!(u >= 1.0 && v >= 1.0 && u < (double)(f->ni - 2) && v < (double)(f->nj - 2)))
         return 0.0;
     const long i = (long)u, j = (long)v;
+    /* the 4 x 4 nodes lie in at most 2 x 2 tiles: none of them pushing,
+     * as nearly everywhere, nothing moves (the warp asks every vertex) */
+    const long ta = (i - 1) / FL_TILE, tb = (i + 2) / FL_TILE;
+    const long sa = (j - 1) / FL_TILE, sb = (j + 2) / FL_TILE;
+    if (!f->push[sa * f->ti + ta] && !f->push[sa * f->ti + tb] &&
+        !f->push[sb * f->ti + ta] && !f->push[sb * f->ti + tb])
+        return 0.0;
     double wx[4], wy[4];
     bspline(u - (double)i, wx);
     bspline(v - (double)j, wy);
@@ -817,11 +824,23 @@ static fl_status guard_folds(correct_ctx *c, int n_threads, fl_error *err)
     return st;
 }
 
-fl_status fl_flow_correct(fl_flow *f, const fl_focus *orig, size_t n_orig, int n_threads,
-                          fl_error *err)
+fl_status fl_flow_correct(fl_flow *f, const fl_model *model, int n_threads, fl_error *err)
 {
-    if (!f->tiles || !f->n_moved || !n_orig || !(f->p.c1 > f->p.w0))
+    /* the route's flow only (the legs' flow keeps no moved route) */
+    if (!f->tiles || !f->n_moved || !(f->p.c1 > f->p.w0))
         return FL_OK;
+    size_t n_orig = 0;
+    for (size_t i = 0; i < model->n_foci; i++)
+        n_orig += model->foci[i].kind == FL_FOCUS_ROUTE;
+    if (!n_orig)
+        return FL_OK;
+    fl_focus *orig = malloc(n_orig * sizeof *orig);
+    if (!orig)
+        return fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the corridor's correction");
+    n_orig = 0;
+    for (size_t i = 0; i < model->n_foci; i++)
+        if (model->foci[i].kind == FL_FOCUS_ROUTE)
+            orig[n_orig++] = model->foci[i];
     correct_ctx c = {.f = f, .orig = orig, .n_orig = n_orig};
     c.r_orig = 1.02 * orig[0].w0;
     c.r_moved = 1.5 * f->p.c1;
@@ -860,6 +879,7 @@ fl_status fl_flow_correct(fl_flow *f, const fl_focus *orig, size_t n_orig, int n
     free(c.s);
     fl_flow_box_index_free(&c.orig_index);
     fl_flow_box_index_free(&c.moved_index);
+    free(orig);
     return st;
 }
 

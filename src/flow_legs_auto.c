@@ -645,34 +645,12 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
     return st;
 }
 
-/* The corridor's correction (flow_correct.c) of the flow f built for
- * model, against the model's route. */
-static fl_status correct_corridor(const fl_model *model, int n_threads, fl_flow *f,
-                                  fl_error *err)
-{
-    size_t n = 0;
-    for (size_t i = 0; i < model->n_foci; i++)
-        n += model->foci[i].kind == FL_FOCUS_ROUTE;
-    if (!n)
-        return FL_OK;
-    fl_focus *orig = malloc(n * sizeof *orig);
-    if (!orig)
-        return fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the corridor's correction");
-    n = 0;
-    for (size_t i = 0; i < model->n_foci; i++)
-        if (model->foci[i].kind == FL_FOCUS_ROUTE)
-            orig[n++] = model->foci[i];
-    const fl_status st = fl_flow_correct(f, orig, n, n_threads, err);
-    free(orig);
-    return st;
-}
-
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
                         fl_error *err)
 {
     fl_status st = build_flow(model, n_threads, out, err);
-    if (st == FL_OK && !model->own_widths && (*out)->tiles) {
-        st = correct_corridor(model, n_threads, *out, err);
+    if (st == FL_OK) {
+        st = fl_flow_correct(*out, model, n_threads, err);
         if (st != FL_OK) {
             fl_flow_free(*out);
             *out = NULL;
