@@ -531,6 +531,9 @@ void fl_flow_shear_point(const fl_flow *flow, double *x, double *y);
  * and shears, the turns' zooms and the roundabouts' enlargements. */
 void fl_flow_pre_map(const fl_flow *flow, double *x, double *y);
 
+/* The share of a route's flow's set-up progress that its correction
+ * takes (it took 3-8 % on the derived routes). */
+#define FL_CORRECT_SHARE 0.07
 /* flow_correct.c: measures where the old symbol's edge (about model's
  * route before the warp; model borrowed) ends closer than w1 to the moved
  * route after the route's map, and sets flow->push to push it out; on

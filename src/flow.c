@@ -980,8 +980,9 @@ static size_t chosen_ridges(fl_flow *f, fl_focus *r, size_t *piece_of, size_t n,
     return kept;
 }
 
-fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
-                             int n_threads, fl_flow **out, fl_error *err)
+static fl_status build_with(const fl_model *model, const fl_legs_choice *legs,
+                             double lo, double hi, int n_threads, fl_flow **out,
+                             fl_error *err)
 {
     *out = NULL;
     fl_flow *f = calloc(1, sizeof *f);
@@ -1066,8 +1067,9 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
         if (st == FL_OK && n_ridges)
             n_ridges = chosen_ridges(f, ridges, f->ridge_piece, n_ridges, legs);
         if (st == FL_OK && legs->attempt >= 0 && f->leg_pieces > 0)
-            fl_watch_frame(f->watch, 1.0 - ldexp(1.0, -legs->attempt),
-                           1.0 - ldexp(1.0, -legs->attempt - 1), NULL, NULL);
+            fl_watch_frame(f->watch, lo + (hi - lo) * (1.0 - ldexp(1.0, -legs->attempt)),
+                           lo + (hi - lo) * (1.0 - ldexp(1.0, -legs->attempt - 1)),
+                           NULL, NULL);
         if (st == FL_OK && n_ridges)
             st = build_legs_flow(f, ridges, n_ridges, n_threads, err);
         if (st == FL_OK && f->legs_flow) {
@@ -1185,5 +1187,18 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
 fail:
     free(route);
     fl_flow_free(f);
+    return st;
+}
+
+fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
+                             int n_threads, fl_flow **out, fl_error *err)
+{
+    /* the frame of the set-up's progress this build was given, which a
+     * try of the legs divides, and which it gives back */
+    double lo = 0.0, hi = 1.0;
+    fl_watch_frame(model->watch, 0.0, 1.0, &lo, &hi);
+    fl_watch_frame(model->watch, lo, hi, NULL, NULL);
+    const fl_status st = build_with(model, legs, lo, hi, n_threads, out, err);
+    fl_watch_frame(model->watch, lo, hi, NULL, NULL);
     return st;
 }

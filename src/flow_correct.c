@@ -63,6 +63,23 @@
 
 #include "fl_parallel.h"
 
+/* The stages' shares of the correction's part of the set-up's progress
+ * (what they took on four derived routes): the edge's warp, the rounds of
+ * measuring and pushing, the guard's warp of its grids, its rounds. */
+#define STAGE_ROUNDS 0.15
+#define STAGE_GUARD_WARP 0.3
+#define STAGE_GUARD_ROUNDS 0.92
+
+/* FL_ERR_CANCELLED when the set-up was asked to stop (the loops then left
+ * their work undone), else FL_OK. */
+static fl_status cancelled(const fl_flow *f, fl_error *err)
+{
+    return fl_watch_stopped(f->watch)
+               ? fl_set_error(err, FL_ERR_CANCELLED,
+                              "the flow model's set-up was cancelled (in the corridor's correction)")
+               : FL_OK;
+}
+
 /* Rounds of measuring the edge and pushing it. */
 #define CORRECT_ROUNDS 3
 /* A line moves at most this share of its bending radius. */
@@ -261,6 +278,8 @@ static void warp_sample(void *ctx, size_t i)
 {
     correct_ctx *c = ctx;
     edge_sample *s = &c->s[i];
+    if (fl_watch_stopped(c->f->watch))
+        return; /* cancelled: the loop runs out at once */
     s->qx = s->x;
     s->qy = s->y;
     fl_flow_pre_map(c->f, &s->qx, &s->qy);
@@ -268,6 +287,7 @@ static void warp_sample(void *ctx, size_t i)
     fl_flow_route_disp(c->f, s->qx, s->qy, &dx, &dy);
     s->qx += dx;
     s->qy += dy;
+    fl_watch_step(c->f->watch);
 }
 
 /* The push sample i still misses through the correction so far: 0 where
@@ -277,11 +297,13 @@ static void measure_sample(void *ctx, size_t i)
     correct_ctx *c = ctx;
     const edge_sample *s = &c->s[i];
     const fl_flow *f = c->f;
+    c->ask[i] = 0.0;
+    if (fl_watch_stopped(f->watch))
+        return;
     double x = s->qx, y = s->qy;
     fl_flow_correct_point(f, &x, &y);
     double nx = x, ny = y;
     const double d = nearest(&c->moved_index, f->moved, x, y, &nx, &ny);
-    c->ask[i] = 0.0;
     if (!(d < c->target))
         return;
     if (f->n_pockets && fl_flow_in_pocket(f, x, y))
@@ -662,6 +684,8 @@ static void guard_warp(void *ctx, size_t k)
 {
     guard_ctx *c = ctx;
     guard_block *b = &c->blocks[k];
+    if (fl_watch_stopped(c->f->watch))
+        return;
     for (int j = 0; j <= GUARD_BLOCK; j++)
         for (int i = 0; i <= GUARD_BLOCK; i++) {
             double *p = &b->xy[2 * (j * (GUARD_BLOCK + 1) + i)];
@@ -673,6 +697,7 @@ static void guard_warp(void *ctx, size_t k)
             p[0] += dx;
             p[1] += dy;
         }
+    fl_watch_step(c->f->watch);
 }
 
 static double orient(const double *a, const double *b, const double *c)
@@ -684,11 +709,13 @@ static void guard_check(void *ctx, size_t k)
 {
     guard_ctx *c = ctx;
     const guard_block *b = &c->blocks[k];
+    c->at[2 * k] = c->at[2 * k + 1] = NAN;
+    if (fl_watch_stopped(c->f->watch))
+        return;
     double q[2 * (GUARD_BLOCK + 1) * (GUARD_BLOCK + 1)];
     memcpy(q, b->xy, sizeof q);
     for (int m = 0; m < (GUARD_BLOCK + 1) * (GUARD_BLOCK + 1); m++)
         fl_flow_correct_point(c->f, &q[2 * m], &q[2 * m + 1]);
-    c->at[2 * k] = c->at[2 * k + 1] = NAN;
     size_t found = 0;
     for (int j = 0; j < GUARD_BLOCK; j++)
         for (int i = 0; i < GUARD_BLOCK; i++) {
@@ -798,9 +825,17 @@ static fl_status guard_folds(correct_ctx *c, int n_threads, fl_error *err)
             st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the corridor's correction");
     }
     if (st == FL_OK && g.n) {
+        fl_watch_stage(f->watch, STAGE_GUARD_WARP, STAGE_GUARD_ROUNDS);
+        fl_watch_stage_units(f->watch, (long)g.n);
         fl_parallel_for(g.n, n_threads, guard_warp, &g);
+        fl_watch_stage(f->watch, STAGE_GUARD_ROUNDS, 1.0);
         for (int round = 0; round < GUARD_ROUNDS; round++) {
+            st = cancelled(f, err);
+            if (st != FL_OK)
+                break;
             fl_parallel_for(g.n, n_threads, guard_check, &g);
+            if ((st = cancelled(f, err)) != FL_OK)
+                break;
             size_t n_at = 0;
             for (size_t k = 0; k < g.n; k++)
                 if (!isnan(g.at[2 * k])) {
@@ -857,10 +892,16 @@ fl_status fl_flow_correct(fl_flow *f, const fl_model *model, int n_threads, fl_e
             st = fl_set_error(err, FL_ERR_NO_MEMORY, "out of memory for the corridor's correction");
     }
     if (st == FL_OK && c.n) {
+        fl_watch_stage(f->watch, 0.0, STAGE_ROUNDS);
+        fl_watch_stage_units(f->watch, (long)c.n);
         fl_parallel_for(c.n, n_threads, warp_sample, &c);
+        fl_watch_stage(f->watch, STAGE_ROUNDS, STAGE_GUARD_WARP);
+        st = cancelled(f, err);
         const double most = f->p.c1 / 3.0; /* (2 w1 - w1) / 3 */
         for (int round = 0; st == FL_OK && round < CORRECT_ROUNDS; round++) {
             fl_parallel_for(c.n, n_threads, measure_sample, &c);
+            if ((st = cancelled(f, err)) != FL_OK)
+                break;
             size_t asked = 0;
             for (size_t i = 0; i < c.n; i++) {
                 if (c.ask[i] > 0.0 && c.s[i].push < most) {

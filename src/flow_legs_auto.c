@@ -648,14 +648,24 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
                         fl_error *err)
 {
+    /* the route's flow takes the first FL_CORRECT_SHARE-th part of the
+     * set-up's progress, its correction the rest (the legs' flow, with
+     * widths of its own, has no correction) */
+    double lo = 0.0, hi = 1.0;
+    fl_watch_frame(model->watch, 0.0, 1.0, &lo, &hi);
+    const double split = model->own_widths ? hi : lo + (1.0 - FL_CORRECT_SHARE) * (hi - lo);
+    fl_watch_frame(model->watch, lo, split, NULL, NULL);
     fl_status st = build_flow(model, n_threads, out, err);
+    fl_watch_frame(model->watch, split, hi, NULL, NULL);
     if (st == FL_OK) {
         st = fl_flow_correct(*out, model, n_threads, err);
+        fl_watch_stage(model->watch, 1.0, 1.0); /* done, whatever it did */
         if (st != FL_OK) {
             fl_flow_free(*out);
             *out = NULL;
         }
     }
+    fl_watch_frame(model->watch, lo, hi, NULL, NULL);
     if (st == FL_OK)
         (*out)->watch = NULL; /* the caller's, and only while it builds */
     /* nothing changes the flow from here on: what its exact integrations

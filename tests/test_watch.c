@@ -2,7 +2,8 @@
  * test_watch.c: a flow model's set-up watched from another thread
  * (fl_model_prepare_watched): its fraction only grows and ends near 1, a
  * cancel stops it with FL_ERR_CANCELLED and leaves the model unprepared,
- * and a model prepared after a cancelled set-up maps as a fresh one.
+ * also in the corridor's correction, its last part, and a model prepared
+ * after a cancelled set-up maps as a fresh one.
  */
 #include "fl_test.h"
 
@@ -116,6 +117,32 @@ static void test_a_cancel_stops_the_set_up_and_leaves_the_model_unprepared(void 
     fl_model_free(s.model);
 }
 
+/* The corridor's correction (flow_correct.c) takes the last 7 % of the
+ * set-up, after the route's flow and its repair (0.93): a cancel while it
+ * warps the old symbol's edge stops it there too. */
+static void test_a_cancel_in_the_corridors_correction_stops_it(void **state)
+{
+    (void)state;
+    setup s;
+    pthread_t thread;
+    start(&s, &thread);
+    double f = 0.0;
+    while (!atomic_load(&s.done) && !((f = fl_watch_fraction(s.watch)) > 0.9301 && f < 0.99))
+        sched_yield();
+    /* the correction's progress was seen, before its guard's last rounds */
+    assert_true(f > 0.9301 && f < 0.99);
+    fl_watch_cancel(s.watch);
+    assert_int_equal(pthread_join(thread, NULL), 0);
+    assert_int_equal(s.status, FL_ERR_CANCELLED);
+    assert_non_null(strstr(s.err.message, "corridor's correction"));
+    assert_true(fl_watch_fraction(s.watch) < 0.995);
+    double x = 10.0, y = 10.0;
+    fl_error err;
+    assert_int_not_equal(fl_warp_xy(s.model, &x, sizeof x, &y, sizeof y, 1, NULL, &err), FL_OK);
+    fl_watch_free(s.watch);
+    fl_model_free(s.model);
+}
+
 static void test_a_watch_cancelled_before_stops_at_once(void **state)
 {
     (void)state;
@@ -140,6 +167,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_the_fraction_only_grows_and_ends_near_one),
         cmocka_unit_test(test_a_cancel_stops_the_set_up_and_leaves_the_model_unprepared),
+        cmocka_unit_test(test_a_cancel_in_the_corridors_correction_stops_it),
         cmocka_unit_test(test_a_watch_cancelled_before_stops_at_once),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
