@@ -21,10 +21,11 @@
  * nodes' values). phi is 0 up to 2.5 h (5 m for W0 8 m and W1 40 m) from
  * the route, rises smoothly to 1 over the next 2 h, stays 1 to w1 and
  * falls smoothly to 0 at E, which is at most 2 w1 and
- * 2 h below the node's blockage cap (flow_cap.c: before a ridge between
- * legs, before the frame); D is at most (E - w1) / 3, so that along a line
- * the map keeps at least half its scale, and it is faded out at the
- * frame's border as the flow is. A point on the route, and one in the
+ * h/2 below the node's blockage cap (flow_cap.c: before a ridge between
+ * legs, before the frame); D is at most 0.6 (E - w1), so that along a line
+ * the map keeps at least a tenth of its scale (the fold guard below keeps
+ * more: 0.4 of each cell's area), and it is faded out at the frame's
+ * border as the flow is. A point on the route, and one in the
  * closed pocket of an acute turn, does not move.
  *
  * The pushes are given to the lines, not to places: each sample's line is
@@ -82,6 +83,12 @@ static fl_status cancelled(const fl_flow *f, fl_error *err)
 
 /* Rounds of measuring the edge and pushing it. */
 #define CORRECT_ROUNDS 3
+/* The fade ends ROOM_MARGIN h before a line's blockage cap, and a push is
+ * at most ROOM_SHARE of the fade beyond w1 (docs/quality.md: 2 h and a
+ * third before 2026-12-25, session 31; 3,065 intrusions on the 17
+ * derived routes against 2,842 now, no more folded cells). */
+#define ROOM_MARGIN 0.5
+#define ROOM_SHARE 0.6
 /* A line moves at most this share of its bending radius. */
 #define BEND_SHARE 0.3
 
@@ -487,9 +494,9 @@ typedef struct fill_ctx {
 } fill_ctx;
 
 /* The push at every node of one push tile: the feet's bumps where the
- * node's own line crosses w1/2, the largest of them, at most (E - w1) / 3
- * for the fade's end E (at most 2 w1, and 2 h below the line's blockage
- * cap). */
+ * node's own line crosses w1/2, the largest of them, at most ROOM_SHARE
+ * (E - w1) for the fade's end E (at most 2 w1, and ROOM_MARGIN h below
+ * the line's blockage cap). */
 static void fill_tile(void *ctx, size_t n)
 {
     const fill_ctx *c = ctx;
@@ -502,8 +509,8 @@ static void fill_tile(void *ctx, size_t n)
     for (size_t o = 0; o < FL_TILE * FL_TILE; o++) {
         t->d[o] = 0.0;
         double e = top;
-        if (nodes[o].ell - 2.0 * h < e)
-            e = nodes[o].ell - 2.0 * h;
+        if (nodes[o].ell - ROOM_MARGIN * h < e)
+            e = nodes[o].ell - ROOM_MARGIN * h;
         t->end[o] = e;
         const double cn = sqrt(nodes[o].q);
         if (!(e > c1) || !(cn > 0.0) || cn >= e)
@@ -522,7 +529,7 @@ static void fill_tile(void *ctx, size_t n)
             if (u2 < 1.0 && p->d * (1.0 - u2) * (1.0 - u2) > d)
                 d = p->d * (1.0 - u2) * (1.0 - u2);
         }
-        double most = (e - c1) / 3.0;
+        double most = ROOM_SHARE * (e - c1);
         if (d > 0.0) {
             /* and its own bending */
             fl_flow_node_xy(f, i, j, &x, &y);
@@ -897,7 +904,7 @@ fl_status fl_flow_correct(fl_flow *f, const fl_model *model, int n_threads, fl_e
         fl_parallel_for(c.n, n_threads, warp_sample, &c);
         fl_watch_stage(f->watch, STAGE_ROUNDS, STAGE_GUARD_WARP);
         st = cancelled(f, err);
-        const double most = f->p.c1 / 3.0; /* (2 w1 - w1) / 3 */
+        const double most = f->p.c1 / 3.0;
         for (int round = 0; st == FL_OK && round < CORRECT_ROUNDS; round++) {
             fl_parallel_for(c.n, n_threads, measure_sample, &c);
             if ((st = cancelled(f, err)) != FL_OK)

@@ -124,14 +124,16 @@ def test_conflicts_and_corridor_layers(tmp_path):
 
 
 def test_the_conflicts_layer_tells_how_far_each_intrusion_moved(tmp_path):
-    # the flow model, in a frame only 25 m either side of the route: the
-    # fade is short, and a street 8 m off the route moves 8 to 9 m out,
-    # not the 12 m it needs (y = 120). Its samples at x = 60, 62, ..., 140
-    # keep their order; each lies at its warped point, `moved` from where
-    # it was
+    # the flow model, in a frame only 22 m either side of the route: the
+    # fade is short, and a street 8 m off the route moves 10.1 to 10.7 m
+    # out, not the 12 m it needs (y = 120): the 2 m left before the
+    # frame's border give the corridor's correction no room (25 m before
+    # it pushed up to h/2 before the lines' blockage: the next test). Its
+    # samples at x = 60, 62, ..., 140 keep their order; each lies at its
+    # warped point, `moved` from where it was
     src = straight(tmp_path, ["LINESTRING (60 108, 140 108)"])
     out, rep = tmp_path / "out.gpkg", tmp_path / "report.json"
-    _, err = run_ok("-route_layer", "route", "-frame", 0, 75, 200, 125, *WIDTH, "-report", rep,
+    _, err = run_ok("-route_layer", "route", "-frame", 0, 78, 200, 122, *WIDTH, "-report", rep,
                     "-conflicts", out, src)
     with open(rep, encoding="utf-8") as fh:
         c = json.load(fh)["corridor_intrusions"]
@@ -142,7 +144,7 @@ def test_the_conflicts_layer_tells_how_far_each_intrusion_moved(tmp_path):
         assert attrs["d_before"] == pytest.approx(8.0, abs=1e-9)
         assert attrs["moved"] == pytest.approx(math.hypot(geom.GetX() - x0, geom.GetY() - 108.0),
                                                abs=1e-9)
-        assert 8.0 < attrs["moved"] < 12.0  # it moved, but too little
+        assert 10.0 < attrs["moved"] < 10.8  # it moved, but too little
     # the middle sample moves straight out, by symmetry
     _, mid, geom = conflicts[20]
     assert geom.GetX() == pytest.approx(100.0, abs=1e-6)
@@ -150,6 +152,33 @@ def test_the_conflicts_layer_tells_how_far_each_intrusion_moved(tmp_path):
     assert c["not_moved"] == 0
     assert "of the intrusions, 0 did not move (no room to push them" in err
     assert "and 41 moved too little" in err
+
+
+def test_the_correction_squeezes_a_street_into_the_strip_before_a_near_frame(tmp_path):
+    # the same street in a frame 25 m either side of the route: with less
+    # room (session 30) the corridor's correction left all 41 samples
+    # inside w1 (moved 11.5 to 11.8 m, not 12); it now pushes them on
+    # into the 5 m between w1 and the frame's border, compressing that
+    # strip, and folds nothing: 9 are left, all within 0.4 m of w1 (the
+    # pushes of the samples, joined on the grid's nodes, leave the street
+    # wavy by some decimetres)
+    src = straight(tmp_path, ["LINESTRING (60 108, 140 108)"])
+    out, rep = tmp_path / "out.gpkg", tmp_path / "report.json"
+    run_ok("-route_layer", "route", "-frame", 0, 75, 200, 125, *WIDTH, "-report", rep,
+           "-conflicts", out, src)
+    with open(rep, encoding="utf-8") as fh:
+        r = json.load(fh)
+    c = r["corridor_intrusions"]
+    assert c["count"] == 9 and c["not_moved"] == 0
+    assert r["folds"]["count"] == 0
+    # the warped street stays inside the frame and keeps its order
+    streets = [g for _, _, g in read_features(out, "streets")]
+    assert len(streets) == 1
+    pts = streets[0].GetPoints()
+    assert all(p[1] < 125.0 for p in pts)
+    assert all(b[0] > a[0] for a, b in zip(pts, pts[1:]))
+    assert min(p[1] for p in pts) > 119.6 and max(p[1] for p in pts) < 121.0
+    assert all(attrs["d_after"] > 19.6 for _, attrs, _ in read_features(out, "conflicts"))
 
 
 def test_no_report_is_left_by_a_failed_run(tmp_path):

@@ -198,7 +198,8 @@ def test_munich_with_the_flow_model(tmp_path):
     # short of w1, the correction pushed out
     assert c["not_moved"] == 0
     moved = sorted(p["moved"] for p in c["first"])
-    assert moved[0] == pytest.approx(9.811, abs=0.002) and moved[-1] < 14.1
+    assert moved[0] == pytest.approx(9.813, abs=0.002)
+    assert moved[-1] == pytest.approx(14.102, abs=0.002)
     assert r["folds"]["count"] == 0
     # all 4 lie within W0/2 of the route, under its own symbol (3 before the
     # corridor was measured along the gradient lines; 4 and 3 before the
@@ -299,7 +300,8 @@ def test_the_repairs_rounds_look_between_the_nodes(tmp_path):
     nodes"). What is left: 2 fine cells, within W0/2 of the route, at the
     vertex of the 60-degree turn (1 elsewhere, 1,012 intrusions, 962 and
     621 since the corridor is measured along the gradient lines, 609 since
-    the corridor's correction)."""
+    the corridor's correction, 600 since it pushes up to h/2 before the
+    lines' blockage)."""
     if not MUNICH.exists():
         pytest.skip("no shared Munich data")
     route = route_file(tmp_path / "walk.gpkg", MUNICH_WALK, epsg=25832)
@@ -311,7 +313,7 @@ def test_the_repairs_rounds_look_between_the_nodes(tmp_path):
     fine = r["folds"]["fine"]
     assert fine["count"] == 2 and fine["within_w_old"] == 2
     assert all(math.hypot(x - 691521.3, y - 5334386.9) > 50.0 for x, y in fine["first"])
-    assert r["corridor_intrusions"]["count"] == 609
+    assert r["corridor_intrusions"]["count"] == 600
     assert r["new_crossings"]["count"] == r["new_crossings"]["closer_than_tolerance"] == 12
 
 
@@ -654,8 +656,8 @@ def test_auto_moves_legs_near_folds_that_are_not_theirs(tmp_path):
                                 *points, TOWN)
     a, k, s = reports["auto"], reports["keep"], reports["separate"]
     # (19 before the corridor was measured along the gradient lines, 14
-    # before the corridor's correction)
-    assert k["folds"]["count"] == 16 and k["corridor_intrusions"]["count"] == 13
+    # before the corridor's correction, 13 before it had more room)
+    assert k["folds"]["count"] == 16 and k["corridor_intrusions"]["count"] == 12
     assert k["close_legs"]["runs"] == 0
     # the V's wide end (legs more than W1 apart) is a wide pair of its own,
     # which stays: moved too, as -legs separate does, it folds 283 cells
@@ -686,8 +688,9 @@ def test_the_legs_of_a_narrow_v_shaped_u_turn_are_moved_apart(tmp_path):
                                "pieces_moved_apart": 1, "pieces_sheared": 0}
     # (4 before the corridor was measured along the gradient lines)
     assert a["corridor_intrusions"]["count"] == 0 and a["folds"]["count"] == 0
-    # (37 before the corridor was measured along the gradient lines)
-    assert b["corridor_intrusions"]["count"] == 28 and b["folds"]["count"] == 0
+    # (37 before the corridor was measured along the gradient lines, 28
+    # before the corridor's correction had more room)
+    assert b["corridor_intrusions"]["count"] == 27 and b["folds"]["count"] == 0
     # the same V closed at one vertex is an acute turn of 30 degrees: its
     # arms keep their places (the zoom opens it), 1 intrusion left
     turn = route_file(tmp_path / "v.gpkg", (
@@ -978,9 +981,10 @@ def test_munich_gaertnerplatz_enlarged(tmp_path):
     # none of the fine grid's cells flips either (4 before, round the
     # enlarged ring: straight-edged images of a map that bends strongly
     # there, none of their sub-cells of 0.25 m turned over); the least
-    # area ratio, 0.21 before the corridor's correction, is 0.096: its
-    # guard lets it shrink a cell to 0.4 of its area
-    assert r["folds"]["fine"]["count"] == 0 and r["folds"]["fine"]["least_area_ratio"] > 0.09
+    # area ratio, 0.21 before the corridor's correction, is 0.15 (0.096
+    # before the correction had more room: its guard, which lets it shrink
+    # a cell to 0.4 of its area, then took other pushes away)
+    assert r["folds"]["fine"]["count"] == 0 and r["folds"]["fine"]["least_area_ratio"] > 0.14
     assert r["new_crossings"]["count"] == 0
     assert r["polygons_made_invalid"]["count"] == 0
     rb = r["roundabouts"]["kept"][0]
