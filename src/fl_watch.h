@@ -28,6 +28,9 @@ struct fl_watch {
  * further, then put it back). Building thread only. */
 void fl_watch_frame(fl_watch *w, double lo, double hi, double *old_lo,
                     double *old_hi);
+/* The current frame in *lo, *hi ([0, 1] without a watch). Building
+ * thread only. */
+void fl_watch_get_frame(const fl_watch *w, double *lo, double *hi);
 /* The next stage: [s0, s1] of the frame, in as many units as its first
  * loop declares (a stage without a loop is done when the next one
  * starts). Building thread only, between loops. */

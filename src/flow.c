@@ -923,8 +923,8 @@ static fl_status build_legs_flow(fl_flow *f, const fl_focus *ridges, size_t n,
                                    0.0, NULL, err);
     }
     /* the first 30 % of this build's share of the set-up's progress */
-    double lo = 0.0, hi = 1.0; /* as they are without a watch */
-    fl_watch_frame(f->watch, 0.0, 1.0, &lo, &hi);
+    double lo, hi;
+    fl_watch_get_frame(f->watch, &lo, &hi);
     fl_watch_frame(f->watch, lo, lo + 0.3 * (hi - lo), NULL, NULL);
     m->watch = f->watch;
     if (st == FL_OK)
@@ -1195,9 +1195,8 @@ fl_status fl_flow_build_with(const fl_model *model, const fl_legs_choice *legs,
 {
     /* the frame of the set-up's progress this build was given, which a
      * try of the legs divides, and which it gives back */
-    double lo = 0.0, hi = 1.0;
-    fl_watch_frame(model->watch, 0.0, 1.0, &lo, &hi);
-    fl_watch_frame(model->watch, lo, hi, NULL, NULL);
+    double lo, hi;
+    fl_watch_get_frame(model->watch, &lo, &hi);
     const fl_status st = build_with(model, legs, lo, hi, n_threads, out, err);
     fl_watch_frame(model->watch, lo, hi, NULL, NULL);
     return st;

@@ -648,11 +648,11 @@ static fl_status build_flow(const fl_model *model, int n_threads, fl_flow **out,
 fl_status fl_flow_build(const fl_model *model, int n_threads, fl_flow **out,
                         fl_error *err)
 {
-    /* the route's flow takes the first FL_CORRECT_SHARE-th part of the
-     * set-up's progress, its correction the rest (the legs' flow, with
-     * widths of its own, has no correction) */
-    double lo = 0.0, hi = 1.0;
-    fl_watch_frame(model->watch, 0.0, 1.0, &lo, &hi);
+    /* the correction takes the last FL_CORRECT_SHARE of this build's part
+     * of the set-up's progress, the route's flow the rest (the legs' flow,
+     * with widths of its own, has no correction) */
+    double lo, hi;
+    fl_watch_get_frame(model->watch, &lo, &hi);
     const double split = model->own_widths ? hi : lo + (1.0 - FL_CORRECT_SHARE) * (hi - lo);
     fl_watch_frame(model->watch, lo, split, NULL, NULL);
     fl_status st = build_flow(model, n_threads, out, err);

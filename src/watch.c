@@ -61,6 +61,12 @@ void fl_watch_frame(fl_watch *w, double lo, double hi, double *old_lo,
     w->hi = hi;
 }
 
+void fl_watch_get_frame(const fl_watch *w, double *lo, double *hi)
+{
+    *lo = w ? w->lo : 0.0;
+    *hi = w ? w->hi : 1.0;
+}
+
 void fl_watch_stage(fl_watch *w, double s0, double s1)
 {
     if (!w || fl_watch_stopped(w))
